@@ -1,0 +1,268 @@
+//! Colony parameters, the two algorithms, the distance influence and the paper's presets.
+
+use serde::{Deserialize, Serialize};
+
+use super::PlanError;
+
+/// Which algorithm runs. SACO is SACOdm with β = 0 and γ = 0, exactly as the paper says.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Algorithm {
+    /// Simple ACO (§3): pheromone only.
+    Saco,
+    /// SACOdm (§4): pheromone, distance influence β and memory γ.
+    #[default]
+    Sacodm,
+}
+
+impl Algorithm {
+    /// The lowercase name used by the CLI and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Saco => "saco",
+            Algorithm::Sacodm => "sacodm",
+        }
+    }
+}
+
+/// How the distance ξ to the target weighs a candidate node in the transition rule (eq. 10).
+///
+/// Eq. (10) as printed puts ξ^β only in the denominator, so its probabilities do not sum to 1.
+/// Both forms below are normalised over the feasible candidates `j` of the current node `i`:
+/// `p_ij = τ_j^α · η_ij / Σ_l τ_l^α · η_il`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum DistanceForm {
+    /// The standard reading: `η_ij = ξ_j^−β`, `ξ_j` the Euclidean distance from candidate `j` to the
+    /// target (taken as at least half a cell, so the target itself has a finite weight).
+    Inverse,
+    /// The detour form: `η_ij = exp(−β · e_ij / σ)` with `e_ij = d_ij + ξ_j − ξ_i ≥ 0` the detour
+    /// that stepping to `j` adds to the straight line to the target, in units of σ = 0.05 cell.
+    /// Scale-free (the same β means the same bias on any map size and at any distance), and
+    /// strong enough at β = 1 to reproduce the paper's Experiment 2. See `docs/ENGINE.md`.
+    #[default]
+    Detour,
+}
+
+/// The detour unit σ of [`DistanceForm::Detour`], in cells.
+pub const DETOUR_SIGMA: f64 = 0.05;
+
+/// Every parameter of a colony run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Params {
+    /// SACO or SACOdm; SACO ignores `beta` and `gamma` (uses 0 for both).
+    pub algorithm: Algorithm,
+    /// Ants per epoch (≥ 1).
+    pub ants: usize,
+    /// Maximum number of epochs (stop criterion a, ≥ 1).
+    pub epochs: usize,
+    /// Initial pheromone τ0 on every node (> 0).
+    pub tau0: f64,
+    /// Evaporation rate ρ in [0, 1] (eq. 8).
+    pub rho: f64,
+    /// Pheromone gain α ≥ 0 (eq. 7).
+    pub alpha: f64,
+    /// Distance influence β ≥ 0 (eq. 10).
+    pub beta: f64,
+    /// Memory γ: how many visited nodes an ant keeps marked as obstacles (0 = none).
+    pub gamma: usize,
+    /// Deposit constant Q: an ant whose route costs `f` adds `Q · ξ0 / f` to each node of it
+    /// (eq. 9; ξ0 is the straight-line distance start–target, so the deposit is scale-free).
+    pub deposit: f64,
+    /// Which form of the distance influence.
+    pub distance: DistanceForm,
+    /// STA tuning factor k in [0, 1] for the fuzzy route cost.
+    pub k: f64,
+    /// Stop criterion b: stop as soon as a route costs less than this.
+    pub acceptable_cost: Option<f64>,
+    /// Stop criterion c: stop when all ants (at least two) followed the same route in an epoch.
+    pub stop_when_converged: bool,
+    /// Step budget per ant; 0 chooses `max(10 000, 100 × free cells)`. An ant over budget fails.
+    pub max_steps: usize,
+    /// Keep every ant's route in the per-epoch history (for replay and animation).
+    pub keep_routes: bool,
+    /// Shorten every ant's route before it is judged (not in the paper): a stretch of the route
+    /// is replaced by a straight-and-diagonal one between the same two nodes when that is free
+    /// and shorter. Off in the paper's presets.
+    pub smooth: bool,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Preset::Exp2.params()
+    }
+}
+
+impl Params {
+    /// β as used: 0 for SACO.
+    pub fn effective_beta(&self) -> f64 {
+        match self.algorithm {
+            Algorithm::Saco => 0.0,
+            Algorithm::Sacodm => self.beta,
+        }
+    }
+
+    /// γ as used: 0 for SACO.
+    pub fn effective_gamma(&self) -> usize {
+        match self.algorithm {
+            Algorithm::Saco => 0,
+            Algorithm::Sacodm => self.gamma,
+        }
+    }
+
+    /// Checks every value.
+    ///
+    /// # Errors
+    /// [`PlanError::BadParams`] naming the first bad parameter and its value.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        let bad = |name: &str, v: String, want: &str| {
+            Err(PlanError::BadParams(format!("{name} = {v}: {want}")))
+        };
+        let finite = |x: f64| x.is_finite();
+        if self.ants == 0 {
+            return bad("ants", self.ants.to_string(), "need at least one ant");
+        }
+        if self.epochs == 0 {
+            return bad("epochs", self.epochs.to_string(), "need at least one epoch");
+        }
+        if !(finite(self.tau0) && self.tau0 > 0.0) {
+            return bad("tau0", self.tau0.to_string(), "must be a number > 0");
+        }
+        if !(0.0..=1.0).contains(&self.rho) {
+            return bad("rho", self.rho.to_string(), "must lie in [0, 1]");
+        }
+        if !(finite(self.alpha) && self.alpha >= 0.0) {
+            return bad("alpha", self.alpha.to_string(), "must be a number ≥ 0");
+        }
+        if !(finite(self.beta) && self.beta >= 0.0) {
+            return bad("beta", self.beta.to_string(), "must be a number ≥ 0");
+        }
+        if !(finite(self.deposit) && self.deposit >= 0.0) {
+            return bad("deposit", self.deposit.to_string(), "must be a number ≥ 0");
+        }
+        if !(0.0..=1.0).contains(&self.k) {
+            return bad("k", self.k.to_string(), "must lie in [0, 1]");
+        }
+        if let Some(e) = self.acceptable_cost
+            && e.is_nan()
+        {
+            return bad("acceptable_cost", e.to_string(), "must be a number");
+        }
+        Ok(())
+    }
+}
+
+/// The paper's experiment settings (§5, Table 3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Preset {
+    /// Experiment 1: SACO in free space; 3 ants, 10 epochs, τ0 0.5, ρ 0.2, α 2.
+    Exp1,
+    /// Experiment 2: SACOdm in free space; as Exp. 1 with β 1, γ 0.
+    Exp2,
+    /// Experiment 3(a): SACO; 3 ants, 20 epochs, ρ 0.2, α 2.
+    Exp3a,
+    /// Experiment 3(b): SACOdm; 3 ants, 15 epochs, ρ 0.2, α 2, β 1, γ 7.
+    Exp3b,
+    /// Experiment 3(c): SACOdm; 3 ants, 5 epochs, ρ 0.5, α 2, β 1, γ 1.
+    Exp3c,
+}
+
+impl Preset {
+    /// All presets, in the paper's order.
+    pub const ALL: [Preset; 5] = [
+        Preset::Exp1,
+        Preset::Exp2,
+        Preset::Exp3a,
+        Preset::Exp3b,
+        Preset::Exp3c,
+    ];
+
+    /// The preset's lowercase name (`exp1`, …, `exp3c`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Exp1 => "exp1",
+            Preset::Exp2 => "exp2",
+            Preset::Exp3a => "exp3a",
+            Preset::Exp3b => "exp3b",
+            Preset::Exp3c => "exp3c",
+        }
+    }
+
+    /// The parameters of this experiment; everything the paper does not set has its default.
+    pub fn params(self) -> Params {
+        let (algorithm, epochs, rho, beta, gamma) = match self {
+            Preset::Exp1 => (Algorithm::Saco, 10, 0.2, 0.0, 0),
+            Preset::Exp2 => (Algorithm::Sacodm, 10, 0.2, 1.0, 0),
+            Preset::Exp3a => (Algorithm::Saco, 20, 0.2, 0.0, 0),
+            Preset::Exp3b => (Algorithm::Sacodm, 15, 0.2, 1.0, 7),
+            Preset::Exp3c => (Algorithm::Sacodm, 5, 0.5, 1.0, 1),
+        };
+        Params {
+            algorithm,
+            ants: 3,
+            epochs,
+            tau0: 0.5,
+            rho,
+            alpha: 2.0,
+            beta,
+            gamma,
+            deposit: 1.0,
+            distance: DistanceForm::default(),
+            k: 0.75,
+            acceptable_cost: None,
+            stop_when_converged: true,
+            max_steps: 0,
+            keep_routes: false,
+            smooth: false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_match_the_paper() {
+        let p = Preset::Exp3b.params();
+        assert_eq!(
+            (
+                p.algorithm,
+                p.ants,
+                p.epochs,
+                p.rho,
+                p.alpha,
+                p.beta,
+                p.gamma
+            ),
+            (Algorithm::Sacodm, 3, 15, 0.2, 2.0, 1.0, 7)
+        );
+        let p = Preset::Exp1.params();
+        assert_eq!(
+            (p.effective_beta(), p.effective_gamma(), p.tau0),
+            (0.0, 0, 0.5)
+        );
+        for p in Preset::ALL {
+            p.params().validate().expect("presets are valid");
+        }
+    }
+
+    #[test]
+    fn saco_ignores_beta_and_gamma() {
+        let mut p = Preset::Exp3b.params();
+        p.algorithm = Algorithm::Saco;
+        assert_eq!((p.effective_beta(), p.effective_gamma()), (0.0, 0));
+    }
+
+    #[test]
+    fn bad_values_are_named() {
+        let mut p = Params::default();
+        p.rho = 1.5;
+        assert_eq!(
+            p.validate().expect_err("bad rho").to_string(),
+            "bad parameter rho = 1.5: must lie in [0, 1]"
+        );
+    }
+}

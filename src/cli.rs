@@ -1,0 +1,427 @@
+//! The command-line interface: a thin shell over the library.
+//!
+//! Exit codes: 0 a route was found, 1 no route exists, 2 bad input (the message names the file,
+//! the line and the problem).
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::anyhow;
+use clap::{Args, Parser, Subcommand};
+use serde_json::json;
+
+use crate::aco::{self, Algorithm, DistanceForm, Params, PlanError, Preset};
+use crate::baseline;
+use crate::experiment::{self, Progress, RunSummary};
+use crate::map::{self, CSpace, Cell, GridMap};
+
+/// ACO Test Center: mobile-robot path planning with SACO / SACOdm and a fuzzy route cost.
+#[derive(Debug, Parser)]
+#[command(name = "acotc", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do; without a subcommand the window opens.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Plan one route with SACO or SACOdm, beside the optimal route.
+    Run(RunArgs),
+    /// N seeded runs and the statistics the paper reports.
+    Experiment(ExperimentArgs),
+    /// The exact optimal route under the same moves and robot size.
+    Optimal(OptimalArgs),
+}
+
+/// The map and what overrides its start, target and robot size.
+#[derive(Debug, Args)]
+pub struct MapArgs {
+    /// Map file: native `.json` or Moving AI `.map`.
+    pub map: PathBuf,
+    /// Start cell `X,Y` (x = column, y = row, 0-based from the top-left).
+    #[arg(long, value_parser = parse_cell)]
+    pub start: Option<Cell>,
+    /// Target cell `X,Y`.
+    #[arg(long, value_parser = parse_cell)]
+    pub target: Option<Cell>,
+    /// Robot radius in cells (0 = point robot).
+    #[arg(long)]
+    pub radius: Option<f64>,
+}
+
+/// The colony's parameters; a preset first, then each option given overrides it.
+#[derive(Debug, Args)]
+pub struct AcoArgs {
+    /// Algorithm.
+    #[arg(long, value_enum)]
+    pub algo: Option<Algorithm>,
+    /// The paper's settings: Experiments 1, 2, 3(a–c).
+    #[arg(long, value_enum)]
+    pub preset: Option<Preset>,
+    /// Ants per epoch.
+    #[arg(long)]
+    pub ants: Option<usize>,
+    /// Maximum epochs.
+    #[arg(long)]
+    pub epochs: Option<usize>,
+    /// Initial pheromone τ0.
+    #[arg(long)]
+    pub tau0: Option<f64>,
+    /// Evaporation rate ρ in [0, 1].
+    #[arg(long)]
+    pub rho: Option<f64>,
+    /// Pheromone gain α.
+    #[arg(long)]
+    pub alpha: Option<f64>,
+    /// Distance influence β.
+    #[arg(long)]
+    pub beta: Option<f64>,
+    /// Memory γ (nodes).
+    #[arg(long)]
+    pub gamma: Option<usize>,
+    /// STA tuning factor k in [0, 1].
+    #[arg(long)]
+    pub k: Option<f64>,
+    /// Deposit constant Q.
+    #[arg(long)]
+    pub deposit: Option<f64>,
+    /// Form of the distance influence in eq. (10).
+    #[arg(long, value_enum)]
+    pub distance: Option<DistanceForm>,
+    /// Stop as soon as a route costs less than this (criterion b).
+    #[arg(long)]
+    pub epsilon: Option<f64>,
+    /// Do not stop when all ants follow the same route (criterion c).
+    #[arg(long)]
+    pub no_converge_stop: bool,
+    /// Step budget per ant (0 = automatic).
+    #[arg(long)]
+    pub max_steps: Option<usize>,
+    /// Shorten each ant's route by free straight-and-diagonal shortcuts (not in the paper).
+    #[arg(long)]
+    pub smooth: bool,
+    /// Random seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// `acotc run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    #[command(flatten)]
+    map: MapArgs,
+    #[command(flatten)]
+    aco: AcoArgs,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Print a line per epoch to stderr.
+    #[arg(long)]
+    progress: bool,
+}
+
+/// `acotc experiment`.
+#[derive(Debug, Args)]
+pub struct ExperimentArgs {
+    #[command(flatten)]
+    map: MapArgs,
+    #[command(flatten)]
+    aco: AcoArgs,
+    /// Number of seeded runs (seeds seed..seed+N−1).
+    #[arg(long, default_value_t = 20)]
+    runs: usize,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// `acotc optimal`.
+#[derive(Debug, Args)]
+pub struct OptimalArgs {
+    #[command(flatten)]
+    map: MapArgs,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// `acotc bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Folder with the shipped maps.
+    #[arg(long, default_value = "maps")]
+    maps: PathBuf,
+    /// Seeded runs per experiment.
+    #[arg(long, default_value_t = 20)]
+    runs: usize,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+/// An error with the exit code it maps to.
+#[derive(Debug)]
+pub struct Failure {
+    /// 1 = no route, 2 = bad input.
+    pub code: u8,
+    /// What went wrong.
+    pub error: anyhow::Error,
+}
+
+fn bad(error: impl Into<anyhow::Error>) -> Failure {
+    Failure { code: 2, error: error.into() }
+}
+
+impl From<PlanError> for Failure {
+    fn from(e: PlanError) -> Self {
+        let code = match &e {
+            PlanError::BadParams(_) => 2,
+            PlanError::StartBlocked { why, .. } | PlanError::TargetBlocked { why, .. } if why.contains("off the map") => 2,
+            _ => 1,
+        };
+        let error = match code {
+            1 => anyhow!("no route: {e}"),
+            _ => anyhow!("{e}"),
+        };
+        Failure { code, error }
+    }
+}
+
+/// Parses `X,Y` into a cell.
+///
+/// # Errors
+/// A message naming the bad text.
+pub fn parse_cell(s: &str) -> Result<Cell, String> {
+    let (x, y) = s.split_once(',').ok_or_else(|| format!("'{s}' is not X,Y"))?;
+    let n = |t: &str| t.trim().parse::<i32>().map_err(|_| format!("'{t}' in '{s}' is not a whole number"));
+    Ok((n(x)?, n(y)?))
+}
+
+impl MapArgs {
+    /// Loads the map and applies the overrides.
+    fn load(&self) -> Result<GridMap, Failure> {
+        let mut m = map::formats::load(&self.map).map_err(bad)?;
+        if let Some(s) = self.start {
+            m.set_start(s);
+        }
+        if let Some(t) = self.target {
+            m.set_target(t);
+        }
+        if let Some(r) = self.radius {
+            m.set_robot_radius(r).map_err(|e| bad(anyhow!("--radius: {e}")))?;
+        }
+        Ok(m)
+    }
+}
+
+impl AcoArgs {
+    /// The parameters: the preset (or the default), then every option given.
+    pub fn params(&self) -> Params {
+        let mut p = self.preset.map_or_else(Params::default, Preset::params);
+        if let Some(a) = self.algo {
+            p.algorithm = a;
+        }
+        macro_rules! set {
+            ($($f:ident => $g:ident),*) => { $(if let Some(v) = self.$f { p.$g = v; })* };
+        }
+        set!(ants => ants, epochs => epochs, tau0 => tau0, rho => rho, alpha => alpha, beta => beta,
+             gamma => gamma, k => k, deposit => deposit, distance => distance, max_steps => max_steps);
+        if self.epsilon.is_some() {
+            p.acceptable_cost = self.epsilon;
+        }
+        if self.smooth {
+            p.smooth = true;
+        }
+        if self.no_converge_stop {
+            p.stop_when_converged = false;
+        }
+        p
+    }
+}
+
+/// Runs the parsed command, writing to `out`.
+///
+/// # Errors
+/// A [`Failure`] with its exit code.
+pub fn execute(command: Command, out: &mut dyn Write) -> Result<(), Failure> {
+    match command {
+        Command::Run(a) => cmd_run(a, out),
+        Command::Experiment(a) => cmd_experiment(a, out),
+        Command::Optimal(a) => cmd_optimal(a, out),
+    }
+}
+
+fn io(e: std::io::Error) -> Failure {
+    Failure { code: 2, error: anyhow::Error::from(e).context("writing the output") }
+}
+
+fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    let map = a.map.load()?;
+    let params = a.aco.params();
+    let t0 = Instant::now();
+    let optimal = baseline::optimal(&CSpace::new(&map), map.start(), map.target());
+    let optimal_ms = t0.elapsed().as_secs_f64() * 1e3;
+    struct Lines(bool);
+    impl aco::Observer for Lines {
+        fn epoch(&mut self, r: &aco::EpochRecord) -> aco::Control {
+            if self.0 {
+                eprintln!(
+                    "epoch {:>4}: {} ants reached, best {:.3}, mean {:.3}, best so far {:.3}",
+                    r.epoch + 1,
+                    r.reached,
+                    r.best_cost.unwrap_or(f64::NAN),
+                    r.mean_cost.unwrap_or(f64::NAN),
+                    r.best_so_far.unwrap_or(f64::NAN)
+                );
+            }
+            aco::Control::Continue
+        }
+    }
+    let t1 = Instant::now();
+    let result = aco::run(&map, &params, &mut experiment::rng(a.aco.seed), &mut Lines(a.progress))?;
+    let elapsed_ms = t1.elapsed().as_secs_f64() * 1e3;
+    let opt_len = optimal.as_ref().map(|o| o.length);
+    let d0 = crate::fuzzy::straight_line(map.start(), map.target());
+    let opt_cost = optimal.as_ref().map(|o| crate::fuzzy::PathCost::paper(params.k).evaluate(&o.path, d0));
+    let gap = opt_len.map(|o| 100.0 * (result.cost.length / o - 1.0));
+    if a.json {
+        let v = json!({
+            "map": map.name(),
+            "algorithm": params.algorithm.name(),
+            "seed": a.aco.seed,
+            "start": result.start,
+            "target": result.target,
+            "robot_radius": map.robot_radius(),
+            "path": result.path,
+            "length": result.cost.length,
+            "effort": result.cost.effort,
+            "fuzzy_weight": result.cost.fuzzy_weight,
+            "cost": result.cost.cost,
+            "epochs_run": result.epochs_run,
+            "best_epoch": result.best_epoch,
+            "stop": result.stop,
+            "total_steps": result.total_steps,
+            "elapsed_ms": elapsed_ms,
+            "optimal_length": opt_len,
+            "optimal_ms": optimal_ms,
+            "optimal_cost": opt_cost.map(|c| c.cost),
+            "optimal_effort": opt_cost.map(|c| c.effort),
+            "gap_percent": gap,
+            "history": result.history.iter().map(|h| json!({
+                "epoch": h.epoch, "best_cost": h.best_cost, "mean_cost": h.mean_cost,
+                "best_so_far": h.best_so_far, "reached": h.reached})).collect::<Vec<_>>(),
+            "params": params,
+        });
+        writeln!(out, "{v}").map_err(io)?;
+    } else {
+        let c = result.cost;
+        writeln!(
+            out,
+            "{} on {} ({}×{}), seed {}: {} from ({},{}) to ({},{})",
+            params.algorithm.name(),
+            map.name(),
+            map.width(),
+            map.height(),
+            a.aco.seed,
+            if result.path.is_empty() { "no route" } else { "route" },
+            result.start.0,
+            result.start.1,
+            result.target.0,
+            result.target.1
+        )
+        .map_err(io)?;
+        writeln!(out, "  length {:.3}  effort {:.3}  fuzzy weight {:.3}  cost {:.3}", c.length, c.effort, c.fuzzy_weight, c.cost)
+            .map_err(io)?;
+        writeln!(
+            out,
+            "  epochs {} (best in epoch {}, stopped: {:?}), {:.2} ms",
+            result.epochs_run,
+            result.best_epoch + 1,
+            result.stop,
+            elapsed_ms
+        )
+        .map_err(io)?;
+        if let (Some(o), Some(g)) = (opt_len, gap) {
+            writeln!(out, "  optimal length {o:.3} ({optimal_ms:.2} ms), gap {g:.2}%").map_err(io)?;
+            if let Some(oc) = opt_cost {
+                writeln!(out, "  the optimal route's effort {:.3}, cost {:.3}", oc.effort, oc.cost).map_err(io)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+struct StderrProgress(bool);
+impl Progress for StderrProgress {
+    fn run_done(&mut self, done: usize, total: usize, run: Option<&RunSummary>) {
+        if self.0 {
+            match run {
+                Some(r) => eprintln!("run {done}/{total}: seed {} cost {:.3} length {:.3} {:.1} ms", r.seed, r.cost, r.length, r.elapsed_ms),
+                None => eprintln!("run {done}/{total}: no route"),
+            }
+        }
+    }
+}
+
+fn cmd_experiment(a: ExperimentArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    let map = a.map.load()?;
+    let params = a.aco.params();
+    if a.runs == 0 {
+        return Err(bad(anyhow!("--runs 0: need at least one run")));
+    }
+    let e = experiment::run_experiment(&map, &params, a.aco.seed, a.runs, &mut StderrProgress(!a.json))?;
+    if e.runs.is_empty() {
+        let why = e.failures.first().map_or("no run finished", |f| f.1.as_str());
+        return Err(Failure { code: 1, error: anyhow!("no route in any of {} runs: {why}", a.runs) });
+    }
+    if a.json {
+        let v = json!({
+            "map": map.name(), "algorithm": params.algorithm.name(), "seed": a.aco.seed,
+            "params": params, "runs": e.runs, "failures": e.failures, "summary": e.summary,
+        });
+        writeln!(out, "{v}").map_err(io)?;
+    } else {
+        let s = &e.summary;
+        writeln!(out, "{} on {}: {} runs (seeds {}..{}), {} found a route", params.algorithm.name(), map.name(), s.runs, a.aco.seed, a.aco.seed + a.runs as u64 - 1, s.succeeded).map_err(io)?;
+        writeln!(out, "  {:<10} {:>10} {:>10} {:>10} {:>10}", "", "mean", "std", "min", "max").map_err(io)?;
+        for (name, st) in [("time ms", s.time_ms), ("cost", s.cost), ("length", s.length)] {
+            writeln!(out, "  {:<10} {:>10.3} {:>10.3} {:>10.3} {:>10.3}", name, st.mean, st.std, st.min, st.max).map_err(io)?;
+        }
+        writeln!(out, "  best route (cost {:.3}) found in {}/{} runs", s.cost.min, s.best_found, s.succeeded).map_err(io)?;
+        writeln!(
+            out,
+            "  optimum {:.3} ({:.2} ms) reached in {}/{} runs; gap mean {:.2}%, median {:.2}%",
+            s.optimal_length, s.optimal_ms, s.optimum_found, s.succeeded, s.mean_gap_percent, s.median_gap_percent
+        )
+        .map_err(io)?;
+    }
+    Ok(())
+}
+
+fn cmd_optimal(a: OptimalArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    let map = a.map.load()?;
+    let cs = CSpace::new(&map);
+    for (what, c) in [("start", map.start()), ("target", map.target())] {
+        if let Some(why) = cs.why_blocked(&map, c) {
+            let code = if matches!(why, map::Blocked::OffMap) { 2 } else { 1 };
+            return Err(Failure { code, error: anyhow!("no route: {what} ({},{}) is blocked: {why}", c.0, c.1) });
+        }
+    }
+    let t0 = Instant::now();
+    let o = baseline::optimal(&cs, map.start(), map.target()).ok_or_else(|| Failure {
+        code: 1,
+        error: anyhow!("no route exists from {:?} to {:?} for this robot size", map.start(), map.target()),
+    })?;
+    let ms = t0.elapsed().as_secs_f64() * 1e3;
+    if a.json {
+        writeln!(out, "{}", json!({"map": map.name(), "start": map.start(), "target": map.target(), "path": o.path, "length": o.length, "elapsed_ms": ms}))
+            .map_err(io)?;
+    } else {
+        writeln!(out, "optimal route on {}: length {:.6}, {} cells, {:.3} ms", map.name(), o.length, o.path.len(), ms).map_err(io)?;
+    }
+    Ok(())
+}
+

@@ -1,0 +1,248 @@
+//! Repeated seeded runs and the statistics the paper reports, shared by the CLI and the GUI.
+//!
+//! Run `i` of an experiment uses seed `seed + i`, so any single run can be replayed with
+//! `acotc run … --seed S`.
+
+use std::time::Instant;
+
+use rand::SeedableRng;
+use serde::{Deserialize, Serialize};
+
+use crate::aco::{self, Observer, Params, PlanError};
+use crate::baseline;
+use crate::map::{CSpace, GridMap};
+
+/// The generator behind every seeded run: PCG64, seeded with `seed_from_u64`.
+pub type SeededRng = rand_pcg::Pcg64;
+
+/// The generator for `seed`.
+pub fn rng(seed: u64) -> SeededRng {
+    SeededRng::seed_from_u64(seed)
+}
+
+/// Two lengths closer than this count as equal (routes are sums of 1 and √2).
+pub const LENGTH_EPS: f64 = 1e-6;
+
+/// One run of an experiment.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Its seed.
+    pub seed: u64,
+    /// Route cost (length + fuzzy weight).
+    pub cost: f64,
+    /// Route length.
+    pub length: f64,
+    /// Route Effort.
+    pub effort: f64,
+    /// Fuzzy weight.
+    pub fuzzy_weight: f64,
+    /// Epochs run.
+    pub epochs_run: usize,
+    /// Wall time of the run in ms.
+    pub elapsed_ms: f64,
+    /// Whether the route is as short as the optimal route.
+    pub optimal: bool,
+}
+
+/// Mean, standard deviation (population), minimum and maximum of a sample.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Stats {
+    /// Mean.
+    pub mean: f64,
+    /// Standard deviation (population, as over the paper's 20 runs).
+    pub std: f64,
+    /// Minimum.
+    pub min: f64,
+    /// Maximum.
+    pub max: f64,
+}
+
+impl Stats {
+    /// The statistics of `xs` (all zero for an empty sample).
+    pub fn of(xs: &[f64]) -> Self {
+        if xs.is_empty() {
+            return Self::default();
+        }
+        let n = xs.len() as f64;
+        let mean = xs.iter().sum::<f64>() / n;
+        let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
+        Self {
+            mean,
+            std: var.sqrt(),
+            min: xs.iter().copied().fold(f64::INFINITY, f64::min),
+            max: xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+
+    /// The median of `xs` (0 for an empty sample).
+    pub fn median(xs: &[f64]) -> f64 {
+        if xs.is_empty() {
+            return 0.0;
+        }
+        let mut v = xs.to_vec();
+        v.sort_by(f64::total_cmp);
+        let m = v.len() / 2;
+        if v.len() % 2 == 0 { (v[m - 1] + v[m]) / 2.0 } else { v[m] }
+    }
+}
+
+/// The statistics of an experiment.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Runs asked for.
+    pub runs: usize,
+    /// Runs that found a route.
+    pub succeeded: usize,
+    /// Time per run in ms.
+    pub time_ms: Stats,
+    /// Route cost.
+    pub cost: Stats,
+    /// Route length.
+    pub length: Stats,
+    /// Median route length.
+    pub median_length: f64,
+    /// How many runs found the cheapest route of the experiment (the paper's "best route found").
+    pub best_found: usize,
+    /// How many runs found a route as short as the optimal one.
+    pub optimum_found: usize,
+    /// The optimal length under the same rules.
+    pub optimal_length: f64,
+    /// Time of the optimal planner on the same map in ms.
+    pub optimal_ms: f64,
+    /// Mean gap of the route length to the optimum, in percent.
+    pub mean_gap_percent: f64,
+    /// Median gap of the route length to the optimum, in percent.
+    pub median_gap_percent: f64,
+}
+
+/// An experiment's runs and their summary.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Experiment {
+    /// Every run that found a route, in seed order.
+    pub runs: Vec<RunSummary>,
+    /// Seeds of the runs that found no route, with why.
+    pub failures: Vec<(u64, String)>,
+    /// The statistics.
+    pub summary: Summary,
+}
+
+/// Told about each finished run; may cancel the rest.
+pub trait Progress {
+    /// Run `done` of `total` has finished.
+    fn run_done(&mut self, done: usize, total: usize, run: Option<&RunSummary>) {
+        let _ = (done, total, run);
+    }
+    /// `true` stops the experiment (the finished runs are kept).
+    fn cancelled(&self) -> bool {
+        false
+    }
+}
+
+impl Progress for () {}
+
+struct Cancel<'a, P: Progress + ?Sized>(&'a P);
+impl<P: Progress + ?Sized> Observer for Cancel<'_, P> {
+    fn cancelled(&self) -> bool {
+        self.0.cancelled()
+    }
+}
+
+/// Runs `runs` seeded runs (seeds `seed..seed + runs`) and summarises them beside the optimum.
+///
+/// # Errors
+/// Problems that no run can get past (blocked or unreachable ends, bad parameters) are returned
+/// before the first run; a run that fails otherwise is listed in `failures`.
+pub fn run_experiment<P: Progress + ?Sized>(
+    map: &GridMap,
+    params: &Params,
+    seed: u64,
+    runs: usize,
+    progress: &mut P,
+) -> Result<Experiment, PlanError> {
+    let colony = aco::Colony::new(map, params)?;
+    colony.check_endpoints(map.start(), map.target())?;
+    let t0 = Instant::now();
+    let optimal = baseline::optimal(&CSpace::new(map), map.start(), map.target())
+        .ok_or(PlanError::Unreachable { start: map.start(), target: map.target() })?;
+    let optimal_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let mut out = Vec::with_capacity(runs);
+    let mut failures = Vec::new();
+    for i in 0..runs {
+        if progress.cancelled() {
+            break;
+        }
+        let s = seed + i as u64;
+        let t = Instant::now();
+        let result = colony.clone().run(map.start(), &mut rng(s), &mut Cancel(&*progress));
+        let elapsed_ms = t.elapsed().as_secs_f64() * 1e3;
+        match result {
+            Ok(r) => {
+                let summary = RunSummary {
+                    seed: s,
+                    cost: r.cost.cost,
+                    length: r.cost.length,
+                    effort: r.cost.effort,
+                    fuzzy_weight: r.cost.fuzzy_weight,
+                    epochs_run: r.epochs_run,
+                    elapsed_ms,
+                    optimal: r.cost.length <= optimal.length + LENGTH_EPS,
+                };
+                progress.run_done(i + 1, runs, Some(&summary));
+                out.push(summary);
+            }
+            Err(PlanError::Cancelled) => break,
+            Err(e) => {
+                progress.run_done(i + 1, runs, None);
+                failures.push((s, e.to_string()));
+            }
+        }
+    }
+    let summary = summarise(&out, runs, optimal.length, optimal_ms);
+    Ok(Experiment { runs: out, failures, summary })
+}
+
+/// The statistics of a set of runs against the optimal length.
+pub fn summarise(runs: &[RunSummary], asked: usize, optimal_length: f64, optimal_ms: f64) -> Summary {
+    let col = |f: fn(&RunSummary) -> f64| runs.iter().map(f).collect::<Vec<_>>();
+    let (times, costs, lengths) = (col(|r| r.elapsed_ms), col(|r| r.cost), col(|r| r.length));
+    let cost = Stats::of(&costs);
+    let gaps: Vec<f64> = lengths.iter().map(|l| 100.0 * (l / optimal_length - 1.0)).collect();
+    Summary {
+        runs: asked,
+        succeeded: runs.len(),
+        time_ms: Stats::of(&times),
+        cost,
+        length: Stats::of(&lengths),
+        median_length: Stats::median(&lengths),
+        best_found: costs.iter().filter(|&&c| c <= cost.min + LENGTH_EPS).count(),
+        optimum_found: runs.iter().filter(|r| r.optimal).count(),
+        optimal_length,
+        optimal_ms,
+        mean_gap_percent: Stats::of(&gaps).mean,
+        median_gap_percent: Stats::median(&gaps),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stats_are_right() {
+        let s = Stats::of(&[1.0, 2.0, 3.0, 4.0]);
+        assert_eq!((s.mean, s.min, s.max), (2.5, 1.0, 4.0));
+        assert!((s.std - 1.25f64.sqrt()).abs() < 1e-12);
+        assert_eq!(Stats::median(&[3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(Stats::median(&[4.0, 1.0, 2.0, 3.0]), 2.5);
+    }
+
+    #[test]
+    fn experiment_counts_runs_and_optimum() {
+        let map = GridMap::new(20, 20).expect("size");
+        let e = run_experiment(&map, &aco::Preset::Exp2.params(), 7, 5, &mut ()).expect("runs");
+        assert_eq!(e.runs.len(), 5);
+        assert_eq!(e.runs.iter().map(|r| r.seed).collect::<Vec<_>>(), vec![7, 8, 9, 10, 11]);
+        assert!(e.summary.optimum_found <= 5 && e.summary.best_found >= 1);
+        assert!(e.runs.iter().all(|r| r.length >= e.summary.optimal_length - LENGTH_EPS));
+    }
+}

@@ -1,0 +1,16 @@
+//! acotc: the ACO Test Center core library.
+//!
+//! - [`map`]: grid maps, the robot's configuration space, map file formats.
+//! - [`aco`]: the SACO / SACOdm ant colony planner.
+//! - [`fuzzy`]: Mamdani fuzzy inference, the Simple Tuning Algorithm, the paper's route-cost FIS.
+//! - [`baseline`]: the exact optimal route under the same rules, for comparison.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod aco;
+pub mod baseline;
+pub mod fuzzy;
+pub mod map;
+pub mod bench;
+pub mod cli;
+pub mod experiment;

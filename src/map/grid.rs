@@ -1,0 +1,238 @@
+//! The grid map: obstacles, start, target, scale and robot size.
+
+use serde::{Deserialize, Serialize};
+
+use super::MapError;
+
+/// A cell `(x, y)`: `x` is the column, `y` the row, both 0-based, `(0, 0)` the top-left cell.
+pub type Cell = (i32, i32);
+
+/// Smallest supported side of a map, in cells.
+pub const MIN_SIDE: usize = 2;
+/// Largest supported side of a map, in cells.
+pub const MAX_SIDE: usize = 8192;
+/// Default side of a new map (the paper's 50 × 50 workspace).
+pub const DEFAULT_SIDE: usize = 50;
+/// Default cell size: the paper's 50 × 50 cells over 2 m × 2 m.
+pub const DEFAULT_CELL_CM: f64 = 4.0;
+
+/// A W × H occupancy grid with a start, a target, a cell size and a robot radius.
+///
+/// The robot radius is measured in cells; `0` is the point robot. Which cells the robot centre may
+/// occupy is the configuration space, see [`crate::map::CSpace`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GridMap {
+    name: String,
+    width: usize,
+    height: usize,
+    obstacles: Vec<bool>,
+    start: Cell,
+    target: Cell,
+    cell_size_cm: f64,
+    robot_radius: f64,
+}
+
+impl GridMap {
+    /// An obstacle-free map of `width` × `height` cells with the paper's defaults for everything
+    /// else: start (2, 2) and target (W−2, H−2) when the map is large enough (the paper's (2, 2) and
+    /// (48, 48) on 50 × 50), otherwise the two opposite corners; 4 cm cells; point robot.
+    ///
+    /// # Errors
+    /// [`MapError::Size`] when a side is outside [`MIN_SIDE`]..=[`MAX_SIDE`].
+    pub fn new(width: usize, height: usize) -> Result<Self, MapError> {
+        check_size(width, height)?;
+        let (start, target) = default_endpoints(width, height);
+        Ok(Self {
+            name: String::from("untitled"),
+            width,
+            height,
+            obstacles: vec![false; width * height],
+            start,
+            target,
+            cell_size_cm: DEFAULT_CELL_CM,
+            robot_radius: 0.0,
+        })
+    }
+
+    /// A map from a row-major obstacle mask (`true` = obstacle).
+    ///
+    /// # Errors
+    /// [`MapError::Size`] for a bad size, [`MapError::Invalid`] when the mask length is not W × H.
+    pub fn from_obstacles(
+        width: usize,
+        height: usize,
+        obstacles: Vec<bool>,
+    ) -> Result<Self, MapError> {
+        let mut map = Self::new(width, height)?;
+        if obstacles.len() != width * height {
+            return Err(MapError::Invalid(format!(
+                "obstacle mask has {} cells, expected {width} × {height} = {}",
+                obstacles.len(),
+                width * height
+            )));
+        }
+        map.obstacles = obstacles;
+        Ok(map)
+    }
+
+    /// The map's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// Sets the map's name.
+    pub fn set_name(&mut self, name: impl Into<String>) {
+        self.name = name.into();
+    }
+    /// Width in cells.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+    /// Height in cells.
+    pub fn height(&self) -> usize {
+        self.height
+    }
+    /// Number of cells, W × H.
+    pub fn len(&self) -> usize {
+        self.obstacles.len()
+    }
+    /// Always false: a map has at least 2 × 2 cells.
+    pub fn is_empty(&self) -> bool {
+        self.obstacles.is_empty()
+    }
+    /// The start cell.
+    pub fn start(&self) -> Cell {
+        self.start
+    }
+    /// The target cell.
+    pub fn target(&self) -> Cell {
+        self.target
+    }
+    /// Sets the start cell (not checked against obstacles: planning does that, with a clear error).
+    pub fn set_start(&mut self, c: Cell) {
+        self.start = c;
+    }
+    /// Sets the target cell.
+    pub fn set_target(&mut self, c: Cell) {
+        self.target = c;
+    }
+    /// Cell size in cm.
+    pub fn cell_size_cm(&self) -> f64 {
+        self.cell_size_cm
+    }
+    /// Sets the cell size in cm.
+    ///
+    /// # Errors
+    /// [`MapError::Invalid`] unless the size is finite and positive.
+    pub fn set_cell_size_cm(&mut self, cm: f64) -> Result<(), MapError> {
+        if !(cm.is_finite() && cm > 0.0) {
+            return Err(MapError::Invalid(format!(
+                "cell size {cm} cm must be a positive number"
+            )));
+        }
+        self.cell_size_cm = cm;
+        Ok(())
+    }
+    /// Robot radius in cells (0 = point robot).
+    pub fn robot_radius(&self) -> f64 {
+        self.robot_radius
+    }
+    /// Sets the robot radius in cells.
+    ///
+    /// # Errors
+    /// [`MapError::Invalid`] unless the radius is finite and ≥ 0.
+    pub fn set_robot_radius(&mut self, r: f64) -> Result<(), MapError> {
+        if !(r.is_finite() && r >= 0.0) {
+            return Err(MapError::Invalid(format!(
+                "robot radius {r} must be a number ≥ 0"
+            )));
+        }
+        self.robot_radius = r;
+        Ok(())
+    }
+    /// True when `c` lies on the map.
+    pub fn contains(&self, c: Cell) -> bool {
+        c.0 >= 0 && c.1 >= 0 && (c.0 as usize) < self.width && (c.1 as usize) < self.height
+    }
+    /// Row-major index of an on-map cell.
+    pub fn index(&self, c: Cell) -> usize {
+        c.1 as usize * self.width + c.0 as usize
+    }
+    /// The cell at a row-major index.
+    pub fn cell(&self, i: usize) -> Cell {
+        ((i % self.width) as i32, (i / self.width) as i32)
+    }
+    /// True when `c` is an obstacle; cells off the map count as obstacles.
+    pub fn is_obstacle(&self, c: Cell) -> bool {
+        !self.contains(c) || self.obstacles[self.index(c)]
+    }
+    /// Marks or clears an obstacle; cells off the map are ignored.
+    pub fn set_obstacle(&mut self, c: Cell, blocked: bool) {
+        if self.contains(c) {
+            let i = self.index(c);
+            self.obstacles[i] = blocked;
+        }
+    }
+    /// The row-major obstacle mask.
+    pub fn obstacles(&self) -> &[bool] {
+        &self.obstacles
+    }
+    /// Number of obstacle cells.
+    pub fn obstacle_count(&self) -> usize {
+        self.obstacles.iter().filter(|&&b| b).count()
+    }
+    /// Removes every obstacle.
+    pub fn clear(&mut self) {
+        self.obstacles.fill(false);
+    }
+}
+
+/// The paper's start and target for a map of this size.
+pub fn default_endpoints(width: usize, height: usize) -> (Cell, Cell) {
+    if width >= 5 && height >= 5 {
+        ((2, 2), (width as i32 - 2, height as i32 - 2))
+    } else {
+        ((0, 0), (width as i32 - 1, height as i32 - 1))
+    }
+}
+
+pub(crate) fn check_size(width: usize, height: usize) -> Result<(), MapError> {
+    let ok = |s: usize| (MIN_SIDE..=MAX_SIDE).contains(&s);
+    if ok(width) && ok(height) {
+        Ok(())
+    } else {
+        Err(MapError::Size { width, height })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_map_is_the_papers() {
+        let m = GridMap::new(50, 50).expect("valid size");
+        assert_eq!((m.start(), m.target()), ((2, 2), (48, 48)));
+        assert_eq!(m.cell_size_cm(), 4.0);
+        assert_eq!(m.obstacle_count(), 0);
+    }
+
+    #[test]
+    fn off_map_is_obstacle_and_index_round_trips() {
+        let mut m = GridMap::new(7, 3).expect("valid size");
+        assert!(m.is_obstacle((-1, 0)) && m.is_obstacle((7, 0)) && m.is_obstacle((0, 3)));
+        m.set_obstacle((6, 2), true);
+        assert!(m.is_obstacle((6, 2)));
+        for i in 0..m.len() {
+            assert_eq!(m.index(m.cell(i)), i);
+        }
+    }
+
+    #[test]
+    fn sizes_are_checked() {
+        assert!(GridMap::new(1, 5).is_err());
+        assert!(GridMap::new(2, 2).is_ok());
+        assert!(GridMap::new(1024, 1024).is_ok());
+        assert!(GridMap::new(MAX_SIDE + 1, 2).is_err());
+        assert!(GridMap::from_obstacles(3, 3, vec![false; 8]).is_err());
+    }
+}

@@ -1,0 +1,64 @@
+//! Grid maps: cells, obstacles, start and target, the robot's configuration space, and file formats.
+
+mod cspace;
+pub mod formats;
+mod grid;
+
+pub use cspace::{Blocked, CSpace, DIRS, SQRT2, disc_offsets, step_len};
+pub use grid::{
+    Cell, DEFAULT_CELL_CM, DEFAULT_SIDE, GridMap, MAX_SIDE, MIN_SIDE, default_endpoints,
+};
+
+use std::path::PathBuf;
+
+/// Errors from building, loading or saving a map.
+#[derive(Debug, thiserror::Error)]
+pub enum MapError {
+    /// A side of the map is outside the supported range.
+    #[error(
+        "map size {width} × {height} is outside the supported {MIN_SIDE}..={MAX_SIDE} cells per side"
+    )]
+    Size {
+        /// Width asked for.
+        width: usize,
+        /// Height asked for.
+        height: usize,
+    },
+    /// A value that is not allowed (no file involved).
+    #[error("{0}")]
+    Invalid(String),
+    /// A file could not be parsed: names the file, the line (1-based, 0 when unknown) and the problem.
+    #[error("{}{}: {message}", path.display(), if *line > 0 { format!(", line {line}") } else { String::new() })]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line, or 0 when the problem is not tied to one line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// The file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The file's extension names no supported format.
+    #[error("{}: unknown map format (expected .json or .map)", path.display())]
+    UnknownFormat {
+        /// The file.
+        path: PathBuf,
+    },
+}
+
+impl MapError {
+    pub(crate) fn parse(path: &std::path::Path, line: usize, message: impl Into<String>) -> Self {
+        MapError::Parse {
+            path: path.to_path_buf(),
+            line,
+            message: message.into(),
+        }
+    }
+}
