@@ -40,25 +40,12 @@ fn successors(cs: &CSpace, c: Cell) -> impl Iterator<Item = (Cell, u64)> + '_ {
     DIRS.iter()
         .enumerate()
         .filter(move |(d, _)| m & (1 << d) != 0)
-        .map(move |(d, &(dx, dy))| {
-            (
-                (c.0 + dx, c.1 + dy),
-                if d % 2 == 1 { DIAGONAL } else { STRAIGHT },
-            )
-        })
+        .map(move |(d, &(dx, dy))| ((c.0 + dx, c.1 + dy), if d % 2 == 1 { DIAGONAL } else { STRAIGHT }))
 }
 
 /// The length of a route of 8-neighbour steps (not checked for feasibility).
 pub fn path_length(path: &[Cell]) -> f64 {
-    path.windows(2)
-        .map(|w| {
-            if w[0].0 != w[1].0 && w[0].1 != w[1].1 {
-                SQRT2
-            } else {
-                1.0
-            }
-        })
-        .sum()
+    path.windows(2).map(|w| if w[0].0 != w[1].0 && w[0].1 != w[1].1 { SQRT2 } else { 1.0 }).sum()
 }
 
 /// The optimal route from `start` to `target` in the configuration space, or `None` when the
@@ -77,12 +64,7 @@ pub fn optimal(cs: &CSpace, start: Cell, target: Cell) -> Option<Optimal> {
     if !cs.is_free(start) || !cs.is_free(target) {
         return None;
     }
-    let (path, _) = astar(
-        &start,
-        |&c| successors(cs, c),
-        |&c| octile_fixed(c, target),
-        |&c| c == target,
-    )?;
+    let (path, _) = astar(&start, |&c| successors(cs, c), |&c| octile_fixed(c, target), |&c| c == target)?;
     let length = path_length(&path);
     Some(Optimal { path, length })
 }

@@ -34,6 +34,8 @@ pub enum Command {
     Experiment(ExperimentArgs),
     /// The exact optimal route under the same moves and robot size.
     Optimal(OptimalArgs),
+    /// Time the paper's experiments against the optimal planner on the shipped maps.
+    Bench(BenchArgs),
 }
 
 /// The map and what overrides its start, target and robot size.
@@ -179,7 +181,11 @@ impl From<PlanError> for Failure {
     fn from(e: PlanError) -> Self {
         let code = match &e {
             PlanError::BadParams(_) => 2,
-            PlanError::StartBlocked { why, .. } | PlanError::TargetBlocked { why, .. } if why.contains("off the map") => 2,
+            PlanError::StartBlocked { why, .. } | PlanError::TargetBlocked { why, .. }
+                if why.contains("off the map") =>
+            {
+                2
+            }
             _ => 1,
         };
         let error = match code {
@@ -251,6 +257,7 @@ pub fn execute(command: Command, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Run(a) => cmd_run(a, out),
         Command::Experiment(a) => cmd_experiment(a, out),
         Command::Optimal(a) => cmd_optimal(a, out),
+        Command::Bench(a) => cmd_bench(a, out),
     }
 }
 
@@ -333,8 +340,12 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
             result.target.1
         )
         .map_err(io)?;
-        writeln!(out, "  length {:.3}  effort {:.3}  fuzzy weight {:.3}  cost {:.3}", c.length, c.effort, c.fuzzy_weight, c.cost)
-            .map_err(io)?;
+        writeln!(
+            out,
+            "  length {:.3}  effort {:.3}  fuzzy weight {:.3}  cost {:.3}",
+            c.length, c.effort, c.fuzzy_weight, c.cost
+        )
+        .map_err(io)?;
         writeln!(
             out,
             "  epochs {} (best in epoch {}, stopped: {:?}), {:.2} ms",
@@ -359,7 +370,10 @@ impl Progress for StderrProgress {
     fn run_done(&mut self, done: usize, total: usize, run: Option<&RunSummary>) {
         if self.0 {
             match run {
-                Some(r) => eprintln!("run {done}/{total}: seed {} cost {:.3} length {:.3} {:.1} ms", r.seed, r.cost, r.length, r.elapsed_ms),
+                Some(r) => eprintln!(
+                    "run {done}/{total}: seed {} cost {:.3} length {:.3} {:.1} ms",
+                    r.seed, r.cost, r.length, r.elapsed_ms
+                ),
                 None => eprintln!("run {done}/{total}: no route"),
             }
         }
@@ -385,12 +399,24 @@ fn cmd_experiment(a: ExperimentArgs, out: &mut dyn Write) -> Result<(), Failure>
         writeln!(out, "{v}").map_err(io)?;
     } else {
         let s = &e.summary;
-        writeln!(out, "{} on {}: {} runs (seeds {}..{}), {} found a route", params.algorithm.name(), map.name(), s.runs, a.aco.seed, a.aco.seed + a.runs as u64 - 1, s.succeeded).map_err(io)?;
+        writeln!(
+            out,
+            "{} on {}: {} runs (seeds {}..{}), {} found a route",
+            params.algorithm.name(),
+            map.name(),
+            s.runs,
+            a.aco.seed,
+            a.aco.seed + a.runs as u64 - 1,
+            s.succeeded
+        )
+        .map_err(io)?;
         writeln!(out, "  {:<10} {:>10} {:>10} {:>10} {:>10}", "", "mean", "std", "min", "max").map_err(io)?;
         for (name, st) in [("time ms", s.time_ms), ("cost", s.cost), ("length", s.length)] {
-            writeln!(out, "  {:<10} {:>10.3} {:>10.3} {:>10.3} {:>10.3}", name, st.mean, st.std, st.min, st.max).map_err(io)?;
+            writeln!(out, "  {:<10} {:>10.3} {:>10.3} {:>10.3} {:>10.3}", name, st.mean, st.std, st.min, st.max)
+                .map_err(io)?;
         }
-        writeln!(out, "  best route (cost {:.3}) found in {}/{} runs", s.cost.min, s.best_found, s.succeeded).map_err(io)?;
+        writeln!(out, "  best route (cost {:.3}) found in {}/{} runs", s.cost.min, s.best_found, s.succeeded)
+            .map_err(io)?;
         writeln!(
             out,
             "  optimum {:.3} ({:.2} ms) reached in {}/{} runs; gap mean {:.2}%, median {:.2}%",
@@ -420,8 +446,21 @@ fn cmd_optimal(a: OptimalArgs, out: &mut dyn Write) -> Result<(), Failure> {
         writeln!(out, "{}", json!({"map": map.name(), "start": map.start(), "target": map.target(), "path": o.path, "length": o.length, "elapsed_ms": ms}))
             .map_err(io)?;
     } else {
-        writeln!(out, "optimal route on {}: length {:.6}, {} cells, {:.3} ms", map.name(), o.length, o.path.len(), ms).map_err(io)?;
+        writeln!(out, "optimal route on {}: length {:.6}, {} cells, {:.3} ms", map.name(), o.length, o.path.len(), ms)
+            .map_err(io)?;
     }
     Ok(())
 }
 
+fn cmd_bench(a: BenchArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    if a.runs == 0 {
+        return Err(bad(anyhow!("--runs 0: need at least one run")));
+    }
+    let rows = crate::bench::paper_benchmarks(&a.maps, a.runs, &mut |msg: &str| eprintln!("{msg}")).map_err(bad)?;
+    if a.json {
+        writeln!(out, "{}", serde_json::to_string(&rows).map_err(|e| bad(anyhow!(e)))?).map_err(io)?;
+    } else {
+        write!(out, "{}", crate::bench::markdown_table(&rows)).map_err(io)?;
+    }
+    Ok(())
+}

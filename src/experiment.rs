@@ -42,6 +42,8 @@ pub struct RunSummary {
     pub elapsed_ms: f64,
     /// Whether the route is as short as the optimal route.
     pub optimal: bool,
+    /// Ant steps walked in the run (the work behind the time).
+    pub total_steps: u64,
 }
 
 /// Mean, standard deviation (population), minimum and maximum of a sample.
@@ -159,7 +161,7 @@ pub fn run_experiment<P: Progress + ?Sized>(
     runs: usize,
     progress: &mut P,
 ) -> Result<Experiment, PlanError> {
-    let colony = aco::Colony::new(map, params)?;
+    let mut colony = aco::Colony::new(map, params)?;
     colony.check_endpoints(map.start(), map.target())?;
     let t0 = Instant::now();
     let optimal = baseline::optimal(&CSpace::new(map), map.start(), map.target())
@@ -186,6 +188,7 @@ pub fn run_experiment<P: Progress + ?Sized>(
                     epochs_run: r.epochs_run,
                     elapsed_ms,
                     optimal: r.cost.length <= optimal.length + LENGTH_EPS,
+                    total_steps: r.total_steps,
                 };
                 progress.run_done(i + 1, runs, Some(&summary));
                 out.push(summary);

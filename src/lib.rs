@@ -9,8 +9,8 @@
 
 pub mod aco;
 pub mod baseline;
-pub mod fuzzy;
-pub mod map;
 pub mod bench;
 pub mod cli;
 pub mod experiment;
+pub mod fuzzy;
+pub mod map;

@@ -1,8 +1,8 @@
 //! Public-API tests of `acotc::fuzzy`: invariants checked with proptest.
 
 use acotc::fuzzy::{
-    Fis, FuzzyError, Mf, PathCost, Rule, Term, Variable, effort, paper_fis, r, route_length,
-    sample_variable, straight_line, surface, tune,
+    Fis, FuzzyError, Mf, PathCost, Rule, Term, Variable, effort, paper_fis, r, route_length, sample_variable,
+    straight_line, surface, tune,
 };
 use proptest::prelude::*;
 
@@ -27,47 +27,24 @@ fn sorted(n: usize) -> impl Strategy<Value = Vec<f64>> {
 
 fn any_mf() -> impl Strategy<Value = Mf> {
     prop_oneof![
-        sorted(3).prop_map(|p| Mf::Triangle {
-            a: p[0],
-            b: p[1],
-            c: p[2]
-        }),
-        sorted(4).prop_map(|p| Mf::Trapezoid {
-            a: p[0],
-            b: p[1],
-            c: p[2],
-            d: p[3]
-        }),
+        sorted(3).prop_map(|p| Mf::Triangle { a: p[0], b: p[1], c: p[2] }),
+        sorted(4).prop_map(|p| Mf::Trapezoid { a: p[0], b: p[1], c: p[2], d: p[3] }),
     ]
 }
 
 /// An 8-connected route: a start cell and a list of direction indices.
 fn any_route() -> impl Strategy<Value = Vec<(i32, i32)>> {
-    const DIRS: [(i32, i32); 8] = [
-        (1, 0),
-        (1, 1),
-        (0, 1),
-        (-1, 1),
-        (-1, 0),
-        (-1, -1),
-        (0, -1),
-        (1, -1),
-    ];
-    (
-        (-100..100_i32),
-        (-100..100_i32),
-        prop::collection::vec(0..8_usize, 0..200),
-    )
-        .prop_map(|(x0, y0, dirs)| {
-            let mut route = vec![(x0, y0)];
-            let (mut x, mut y) = (x0, y0);
-            for d in dirs {
-                x += DIRS[d].0;
-                y += DIRS[d].1;
-                route.push((x, y));
-            }
-            route
-        })
+    const DIRS: [(i32, i32); 8] = [(1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1)];
+    ((-100..100_i32), (-100..100_i32), prop::collection::vec(0..8_usize, 0..200)).prop_map(|(x0, y0, dirs)| {
+        let mut route = vec![(x0, y0)];
+        let (mut x, mut y) = (x0, y0);
+        for d in dirs {
+            x += DIRS[d].0;
+            y += DIRS[d].1;
+            route.push((x, y));
+        }
+        route
+    })
 }
 
 proptest! {
@@ -157,10 +134,7 @@ fn custom_fis_and_path_cost_errors() {
     let y = Variable::new("y", (0.0, 1.0), vec![Term::new("mid", tri(0.0, 0.5, 1.0))]);
     let one = Fis::new(vec![x], y, vec![Rule::new(vec![0], 0)]).expect("valid");
     assert!((one.evaluate(&[0.3]) - 0.5).abs() < 1e-9);
-    assert_eq!(
-        PathCost::new(one.clone(), 0.75),
-        Err(FuzzyError::NotPathCost { found: 1 })
-    );
+    assert_eq!(PathCost::new(one.clone(), 0.75), Err(FuzzyError::NotPathCost { found: 1 }));
     // A one-input surface has a single row.
     let s = surface(&one, 5, 5);
     assert_eq!((s.xs.len(), s.ys.len(), s.z.len()), (5, 1, 5));
@@ -176,10 +150,7 @@ fn plots_sample_every_term() {
     let before = surface(pc.base_fis(), 21, 21);
     let after = surface(pc.fis(), 21, 21);
     assert_eq!(before.z.len(), 441);
-    assert_ne!(
-        before, after,
-        "STA with k = 0.75 changes the surface (Figs. 9, 10)"
-    );
+    assert_ne!(before, after, "STA with k = 0.75 changes the surface (Figs. 9, 10)");
 }
 
 #[test]

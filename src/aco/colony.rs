@@ -37,6 +37,8 @@ pub struct Colony {
     mark: Vec<u32>,
     stamp: u32,
     paths: Vec<Vec<u32>>,
+    /// Connected-component label per cell (0 = blocked), computed on first use.
+    components: Option<Vec<u32>>,
 }
 
 impl Colony {
@@ -64,6 +66,7 @@ impl Colony {
             mark: vec![0; n],
             stamp: 0,
             paths: Vec::new(),
+            components: None,
         };
         colony.refresh_tau_alpha();
         Ok(colony)
@@ -101,28 +104,15 @@ impl Colony {
     /// cells) is set to the minimum pheromone over the map's free cells, so that the ants do not
     /// stagnate against it. Returns the cells that became blocked for the robot.
     pub fn add_obstacles(&mut self, cells: &[Cell]) -> Vec<Cell> {
-        let cells: Vec<Cell> = cells
-            .iter()
-            .copied()
-            .filter(|&c| self.map.contains(c))
-            .collect();
+        let cells: Vec<Cell> = cells.iter().copied().filter(|&c| self.map.contains(c)).collect();
         for &c in &cells {
             self.map.set_obstacle(c, true);
         }
         let newly = self.cs.block(&cells);
+        self.components = None;
         let free = self.cs.free_mask();
-        let min = self
-            .tau
-            .iter()
-            .zip(free)
-            .filter(|(_, f)| **f)
-            .map(|(t, _)| *t)
-            .fold(f64::INFINITY, f64::min);
-        let min = if min.is_finite() {
-            min
-        } else {
-            self.params.tau0
-        };
+        let min = self.tau.iter().zip(free).filter(|(_, f)| **f).map(|(t, _)| *t).fold(f64::INFINITY, f64::min);
+        let min = if min.is_finite() { min } else { self.params.tau0 };
         let reach = self.cs.radius().ceil() as i32 + 2;
         for &(ox, oy) in &cells {
             for dy in -reach..=reach {
@@ -153,38 +143,14 @@ impl Colony {
         }));
     }
 
+    /// Prepares the distance influence for `target`: filled in lazily, cell by cell, the first
+    /// time an ant stands on a cell, so a short run pays only for the cells it visits.
     fn refresh_heuristic(&mut self, target: Cell) {
-        if self.heur_target == Some(target) && !self.heur.is_empty() {
+        if self.heur_target == Some(target) && self.heur.len() == 8 * self.map.len() {
             return;
         }
-        let (w, n) = (self.map.width(), self.map.len());
-        let beta = self.params.effective_beta();
-        let xi = |i: usize| {
-            let (x, y) = ((i % w) as f64, (i / w) as f64);
-            ((x - f64::from(target.0)).powi(2) + (y - f64::from(target.1)).powi(2)).sqrt()
-        };
         self.heur.clear();
-        self.heur.resize(8 * n, 1.0);
-        if beta > 0.0 {
-            for i in 0..n {
-                let (x, y) = ((i % w) as i32, (i / w) as i32);
-                let xi_i = xi(i);
-                for (d, &(dx, dy)) in DIRS.iter().enumerate() {
-                    let (nx, ny) = (x + dx, y + dy);
-                    if !self.map.contains((nx, ny)) {
-                        continue;
-                    }
-                    let xi_j = xi(ny as usize * w + nx as usize);
-                    self.heur[8 * i + d] = match self.params.distance {
-                        DistanceForm::Inverse => xi_j.max(0.5).powf(-beta),
-                        DistanceForm::Detour => {
-                            let detour = (step_len(d) + xi_j - xi_i).max(0.0);
-                            (-beta * detour / DETOUR_SIGMA).exp()
-                        }
-                    };
-                }
-            }
-        }
+        self.heur.resize(8 * self.map.len(), f64::NAN);
         self.heur_target = Some(target);
     }
 
@@ -192,20 +158,15 @@ impl Colony {
     ///
     /// # Errors
     /// [`PlanError::StartBlocked`], [`PlanError::TargetBlocked`] or [`PlanError::Unreachable`].
-    pub fn check_endpoints(&self, start: Cell, target: Cell) -> Result<(), PlanError> {
+    pub fn check_endpoints(&mut self, start: Cell, target: Cell) -> Result<(), PlanError> {
         if let Some(why) = self.cs.why_blocked(&self.map, start) {
-            return Err(PlanError::StartBlocked {
-                cell: start,
-                why: why.to_string(),
-            });
+            return Err(PlanError::StartBlocked { cell: start, why: why.to_string() });
         }
         if let Some(why) = self.cs.why_blocked(&self.map, target) {
-            return Err(PlanError::TargetBlocked {
-                cell: target,
-                why: why.to_string(),
-            });
+            return Err(PlanError::TargetBlocked { cell: target, why: why.to_string() });
         }
-        if !crate::baseline::reachable(&self.cs, start)[self.map.index(target)] {
+        let labels = self.components.get_or_insert_with(|| component_labels(&self.cs));
+        if labels[self.map.index(start)] != labels[self.map.index(target)] {
             return Err(PlanError::Unreachable { start, target });
         }
         Ok(())
@@ -234,11 +195,7 @@ impl Colony {
         let p = self.params.clone();
         let gamma = p.effective_gamma();
         let free_cells = self.cs.free_mask().iter().filter(|&&f| f).count();
-        let budget = if p.max_steps > 0 {
-            p.max_steps
-        } else {
-            (100 * free_cells).max(10_000)
-        };
+        let budget = if p.max_steps > 0 { p.max_steps } else { (100 * free_cells).max(10_000) };
         let d0 = {
             let (dx, dy) = (f64::from(start.0 - target.0), f64::from(start.1 - target.1));
             (dx * dx + dy * dy).sqrt()
@@ -349,10 +306,7 @@ impl Colony {
                 history,
             }),
             None if cancelled => Err(PlanError::Cancelled),
-            None => Err(PlanError::BudgetExhausted {
-                ants: p.ants * epochs_run,
-                steps: budget,
-            }),
+            None => Err(PlanError::BudgetExhausted { ants: p.ants * epochs_run, steps: budget }),
         }
     }
 
@@ -378,11 +332,7 @@ impl Colony {
         let mut cur = s;
         let mut steps = 0usize;
         let mut weights = [0.0f64; 8];
-        let mut result = Walk {
-            reached: false,
-            cancelled: false,
-            steps: 0,
-        };
+        let mut result = Walk { reached: false, cancelled: false, steps: 0 };
         while cur != t {
             if steps >= budget {
                 break;
@@ -393,6 +343,9 @@ impl Colony {
             }
             steps += 1;
             let m = self.cs.moves(cur);
+            if self.heur[8 * cur].is_nan() {
+                self.fill_heuristic(cur);
+            }
             let mut total = 0.0;
             let mut count = 0;
             for (d, wd) in weights.iter_mut().enumerate() {
@@ -405,11 +358,7 @@ impl Colony {
                     continue;
                 }
                 let w = self.heur[8 * cur + d] * self.tau_alpha[j];
-                *wd = if w > 0.0 && w.is_finite() {
-                    w
-                } else {
-                    f64::MIN_POSITIVE
-                };
+                *wd = if w > 0.0 && w.is_finite() { w } else { f64::MIN_POSITIVE };
                 total += *wd;
                 count += 1;
             }
@@ -541,8 +490,7 @@ impl Colony {
         let straight = dx.abs().max(dy.abs()) - diag;
         let ds = (dx.signum(), dy.signum());
         let ss = if dx.abs() > dy.abs() { (dx.signum(), 0) } else { (0, dy.signum()) };
-        let (first, n1, second, n2) =
-            if diagonal_first { (ds, diag, ss, straight) } else { (ss, straight, ds, diag) };
+        let (first, n1, second, n2) = if diagonal_first { (ds, diag, ss, straight) } else { (ss, straight, ds, diag) };
         let w = self.map.width();
         let mut c = a;
         for (step, count) in [(first, n1), (second, n2)] {
@@ -558,6 +506,30 @@ impl Colony {
         true
     }
 
+    /// Computes `η` for the eight moves out of cell `i` (see [`DistanceForm`]).
+    fn fill_heuristic(&mut self, i: usize) {
+        let target = self.heur_target.unwrap_or(self.map.target());
+        let w = self.map.width();
+        let beta = self.params.effective_beta();
+        let xi = |x: i32, y: i32| f64::from(x - target.0).hypot(f64::from(y - target.1));
+        let (x, y) = ((i % w) as i32, (i / w) as i32);
+        let xi_i = xi(x, y);
+        for (d, &(dx, dy)) in DIRS.iter().enumerate() {
+            self.heur[8 * i + d] = if beta == 0.0 {
+                1.0
+            } else {
+                let xi_j = xi(x + dx, y + dy);
+                match self.params.distance {
+                    DistanceForm::Inverse => xi_j.max(0.5).powf(-beta),
+                    DistanceForm::Detour => {
+                        let detour = (step_len(d) + xi_j - xi_i).max(0.0);
+                        (-beta * detour / DETOUR_SIGMA).exp()
+                    }
+                }
+            };
+        }
+    }
+
     fn next_stamp(&mut self) {
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
@@ -565,6 +537,37 @@ impl Colony {
             self.stamp = 1;
         }
     }
+}
+
+/// Labels the connected components of the configuration space (moves are symmetric, so
+/// reachability is component membership): one flood fill over flat arrays, O(cells).
+fn component_labels(cs: &CSpace) -> Vec<u32> {
+    let (w, n) = (cs.width() as isize, cs.width() * cs.height());
+    let offsets = DIRS.map(|(dx, dy)| dy as isize * w + dx as isize);
+    let mut label = vec![0u32; n];
+    let mut next = 0u32;
+    let mut stack = Vec::new();
+    for seed in 0..n {
+        if label[seed] != 0 || !cs.free_mask()[seed] {
+            continue;
+        }
+        next += 1;
+        label[seed] = next;
+        stack.push(seed);
+        while let Some(i) = stack.pop() {
+            let m = cs.moves(i);
+            for (d, off) in offsets.iter().enumerate() {
+                if m & (1 << d) != 0 {
+                    let j = (i as isize + off) as usize;
+                    if label[j] == 0 {
+                        label[j] = next;
+                        stack.push(j);
+                    }
+                }
+            }
+        }
+    }
+    label
 }
 
 struct Walk {

@@ -116,9 +116,7 @@ impl Params {
     /// # Errors
     /// [`PlanError::BadParams`] naming the first bad parameter and its value.
     pub fn validate(&self) -> Result<(), PlanError> {
-        let bad = |name: &str, v: String, want: &str| {
-            Err(PlanError::BadParams(format!("{name} = {v}: {want}")))
-        };
+        let bad = |name: &str, v: String, want: &str| Err(PlanError::BadParams(format!("{name} = {v}: {want}")));
         let finite = |x: f64| x.is_finite();
         if self.ants == 0 {
             return bad("ants", self.ants.to_string(), "need at least one ant");
@@ -171,13 +169,7 @@ pub enum Preset {
 
 impl Preset {
     /// All presets, in the paper's order.
-    pub const ALL: [Preset; 5] = [
-        Preset::Exp1,
-        Preset::Exp2,
-        Preset::Exp3a,
-        Preset::Exp3b,
-        Preset::Exp3c,
-    ];
+    pub const ALL: [Preset; 5] = [Preset::Exp1, Preset::Exp2, Preset::Exp3a, Preset::Exp3b, Preset::Exp3c];
 
     /// The preset's lowercase name (`exp1`, …, `exp3c`).
     pub fn name(self) -> &'static str {
@@ -228,22 +220,11 @@ mod tests {
     fn presets_match_the_paper() {
         let p = Preset::Exp3b.params();
         assert_eq!(
-            (
-                p.algorithm,
-                p.ants,
-                p.epochs,
-                p.rho,
-                p.alpha,
-                p.beta,
-                p.gamma
-            ),
+            (p.algorithm, p.ants, p.epochs, p.rho, p.alpha, p.beta, p.gamma),
             (Algorithm::Sacodm, 3, 15, 0.2, 2.0, 1.0, 7)
         );
         let p = Preset::Exp1.params();
-        assert_eq!(
-            (p.effective_beta(), p.effective_gamma(), p.tau0),
-            (0.0, 0, 0.5)
-        );
+        assert_eq!((p.effective_beta(), p.effective_gamma(), p.tau0), (0.0, 0, 0.5));
         for p in Preset::ALL {
             p.params().validate().expect("presets are valid");
         }
@@ -260,9 +241,6 @@ mod tests {
     fn bad_values_are_named() {
         let mut p = Params::default();
         p.rho = 1.5;
-        assert_eq!(
-            p.validate().expect_err("bad rho").to_string(),
-            "bad parameter rho = 1.5: must lie in [0, 1]"
-        );
+        assert_eq!(p.validate().expect_err("bad rho").to_string(), "bad parameter rho = 1.5: must lie in [0, 1]");
     }
 }

@@ -73,29 +73,13 @@ fn five_terms(peaks: [f64; 5], names: [&str; 5]) -> Vec<Term> {
 /// Never: the constants are checked by the unit tests.
 #[must_use]
 pub fn paper_fis() -> Fis {
-    let effort = Variable::new(
-        "Effort",
-        EFFORT_RANGE,
-        five_terms(EFFORT_PEAKS, EFFORT_TERMS),
-    );
-    let distance = Variable::new(
-        "Distance",
-        DISTANCE_RANGE,
-        five_terms(DISTANCE_PEAKS, DISTANCE_TERMS),
-    );
-    let weight = Variable::new(
-        "Weight",
-        WEIGHT_RANGE,
-        five_terms(WEIGHT_PEAKS, WEIGHT_TERMS),
-    );
+    let effort = Variable::new("Effort", EFFORT_RANGE, five_terms(EFFORT_PEAKS, EFFORT_TERMS));
+    let distance = Variable::new("Distance", DISTANCE_RANGE, five_terms(DISTANCE_PEAKS, DISTANCE_TERMS));
+    let weight = Variable::new("Weight", WEIGHT_RANGE, five_terms(WEIGHT_PEAKS, WEIGHT_TERMS));
     let rules = PAPER_RULES
         .iter()
         .enumerate()
-        .flat_map(|(e, row)| {
-            row.iter()
-                .enumerate()
-                .map(move |(d, &w)| Rule::new(vec![e, d], w))
-        })
+        .flat_map(|(e, row)| row.iter().enumerate().map(move |(d, &w)| Rule::new(vec![e, d], w)))
         .collect();
     Fis::new(vec![effort, distance], weight, rules).expect("the paper FIS constants are valid")
 }
@@ -128,11 +112,7 @@ fn step(from: (i32, i32), to: (i32, i32)) -> Option<(f64, f64)> {
 /// Routes with fewer than two cells have length 0.
 #[must_use]
 pub fn route_length(route: &[(i32, i32)]) -> f64 {
-    route
-        .windows(2)
-        .filter_map(|w| step(w[0], w[1]))
-        .map(|(len, _)| len)
-        .sum()
+    route.windows(2).filter_map(|w| step(w[0], w[1])).map(|(len, _)| len).sum()
 }
 
 /// Effort of one turn of `turn_deg` degrees made after a straight run of `run` cells:
@@ -140,11 +120,7 @@ pub fn route_length(route: &[(i32, i32)]) -> f64 {
 #[inline]
 #[must_use]
 pub fn turn_effort(turn_deg: f64, run: f64) -> f64 {
-    let run = if run.is_nan() {
-        0.0
-    } else {
-        run.clamp(0.0, RUN_SATURATION)
-    };
+    let run = if run.is_nan() { 0.0 } else { run.clamp(0.0, RUN_SATURATION) };
     (turn_deg.abs() / 45.0) * (1.0 + run / RUN_SATURATION)
 }
 
@@ -227,9 +203,7 @@ impl PathCost {
     /// [`FuzzyError::NotPathCost`] if `base` does not have exactly two inputs.
     pub fn new(base: Fis, k: f64) -> Result<PathCost, FuzzyError> {
         if base.inputs().len() != 2 {
-            return Err(FuzzyError::NotPathCost {
-                found: base.inputs().len(),
-            });
+            return Err(FuzzyError::NotPathCost { found: base.inputs().len() });
         }
         Ok(PathCost::from_valid(base, k))
     }
@@ -273,12 +247,7 @@ impl PathCost {
         let scale = if d0.is_nan() { 1.0 } else { d0.max(1.0) };
         let w = self.tuned.evaluate(&[effort / scale, length / scale]);
         let fuzzy_weight = w * scale;
-        CostParts {
-            length,
-            effort,
-            fuzzy_weight,
-            cost: length + fuzzy_weight,
-        }
+        CostParts { length, effort, fuzzy_weight, cost: length + fuzzy_weight }
     }
 }
 
@@ -322,11 +291,7 @@ mod tests {
         assert_eq!(names(f.output()), WEIGHT_TERMS);
         for (e, row) in table.iter().enumerate() {
             for (d, want) in row.iter().enumerate() {
-                let matching: Vec<_> = f
-                    .rules()
-                    .iter()
-                    .filter(|r| r.antecedents == [e, d])
-                    .collect();
+                let matching: Vec<_> = f.rules().iter().filter(|r| r.antecedents == [e, d]).collect();
                 assert_eq!(matching.len(), 1);
                 let got = &f.output().terms[matching[0].consequent].name;
                 assert_eq!(got, want, "{} & {}", EFFORT_TERMS[e], DISTANCE_TERMS[d]);
@@ -337,38 +302,10 @@ mod tests {
     #[test]
     fn mf_parameters() {
         let f = paper_fis();
-        assert_eq!(
-            f.inputs()[0].terms[0].mf,
-            Mf::Triangle {
-                a: 0.0,
-                b: 0.0,
-                c: 0.15
-            }
-        );
-        assert_eq!(
-            f.inputs()[0].terms[4].mf,
-            Mf::Triangle {
-                a: 0.45,
-                b: 0.6,
-                c: 0.6
-            }
-        );
-        assert_eq!(
-            f.inputs()[1].terms[2].mf,
-            Mf::Triangle {
-                a: 1.5,
-                b: 2.0,
-                c: 2.5
-            }
-        );
-        assert_eq!(
-            f.output().terms[1].mf,
-            Mf::Triangle {
-                a: 0.0,
-                b: 0.125,
-                c: 0.25
-            }
-        );
+        assert_eq!(f.inputs()[0].terms[0].mf, Mf::Triangle { a: 0.0, b: 0.0, c: 0.15 });
+        assert_eq!(f.inputs()[0].terms[4].mf, Mf::Triangle { a: 0.45, b: 0.6, c: 0.6 });
+        assert_eq!(f.inputs()[1].terms[2].mf, Mf::Triangle { a: 1.5, b: 2.0, c: 2.5 });
+        assert_eq!(f.output().terms[1].mf, Mf::Triangle { a: 0.0, b: 0.125, c: 0.25 });
     }
 
     #[test]
@@ -442,19 +379,10 @@ mod tests {
         assert_ne!(pc.fis(), pc.base_fis());
         assert_eq!(PathCost::paper(3.0).k(), 1.0);
         let route = staircase(0, 5);
-        assert_eq!(
-            pc.evaluate(&route, 7.0),
-            pc.evaluate_parts(route_length(&route), effort(&route), 7.0)
-        );
+        assert_eq!(pc.evaluate(&route, 7.0), pc.evaluate_parts(route_length(&route), effort(&route), 7.0));
         // Tiny or NaN d0 is taken as 1.
-        assert_eq!(
-            pc.evaluate_parts(1.0, 0.0, 0.0),
-            pc.evaluate_parts(1.0, 0.0, 1.0)
-        );
-        assert_eq!(
-            pc.evaluate_parts(1.0, 0.0, f64::NAN),
-            pc.evaluate_parts(1.0, 0.0, 1.0)
-        );
+        assert_eq!(pc.evaluate_parts(1.0, 0.0, 0.0), pc.evaluate_parts(1.0, 0.0, 1.0));
+        assert_eq!(pc.evaluate_parts(1.0, 0.0, f64::NAN), pc.evaluate_parts(1.0, 0.0, 1.0));
         let one = PathCost::new(paper_fis(), 0.5).unwrap();
         assert_eq!(one.fis(), one.base_fis());
     }

@@ -95,9 +95,7 @@ pub enum FuzzyError {
         count: usize,
     },
     /// A rule consequent refers to a term the output variable does not have.
-    #[error(
-        "rule {rule} concludes term {term} of output '{variable}', which has only {count} terms"
-    )]
+    #[error("rule {rule} concludes term {term} of output '{variable}', which has only {count} terms")]
     UnknownConsequent {
         /// Index of the rule.
         rule: usize,

@@ -44,10 +44,7 @@ impl Term {
     /// A term named `name` with membership function `mf`.
     #[must_use]
     pub fn new(name: impl Into<String>, mf: Mf) -> Term {
-        Term {
-            name: name.into(),
-            mf,
-        }
+        Term { name: name.into(), mf }
     }
 }
 
@@ -66,11 +63,7 @@ impl Variable {
     /// A variable named `name` over `range` with `terms` (not validated here; [`Fis::new`] does).
     #[must_use]
     pub fn new(name: impl Into<String>, range: (f64, f64), terms: Vec<Term>) -> Variable {
-        Variable {
-            name: name.into(),
-            range,
-            terms,
-        }
+        Variable { name: name.into(), range, terms }
     }
 
     /// Checks the range, that there is at least one and at most [`MAX_TERMS`] terms, and every MF.
@@ -81,16 +74,10 @@ impl Variable {
     pub fn validate(&self) -> Result<(), FuzzyError> {
         let (lo, hi) = self.range;
         if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-            return Err(FuzzyError::EmptyRange {
-                variable: self.name.clone(),
-                lo,
-                hi,
-            });
+            return Err(FuzzyError::EmptyRange { variable: self.name.clone(), lo, hi });
         }
         if self.terms.is_empty() {
-            return Err(FuzzyError::NoTerms {
-                variable: self.name.clone(),
-            });
+            return Err(FuzzyError::NoTerms { variable: self.name.clone() });
         }
         if self.terms.len() > MAX_TERMS {
             return Err(FuzzyError::TooManyTerms {
@@ -143,10 +130,7 @@ impl Rule {
     /// A rule from its antecedent term indices and consequent term index.
     #[must_use]
     pub fn new(antecedents: Vec<usize>, consequent: usize) -> Rule {
-        Rule {
-            antecedents,
-            consequent,
-        }
+        Rule { antecedents, consequent }
     }
 }
 
@@ -198,12 +182,7 @@ impl TryFrom<FisSpec> for Fis {
 
 impl From<Fis> for FisSpec {
     fn from(f: Fis) -> FisSpec {
-        FisSpec {
-            inputs: f.inputs,
-            output: f.output,
-            rules: f.rules,
-            resolution: f.resolution,
-        }
+        FisSpec { inputs: f.inputs, output: f.output, rules: f.rules, resolution: f.resolution }
     }
 }
 
@@ -212,11 +191,7 @@ impl Fis {
     ///
     /// # Errors
     /// See [`Fis::with_resolution`].
-    pub fn new(
-        inputs: Vec<Variable>,
-        output: Variable,
-        rules: Vec<Rule>,
-    ) -> Result<Fis, FuzzyError> {
+    pub fn new(inputs: Vec<Variable>, output: Variable, rules: Vec<Rule>) -> Result<Fis, FuzzyError> {
         Fis::with_resolution(inputs, output, rules, DEFAULT_RESOLUTION)
     }
 
@@ -242,10 +217,7 @@ impl Fis {
             return Err(FuzzyError::NoInputs);
         }
         if inputs.len() > MAX_INPUTS {
-            return Err(FuzzyError::TooManyInputs {
-                count: inputs.len(),
-                max: MAX_INPUTS,
-            });
+            return Err(FuzzyError::TooManyInputs { count: inputs.len(), max: MAX_INPUTS });
         }
         for v in &inputs {
             v.validate()?;
@@ -282,11 +254,7 @@ impl Fis {
             }
         }
         if !(MIN_RESOLUTION..=MAX_RESOLUTION).contains(&resolution) {
-            return Err(FuzzyError::BadResolution {
-                resolution,
-                min: MIN_RESOLUTION,
-                max: MAX_RESOLUTION,
-            });
+            return Err(FuzzyError::BadResolution { resolution, min: MIN_RESOLUTION, max: MAX_RESOLUTION });
         }
         Ok(Fis::build(inputs, output, rules, resolution))
     }
@@ -296,12 +264,8 @@ impl Fis {
         let (lo, hi) = output.range;
         let n = resolution;
         let step = (hi - lo) / (n - 1) as f64;
-        let grid: Vec<f64> = (0..n)
-            .map(|i| if i + 1 == n { hi } else { lo + step * i as f64 })
-            .collect();
-        let weights: Vec<f64> = (0..n)
-            .map(|i| if i == 0 || i + 1 == n { 0.5 } else { 1.0 })
-            .collect();
+        let grid: Vec<f64> = (0..n).map(|i| if i + 1 == n { hi } else { lo + step * i as f64 }).collect();
+        let weights: Vec<f64> = (0..n).map(|i| if i == 0 || i + 1 == n { 0.5 } else { 1.0 }).collect();
         let weighted_x = grid.iter().zip(&weights).map(|(x, w)| x * w).collect();
         let nt = output.terms.len();
         let mut samples = vec![0.0; n * nt];
@@ -319,23 +283,9 @@ impl Fis {
             }
             spans[t] = first.map_or((0, 0), |f| (f, last));
         }
-        let flat_antecedents = rules
-            .iter()
-            .flat_map(|r| r.antecedents.iter().copied())
-            .collect();
+        let flat_antecedents = rules.iter().flat_map(|r| r.antecedents.iter().copied()).collect();
         let consequents = rules.iter().map(|r| r.consequent).collect();
-        Fis {
-            inputs,
-            output,
-            rules,
-            resolution,
-            flat_antecedents,
-            consequents,
-            weights,
-            weighted_x,
-            samples,
-            spans,
-        }
+        Fis { inputs, output, rules, resolution, flat_antecedents, consequents, weights, weighted_x, samples, spans }
     }
 
     /// The same system with its input variables replaced (used by STA).
@@ -343,12 +293,7 @@ impl Fis {
     /// # Errors
     /// As [`Fis::with_resolution`].
     pub fn with_inputs(&self, inputs: Vec<Variable>) -> Result<Fis, FuzzyError> {
-        Fis::with_resolution(
-            inputs,
-            self.output.clone(),
-            self.rules.clone(),
-            self.resolution,
-        )
+        Fis::with_resolution(inputs, self.output.clone(), self.rules.clone(), self.resolution)
     }
 
     /// The same system with another defuzzification resolution.
@@ -357,12 +302,7 @@ impl Fis {
     /// [`FuzzyError::BadResolution`] if `resolution` is outside
     /// [`MIN_RESOLUTION`]`..=`[`MAX_RESOLUTION`].
     pub fn resampled(&self, resolution: usize) -> Result<Fis, FuzzyError> {
-        Fis::with_resolution(
-            self.inputs.clone(),
-            self.output.clone(),
-            self.rules.clone(),
-            resolution,
-        )
+        Fis::with_resolution(self.inputs.clone(), self.output.clone(), self.rules.clone(), resolution)
     }
 
     /// The input variables, in antecedent order.
@@ -399,11 +339,7 @@ impl Fis {
     /// to get an error instead.
     #[must_use]
     pub fn evaluate(&self, inputs: &[f64]) -> f64 {
-        assert_eq!(
-            inputs.len(),
-            self.inputs.len(),
-            "Fis::evaluate: wrong number of inputs"
-        );
+        assert_eq!(inputs.len(), self.inputs.len(), "Fis::evaluate: wrong number of inputs");
         self.infer(inputs)
     }
 
@@ -415,10 +351,7 @@ impl Fis {
         if inputs.len() == self.inputs.len() {
             Ok(self.infer(inputs))
         } else {
-            Err(FuzzyError::InputCount {
-                expected: self.inputs.len(),
-                found: inputs.len(),
-            })
+            Err(FuzzyError::InputCount { expected: self.inputs.len(), found: inputs.len() })
         }
     }
 
@@ -428,17 +361,10 @@ impl Fis {
     /// [`FuzzyError::InputCount`] if `inputs.len()` differs from the number of input variables.
     pub fn firing_strengths(&self, inputs: &[f64]) -> Result<Vec<f64>, FuzzyError> {
         if inputs.len() != self.inputs.len() {
-            return Err(FuzzyError::InputCount {
-                expected: self.inputs.len(),
-                found: inputs.len(),
-            });
+            return Err(FuzzyError::InputCount { expected: self.inputs.len(), found: inputs.len() });
         }
         let deg = self.input_degrees(inputs);
-        Ok(self
-            .flat_antecedents
-            .chunks_exact(self.inputs.len())
-            .map(|ants| rule_strength(&deg, ants))
-            .collect())
+        Ok(self.flat_antecedents.chunks_exact(self.inputs.len()).map(|ants| rule_strength(&deg, ants)).collect())
     }
 
     /// Degree of every input term at the clamped inputs.
@@ -459,11 +385,7 @@ impl Fis {
         let deg = self.input_degrees(inputs);
         // Strongest firing per output term (max aggregation of min-implied consequents).
         let mut strength = [0.0_f64; MAX_TERMS];
-        for (ants, &c) in self
-            .flat_antecedents
-            .chunks_exact(self.inputs.len())
-            .zip(&self.consequents)
-        {
+        for (ants, &c) in self.flat_antecedents.chunks_exact(self.inputs.len()).zip(&self.consequents) {
             let s = rule_strength(&deg, ants);
             if s > strength[c] {
                 strength[c] = s;
@@ -507,9 +429,7 @@ impl Fis {
 /// `min` over the antecedent degrees of one rule.
 #[inline]
 fn rule_strength(deg: &[[f64; MAX_TERMS]; MAX_INPUTS], ants: &[usize]) -> f64 {
-    ants.iter()
-        .zip(deg)
-        .fold(1.0_f64, |s, (&t, row)| s.min(row[t]))
+    ants.iter().zip(deg).fold(1.0_f64, |s, (&t, row)| s.min(row[t]))
 }
 
 #[cfg(test)]
@@ -525,10 +445,7 @@ mod tests {
         let input = Variable::new(
             "x",
             (0.0, 1.0),
-            vec![
-                Term::new("low", tri(0.0, 0.0, 1.0)),
-                Term::new("high", tri(0.0, 1.0, 1.0)),
-            ],
+            vec![Term::new("low", tri(0.0, 0.0, 1.0)), Term::new("high", tri(0.0, 1.0, 1.0))],
         );
         let output = Variable::new(
             "y",
@@ -539,12 +456,7 @@ mod tests {
                 Term::new("right", tri(5.0, 10.0, 10.0)),
             ],
         );
-        Fis::new(
-            vec![input],
-            output,
-            vec![Rule::new(vec![0], 1), Rule::new(vec![1], 2)],
-        )
-        .unwrap()
+        Fis::new(vec![input], output, vec![Rule::new(vec![0], 1), Rule::new(vec![1], 2)]).unwrap()
     }
 
     #[test]
@@ -593,12 +505,7 @@ mod tests {
         let out = f.output().clone();
         assert_eq!(
             Fis::new(inp.clone(), out.clone(), vec![Rule::new(vec![2], 0)]),
-            Err(FuzzyError::UnknownTerm {
-                rule: 0,
-                variable: "x".into(),
-                term: 2,
-                count: 2
-            })
+            Err(FuzzyError::UnknownTerm { rule: 0, variable: "x".into(), term: 2, count: 2 })
         );
         assert!(matches!(
             Fis::new(inp.clone(), out.clone(), vec![Rule::new(vec![0, 0], 0)]),
@@ -608,41 +515,16 @@ mod tests {
             Fis::new(inp.clone(), out.clone(), vec![Rule::new(vec![0], 3)]),
             Err(FuzzyError::UnknownConsequent { .. })
         ));
-        assert_eq!(
-            Fis::new(inp.clone(), out.clone(), vec![]),
-            Err(FuzzyError::NoRules)
-        );
-        assert_eq!(
-            Fis::new(vec![], out.clone(), vec![]),
-            Err(FuzzyError::NoInputs)
-        );
+        assert_eq!(Fis::new(inp.clone(), out.clone(), vec![]), Err(FuzzyError::NoRules));
+        assert_eq!(Fis::new(vec![], out.clone(), vec![]), Err(FuzzyError::NoInputs));
         let mut empty = inp.clone();
         empty[0].range = (1.0, 1.0);
-        assert!(matches!(
-            Fis::new(empty, out.clone(), f.rules().to_vec()),
-            Err(FuzzyError::EmptyRange { .. })
-        ));
+        assert!(matches!(Fis::new(empty, out.clone(), f.rules().to_vec()), Err(FuzzyError::EmptyRange { .. })));
         let mut bad_mf = inp.clone();
-        bad_mf[0].terms[0].mf = Mf::Triangle {
-            a: 1.0,
-            b: 0.0,
-            c: 2.0,
-        };
-        assert!(matches!(
-            Fis::new(bad_mf, out.clone(), f.rules().to_vec()),
-            Err(FuzzyError::InvalidTerm { .. })
-        ));
-        assert!(matches!(
-            f.resampled(1),
-            Err(FuzzyError::BadResolution { .. })
-        ));
-        assert_eq!(
-            f.try_evaluate(&[0.0, 1.0]),
-            Err(FuzzyError::InputCount {
-                expected: 1,
-                found: 2
-            })
-        );
+        bad_mf[0].terms[0].mf = Mf::Triangle { a: 1.0, b: 0.0, c: 2.0 };
+        assert!(matches!(Fis::new(bad_mf, out.clone(), f.rules().to_vec()), Err(FuzzyError::InvalidTerm { .. })));
+        assert!(matches!(f.resampled(1), Err(FuzzyError::BadResolution { .. })));
+        assert_eq!(f.try_evaluate(&[0.0, 1.0]), Err(FuzzyError::InputCount { expected: 1, found: 2 }));
     }
 
     #[test]

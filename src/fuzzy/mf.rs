@@ -76,10 +76,7 @@ impl Mf {
     /// [`FuzzyError::InvalidMf`] naming the function and the problem.
     pub fn validate(&self) -> Result<(), FuzzyError> {
         let pts = self.points();
-        let bad = |reason| FuzzyError::InvalidMf {
-            mf: format!("{self:?}"),
-            reason,
-        };
+        let bad = |reason| FuzzyError::InvalidMf { mf: format!("{self:?}"), reason };
         if pts.iter().any(|p| !p.is_finite()) {
             return Err(bad("every point must be finite"));
         }
@@ -143,10 +140,7 @@ impl Mf {
             (Mf::Triangle { .. }, &[a, b, c]) => Mf::Triangle { a, b, c },
             (Mf::Trapezoid { .. }, &[a, b, c, d]) => Mf::Trapezoid { a, b, c, d },
             _ => {
-                return Err(FuzzyError::PointCount {
-                    expected: self.point_count(),
-                    found: points.len(),
-                });
+                return Err(FuzzyError::PointCount { expected: self.point_count(), found: points.len() });
             }
         };
         mf.validate()?;
@@ -224,13 +218,7 @@ mod tests {
         assert_eq!(t.with_points(&t.points()).unwrap(), t);
         let moved = t.with_points(&[1.0, 2.0, 3.0, 4.0]).unwrap();
         assert_eq!(moved.support(), (1.0, 4.0));
-        assert_eq!(
-            t.with_points(&[1.0, 2.0]),
-            Err(FuzzyError::PointCount {
-                expected: 4,
-                found: 2
-            })
-        );
+        assert_eq!(t.with_points(&[1.0, 2.0]), Err(FuzzyError::PointCount { expected: 4, found: 2 }));
         assert!(t.with_points(&[3.0, 2.0, 1.0, 0.0]).is_err());
         assert_eq!(Mf::triangle(0.0, 1.0, 2.0).unwrap().support(), (0.0, 2.0));
     }

@@ -25,9 +25,7 @@ pub mod mf;
 pub mod sample;
 pub mod sta;
 
-pub use cost::{
-    CostParts, DEFAULT_K, PathCost, effort, paper_fis, route_length, straight_line, turn_effort,
-};
+pub use cost::{CostParts, DEFAULT_K, PathCost, effort, paper_fis, route_length, straight_line, turn_effort};
 pub use error::FuzzyError;
 pub use fis::{DEFAULT_RESOLUTION, Fis, MAX_INPUTS, MAX_TERMS, Rule, Term, Variable};
 pub use mf::Mf;

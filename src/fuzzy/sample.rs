@@ -8,9 +8,7 @@ use super::{Fis, Variable};
 fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     let n = n.max(2);
     let step = (hi - lo) / (n - 1) as f64;
-    (0..n)
-        .map(|i| if i + 1 == n { hi } else { lo + step * i as f64 })
-        .collect()
+    (0..n).map(|i| if i + 1 == n { hi } else { lo + step * i as f64 }).collect()
 }
 
 /// Every term's curve over the variable's range: `(term name, [[x, degree], …])`.
@@ -25,12 +23,7 @@ pub fn sample_variable(var: &Variable, n: usize) -> Vec<(String, Vec<[f64; 2]>)>
         .iter()
         .map(|term| {
             let mut xs = grid.clone();
-            xs.extend(
-                term.mf
-                    .points()
-                    .into_iter()
-                    .filter(|p| *p >= lo && *p <= hi),
-            );
+            xs.extend(term.mf.points().into_iter().filter(|p| *p >= lo && *p <= hi));
             xs.sort_by(f64::total_cmp);
             xs.dedup();
             let curve = xs.into_iter().map(|x| [x, term.mf.degree(x)]).collect();
@@ -54,11 +47,7 @@ impl Surface {
     /// The output at grid position `(ix, iy)`, if inside the grid.
     #[must_use]
     pub fn at(&self, ix: usize, iy: usize) -> Option<f64> {
-        if ix < self.xs.len() && iy < self.ys.len() {
-            self.z.get(iy * self.xs.len() + ix).copied()
-        } else {
-            None
-        }
+        if ix < self.xs.len() && iy < self.ys.len() { self.z.get(iy * self.xs.len() + ix).copied() } else { None }
     }
 
     /// Smallest and largest output value (`None` for an empty surface).

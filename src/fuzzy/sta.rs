@@ -45,8 +45,7 @@ pub fn tune(fis: &Fis, k: f64) -> Fis {
         return fis.clone();
     }
     let inputs: Vec<Variable> = fis.inputs().iter().map(|v| tune_variable(v, r)).collect();
-    fis.with_inputs(inputs)
-        .expect("tuning keeps every MF finite and ordered and changes nothing else")
+    fis.with_inputs(inputs).expect("tuning keeps every MF finite and ordered and changes nothing else")
 }
 
 /// One variable's terms moved by the STA power `r`.

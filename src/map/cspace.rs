@@ -3,16 +3,7 @@
 use super::{Cell, GridMap};
 
 /// The eight moves, clockwise from north: `(dx, dy)` with `y` growing downwards.
-pub const DIRS: [(i32, i32); 8] = [
-    (0, -1),
-    (1, -1),
-    (1, 0),
-    (1, 1),
-    (0, 1),
-    (-1, 1),
-    (-1, 0),
-    (-1, -1),
-];
+pub const DIRS: [(i32, i32); 8] = [(0, -1), (1, -1), (1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1)];
 
 /// Length of a diagonal step.
 pub const SQRT2: f64 = std::f64::consts::SQRT_2;
@@ -41,15 +32,9 @@ impl std::fmt::Display for Blocked {
             Blocked::OffMap => write!(f, "it is off the map"),
             Blocked::Obstacle => write!(f, "it is an obstacle"),
             Blocked::NearObstacle((x, y)) => {
-                write!(
-                    f,
-                    "the robot does not fit there: obstacle cell ({x},{y}) is within its radius"
-                )
+                write!(f, "the robot does not fit there: obstacle cell ({x},{y}) is within its radius")
             }
-            Blocked::NearBorder => write!(
-                f,
-                "the robot does not fit there: the map border is within its radius"
-            ),
+            Blocked::NearBorder => write!(f, "the robot does not fit there: the map border is within its radius"),
         }
     }
 }
@@ -115,13 +100,7 @@ impl CSpace {
                 }
             }
         }
-        let mut cs = Self {
-            width: w,
-            height: h,
-            radius,
-            free,
-            moves: vec![0; w * h],
-        };
+        let mut cs = Self { width: w, height: h, radius, free, moves: vec![0; w * h] };
         cs.recompute_moves();
         cs
     }
@@ -235,11 +214,7 @@ impl CSpace {
             if !self.step_ok(w[0], w[1]) {
                 return Err(format!("illegal step {:?} -> {:?}", w[0], w[1]));
             }
-            len += if w[0].0 != w[1].0 && w[0].1 != w[1].1 {
-                SQRT2
-            } else {
-                1.0
-            };
+            len += if w[0].0 != w[1].0 && w[0].1 != w[1].1 { SQRT2 } else { 1.0 };
         }
         Ok(len)
     }
@@ -263,11 +238,7 @@ impl CSpace {
             for dy in -1..=1 {
                 for dx in -1..=1 {
                     let (nx, ny) = (x + dx, y + dy);
-                    if nx >= 0
-                        && ny >= 0
-                        && (nx as usize) < self.width
-                        && (ny as usize) < self.height
-                    {
+                    if nx >= 0 && ny >= 0 && (nx as usize) < self.width && (ny as usize) < self.height {
                         let i = ny as usize * self.width + nx as usize;
                         self.moves[i] = self.moves_of(i);
                     }
@@ -287,10 +258,7 @@ mod tests {
         let mut m = GridMap::new(3, 3).expect("size");
         m.set_obstacle((1, 0), true);
         let cs = CSpace::new(&m);
-        assert!(
-            !cs.step_ok((0, 0), (1, 1)),
-            "diagonal past an obstacle corner"
-        );
+        assert!(!cs.step_ok((0, 0), (1, 1)), "diagonal past an obstacle corner");
         assert!(cs.step_ok((0, 0), (0, 1)));
         assert!(cs.step_ok((0, 1), (1, 2)));
         assert!(!cs.step_ok((0, 0), (2, 2)), "not a single move");
@@ -305,10 +273,7 @@ mod tests {
         assert!(cs.is_free((1, 1)));
         assert!(!cs.is_free((5, 5)), "diagonal neighbour at √2 ≤ 1.5");
         assert!(cs.is_free((6, 4)), "distance 2 > 1.5");
-        assert_eq!(
-            cs.why_blocked(&m, (5, 5)),
-            Some(Blocked::NearObstacle((4, 4)))
-        );
+        assert_eq!(cs.why_blocked(&m, (5, 5)), Some(Blocked::NearObstacle((4, 4))));
         assert_eq!(cs.why_blocked(&m, (0, 3)), Some(Blocked::NearBorder));
         assert_eq!(cs.why_blocked(&m, (4, 4)), Some(Blocked::Obstacle));
         assert_eq!(cs.why_blocked(&m, (9, 4)), Some(Blocked::OffMap));

@@ -58,11 +58,7 @@ impl GridMap {
     ///
     /// # Errors
     /// [`MapError::Size`] for a bad size, [`MapError::Invalid`] when the mask length is not W × H.
-    pub fn from_obstacles(
-        width: usize,
-        height: usize,
-        obstacles: Vec<bool>,
-    ) -> Result<Self, MapError> {
+    pub fn from_obstacles(width: usize, height: usize, obstacles: Vec<bool>) -> Result<Self, MapError> {
         let mut map = Self::new(width, height)?;
         if obstacles.len() != width * height {
             return Err(MapError::Invalid(format!(
@@ -125,9 +121,7 @@ impl GridMap {
     /// [`MapError::Invalid`] unless the size is finite and positive.
     pub fn set_cell_size_cm(&mut self, cm: f64) -> Result<(), MapError> {
         if !(cm.is_finite() && cm > 0.0) {
-            return Err(MapError::Invalid(format!(
-                "cell size {cm} cm must be a positive number"
-            )));
+            return Err(MapError::Invalid(format!("cell size {cm} cm must be a positive number")));
         }
         self.cell_size_cm = cm;
         Ok(())
@@ -142,9 +136,7 @@ impl GridMap {
     /// [`MapError::Invalid`] unless the radius is finite and ≥ 0.
     pub fn set_robot_radius(&mut self, r: f64) -> Result<(), MapError> {
         if !(r.is_finite() && r >= 0.0) {
-            return Err(MapError::Invalid(format!(
-                "robot radius {r} must be a number ≥ 0"
-            )));
+            return Err(MapError::Invalid(format!("robot radius {r} must be a number ≥ 0")));
         }
         self.robot_radius = r;
         Ok(())
@@ -197,11 +189,7 @@ pub fn default_endpoints(width: usize, height: usize) -> (Cell, Cell) {
 
 pub(crate) fn check_size(width: usize, height: usize) -> Result<(), MapError> {
     let ok = |s: usize| (MIN_SIDE..=MAX_SIDE).contains(&s);
-    if ok(width) && ok(height) {
-        Ok(())
-    } else {
-        Err(MapError::Size { width, height })
-    }
+    if ok(width) && ok(height) { Ok(()) } else { Err(MapError::Size { width, height }) }
 }
 
 #[cfg(test)]

@@ -5,9 +5,7 @@ pub mod formats;
 mod grid;
 
 pub use cspace::{Blocked, CSpace, DIRS, SQRT2, disc_offsets, step_len};
-pub use grid::{
-    Cell, DEFAULT_CELL_CM, DEFAULT_SIDE, GridMap, MAX_SIDE, MIN_SIDE, default_endpoints,
-};
+pub use grid::{Cell, DEFAULT_CELL_CM, DEFAULT_SIDE, GridMap, MAX_SIDE, MIN_SIDE, default_endpoints};
 
 use std::path::PathBuf;
 
@@ -15,9 +13,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum MapError {
     /// A side of the map is outside the supported range.
-    #[error(
-        "map size {width} × {height} is outside the supported {MIN_SIDE}..={MAX_SIDE} cells per side"
-    )]
+    #[error("map size {width} × {height} is outside the supported {MIN_SIDE}..={MAX_SIDE} cells per side")]
     Size {
         /// Width asked for.
         width: usize,
@@ -55,10 +51,6 @@ pub enum MapError {
 
 impl MapError {
     pub(crate) fn parse(path: &std::path::Path, line: usize, message: impl Into<String>) -> Self {
-        MapError::Parse {
-            path: path.to_path_buf(),
-            line,
-            message: message.into(),
-        }
+        MapError::Parse { path: path.to_path_buf(), line, message: message.into() }
     }
 }

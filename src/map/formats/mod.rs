@@ -5,6 +5,7 @@
 
 pub mod movingai;
 pub mod native;
+pub mod scen;
 
 use std::io::Write;
 use std::path::Path;
@@ -26,17 +27,10 @@ impl Format {
     /// # Errors
     /// [`MapError::UnknownFormat`] for any other extension.
     pub fn from_path(path: &Path) -> Result<Self, MapError> {
-        match path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .as_deref()
-        {
+        match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
             Some("json") => Ok(Format::Native),
             Some("map") => Ok(Format::MovingAi),
-            _ => Err(MapError::UnknownFormat {
-                path: path.to_path_buf(),
-            }),
+            _ => Err(MapError::UnknownFormat { path: path.to_path_buf() }),
         }
     }
 }
@@ -47,15 +41,9 @@ impl Format {
 /// I/O errors and parse errors, each naming the file (and the line where there is one).
 pub fn load(path: &Path) -> Result<GridMap, MapError> {
     let format = Format::from_path(path)?;
-    let bytes = std::fs::read(path).map_err(|source| MapError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = std::fs::read(path).map_err(|source| MapError::Io { path: path.to_path_buf(), source })?;
     let text = String::from_utf8(bytes).map_err(|e| {
-        let line = 1 + e.as_bytes()[..e.utf8_error().valid_up_to()]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count();
+        let line = 1 + e.as_bytes()[..e.utf8_error().valid_up_to()].iter().filter(|&&b| b == b'\n').count();
         MapError::parse(path, line, "the file is not UTF-8 text")
     })?;
     let mut map = match format {
@@ -86,10 +74,7 @@ pub fn save(map: &GridMap, path: &Path) -> Result<(), MapError> {
 /// # Errors
 /// The I/O error, naming the file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), MapError> {
-    let io = |source| MapError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
+    let io = |source| MapError::Io { path: path.to_path_buf(), source };
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),

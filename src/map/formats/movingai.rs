@@ -17,11 +17,7 @@ use crate::map::{GridMap, MapError};
 pub fn parse(text: &str, path: &Path) -> Result<GridMap, MapError> {
     let err = |line: usize, msg: String| MapError::parse(path, line, msg);
     let text = text.strip_suffix('\n').unwrap_or(text);
-    let mut lines = text
-        .split('\n')
-        .map(|l| l.strip_suffix('\r').unwrap_or(l))
-        .enumerate()
-        .map(|(i, l)| (i + 1, l));
+    let mut lines = text.split('\n').map(|l| l.strip_suffix('\r').unwrap_or(l)).enumerate().map(|(i, l)| (i + 1, l));
     let (mut width, mut height, mut typed) = (None, None, false);
     let map_line = loop {
         let Some((n, line)) = lines.next() else {
@@ -31,14 +27,8 @@ pub fn parse(text: &str, path: &Path) -> Result<GridMap, MapError> {
         match (parts.next(), parts.next(), parts.next()) {
             (Some("type"), Some(_), None) => typed = true,
             (Some(key @ ("height" | "width")), Some(v), None) => {
-                let v: usize = v
-                    .parse()
-                    .map_err(|_| err(n, format!("{key} '{v}' is not a whole number")))?;
-                if key == "height" {
-                    height = Some(v)
-                } else {
-                    width = Some(v)
-                }
+                let v: usize = v.parse().map_err(|_| err(n, format!("{key} '{v}' is not a whole number")))?;
+                if key == "height" { height = Some(v) } else { width = Some(v) }
             }
             (Some("map"), None, None) => break n,
             (None, _, _) => {}
@@ -57,17 +47,11 @@ pub fn parse(text: &str, path: &Path) -> Result<GridMap, MapError> {
             if line.trim().is_empty() {
                 continue;
             }
-            return Err(err(
-                n,
-                format!("more rows than the header's height {height}"),
-            ));
+            return Err(err(n, format!("more rows than the header's height {height}")));
         }
         let cells = line.as_bytes();
         if cells.len() != width {
-            return Err(err(
-                n,
-                format!("row {y} has {} cells, but width is {width}", cells.len()),
-            ));
+            return Err(err(n, format!("row {y} has {} cells, but width is {width}", cells.len())));
         }
         for (x, &c) in cells.iter().enumerate() {
             let blocked = match c {
@@ -75,10 +59,7 @@ pub fn parse(text: &str, path: &Path) -> Result<GridMap, MapError> {
                 b'@' | b'O' | b'T' | b'W' => true,
                 _ => {
                     let ch = line[x..].chars().next().unwrap_or('?');
-                    return Err(err(
-                        n,
-                        format!("unknown terrain '{ch}' at column {}", x + 1),
-                    ));
+                    return Err(err(n, format!("unknown terrain '{ch}' at column {}", x + 1)));
                 }
             };
             if blocked {
@@ -88,29 +69,16 @@ pub fn parse(text: &str, path: &Path) -> Result<GridMap, MapError> {
         y += 1;
     }
     if y < height {
-        return Err(err(
-            0,
-            format!("truncated: {y} rows, but height is {height}"),
-        ));
+        return Err(err(0, format!("truncated: {y} rows, but height is {height}")));
     }
     Ok(map)
 }
 
 /// Writes a map as Moving AI text (`.` free, `@` obstacle; start, target and scale are not kept).
 pub fn to_string(map: &GridMap) -> String {
-    let mut s = format!(
-        "type octile\nheight {}\nwidth {}\nmap\n",
-        map.height(),
-        map.width()
-    );
+    let mut s = format!("type octile\nheight {}\nwidth {}\nmap\n", map.height(), map.width());
     for y in 0..map.height() {
-        s.extend((0..map.width()).map(|x| {
-            if map.is_obstacle((x as i32, y as i32)) {
-                '@'
-            } else {
-                '.'
-            }
-        }));
+        s.extend((0..map.width()).map(|x| if map.is_obstacle((x as i32, y as i32)) { '@' } else { '.' }));
         s.push('\n');
     }
     s
@@ -126,48 +94,27 @@ mod tests {
         let m = parse(text, Path::new("a.map")).expect("parses");
         assert_eq!((m.width(), m.height()), (4, 2));
         let blocked: Vec<bool> = m.obstacles().to_vec();
-        assert_eq!(
-            blocked,
-            [false, false, false, true, true, true, true, false]
-        );
-        assert_eq!(
-            parse(&to_string(&m), Path::new("b.map"))
-                .expect("parses")
-                .obstacles(),
-            m.obstacles()
-        );
+        assert_eq!(blocked, [false, false, false, true, true, true, true, false]);
+        assert_eq!(parse(&to_string(&m), Path::new("b.map")).expect("parses").obstacles(), m.obstacles());
     }
 
     #[test]
     fn errors_name_the_line() {
-        let e = |t: &str| {
-            parse(t, Path::new("m.map"))
-                .expect_err("malformed")
-                .to_string()
-        };
+        let e = |t: &str| parse(t, Path::new("m.map")).expect_err("malformed").to_string();
         assert_eq!(
             e("type octile\nheight 4\nwidth 4\nmap\n....\n..\n"),
             "m.map, line 6: row 1 has 2 cells, but width is 4"
         );
-        assert_eq!(
-            e("type octile\nheight x\nwidth 4\nmap\n"),
-            "m.map, line 2: height 'x' is not a whole number"
-        );
+        assert_eq!(e("type octile\nheight x\nwidth 4\nmap\n"), "m.map, line 2: height 'x' is not a whole number");
         assert_eq!(
             e("type octile\nheight 2\nwidth 2\nmap\n..\n.?\n"),
             "m.map, line 6: unknown terrain '?' at column 2"
         );
-        assert_eq!(
-            e("type octile\nheight 2\nwidth 2\nmap\n..\n"),
-            "m.map: truncated: 1 rows, but height is 2"
-        );
+        assert_eq!(e("type octile\nheight 2\nwidth 2\nmap\n..\n"), "m.map: truncated: 1 rows, but height is 2");
         assert_eq!(
             e("type octile\nheight 2\nwidth 2\nmap\n..\n..\n..\n"),
             "m.map, line 7: more rows than the header's height 2"
         );
-        assert_eq!(
-            e("type octile\nheight 1\n"),
-            "m.map: truncated header: no 'map' line"
-        );
+        assert_eq!(e("type octile\nheight 1\n"), "m.map: truncated header: no 'map' line");
     }
 }

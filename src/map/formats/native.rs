@@ -48,17 +48,7 @@ struct File {
 /// Serialises a map to the native JSON text (pretty-printed, one row per line).
 pub fn to_string(map: &GridMap) -> String {
     let rows = (0..map.height())
-        .map(|y| {
-            (0..map.width())
-                .map(|x| {
-                    if map.is_obstacle((x as i32, y as i32)) {
-                        '@'
-                    } else {
-                        '.'
-                    }
-                })
-                .collect()
-        })
+        .map(|y| (0..map.width()).map(|x| if map.is_obstacle((x as i32, y as i32)) { '@' } else { '.' }).collect())
         .collect();
     let file = File {
         format: FORMAT_TAG.into(),
@@ -83,12 +73,8 @@ pub fn to_string(map: &GridMap) -> String {
 /// [`MapError::Parse`] naming the line and the problem: bad JSON, a wrong tag or version, a row of
 /// the wrong length, an unknown cell character, a bad size, cell size or radius.
 pub fn parse(text: &str, path: &Path) -> Result<GridMap, MapError> {
-    let file: File =
-        serde_json::from_str(text).map_err(|e| MapError::parse(path, e.line(), e.to_string()))?;
-    let line_of = |key: &str| {
-        text.find(&format!("\"{key}\""))
-            .map_or(0, |i| 1 + text[..i].matches('\n').count())
-    };
+    let file: File = serde_json::from_str(text).map_err(|e| MapError::parse(path, e.line(), e.to_string()))?;
+    let line_of = |key: &str| text.find(&format!("\"{key}\"")).map_or(0, |i| 1 + text[..i].matches('\n').count());
     if file.format != FORMAT_TAG {
         return Err(MapError::parse(
             path,
@@ -100,10 +86,7 @@ pub fn parse(text: &str, path: &Path) -> Result<GridMap, MapError> {
         return Err(MapError::parse(
             path,
             line_of("version"),
-            format!(
-                "version {} is not supported (this acotc reads versions 1..={VERSION})",
-                file.version
-            ),
+            format!("version {} is not supported (this acotc reads versions 1..={VERSION})", file.version),
         ));
     }
     let at = |key: &str, e: MapError| MapError::parse(path, line_of(key), e.to_string());
@@ -127,11 +110,7 @@ pub fn parse(text: &str, path: &Path) -> Result<GridMap, MapError> {
         };
         let n = row.chars().count();
         if n != file.width {
-            return Err(MapError::parse(
-                path,
-                line,
-                format!("row {y} has {n} cells, but width is {}", file.width),
-            ));
+            return Err(MapError::parse(path, line, format!("row {y} has {n} cells, but width is {}", file.width)));
         }
         for (x, ch) in row.chars().enumerate() {
             match ch {
@@ -141,19 +120,15 @@ pub fn parse(text: &str, path: &Path) -> Result<GridMap, MapError> {
                     return Err(MapError::parse(
                         path,
                         line,
-                        format!(
-                            "unknown cell '{other}' at row {y}, column {x} (expected '.' or '@')"
-                        ),
+                        format!("unknown cell '{other}' at row {y}, column {x} (expected '.' or '@')"),
                     ));
                 }
             }
         }
     }
     map.set_name(file.name);
-    map.set_cell_size_cm(file.cell_size_cm)
-        .map_err(|e| at("cell_size_cm", e))?;
-    map.set_robot_radius(file.robot_radius)
-        .map_err(|e| at("robot_radius", e))?;
+    map.set_cell_size_cm(file.cell_size_cm).map_err(|e| at("cell_size_cm", e))?;
+    map.set_robot_radius(file.robot_radius).map_err(|e| at("robot_radius", e))?;
     map.set_start((file.start[0], file.start[1]));
     map.set_target((file.target[0], file.target[1]));
     Ok(map)
@@ -183,25 +158,16 @@ mod tests {
     fn errors_name_the_line() {
         let m = GridMap::new(3, 2).expect("size");
         let text = to_string(&m).replacen("\"...\"", "\"..x\"", 1);
-        let e = parse(&text, Path::new("lab.json"))
-            .expect_err("bad cell")
-            .to_string();
-        let want_line = 1 + text
-            .lines()
-            .position(|l| l.contains("..x"))
-            .expect("row present");
+        let e = parse(&text, Path::new("lab.json")).expect_err("bad cell").to_string();
+        let want_line = 1 + text.lines().position(|l| l.contains("..x")).expect("row present");
         assert!(e.contains(&format!("lab.json, line {want_line}")), "{e}");
         assert!(e.contains("unknown cell 'x' at row 0, column 2"), "{e}");
 
         let text = to_string(&m).replacen("\"version\": 1", "\"version\": 9", 1);
-        let e = parse(&text, Path::new("lab.json"))
-            .expect_err("bad version")
-            .to_string();
+        let e = parse(&text, Path::new("lab.json")).expect_err("bad version").to_string();
         assert!(e.contains("line 3") && e.contains("version 9"), "{e}");
 
-        let e = parse("{\"format\": ", Path::new("t.json"))
-            .expect_err("truncated")
-            .to_string();
+        let e = parse("{\"format\": ", Path::new("t.json")).expect_err("truncated").to_string();
         assert!(e.starts_with("t.json, line 1"), "{e}");
     }
 }

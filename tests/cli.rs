@@ -1,0 +1,169 @@
+//! The real binary on every shipped map: exit codes, JSON fields, error messages.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn acotc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_acotc")).args(args).output().expect("the binary runs")
+}
+
+fn root(rel: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel).to_string_lossy().into_owned()
+}
+
+fn json(out: &Output) -> Value {
+    serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("stdout is JSON ({e}): {}", String::from_utf8_lossy(&out.stdout)))
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn shipped_maps() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(root("maps"))
+        .expect("maps/ exists")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    v.sort();
+    assert!(v.len() >= 5, "maps/ ships at least five maps");
+    v
+}
+
+#[test]
+fn run_on_every_shipped_map() {
+    for map in shipped_maps() {
+        let m = map.to_string_lossy();
+        let out = acotc(&["run", &m, "--preset", "exp3c", "--seed", "4", "--json"]);
+        if m.contains("unreachable") {
+            assert_eq!(out.status.code(), Some(1), "{m}: {}", stderr(&out));
+            assert!(stderr(&out).contains("no route exists from (2,2) to (48,48)"), "{}", stderr(&out));
+            continue;
+        }
+        assert_eq!(out.status.code(), Some(0), "{m}: {}", stderr(&out));
+        let v = json(&out);
+        for key in [
+            "algorithm",
+            "seed",
+            "path",
+            "length",
+            "effort",
+            "fuzzy_weight",
+            "cost",
+            "epochs_run",
+            "elapsed_ms",
+            "optimal_length",
+        ] {
+            assert!(v.get(key).is_some(), "{m}: missing {key}");
+        }
+        assert_eq!(v["algorithm"], "sacodm");
+        assert_eq!(v["seed"], 4);
+        let path = v["path"].as_array().expect("path array");
+        assert_eq!(path.first(), Some(&serde_json::json!([2, 2])));
+        assert_eq!(path.last(), Some(&serde_json::json!([48, 48])));
+        let (len, opt) = (v["length"].as_f64().expect("f64"), v["optimal_length"].as_f64().expect("f64"));
+        assert!(len >= opt - 1e-9);
+        assert!((v["cost"].as_f64().expect("f64") - len - v["fuzzy_weight"].as_f64().expect("f64")).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn seeded_runs_repeat_exactly() {
+    let m = root("maps/random50.json");
+    let a = json(&acotc(&["run", &m, "--preset", "exp3b", "--seed", "9", "--json"]));
+    let b = json(&acotc(&["run", &m, "--preset", "exp3b", "--seed", "9", "--json"]));
+    assert_eq!(a["path"], b["path"]);
+    assert_eq!(a["cost"], b["cost"]);
+}
+
+#[test]
+fn options_override_the_preset_and_the_map() {
+    let m = root("maps/free50.json");
+    let out = acotc(&[
+        "run", &m, "--preset", "exp2", "--algo", "saco", "--ants", "2", "--epochs", "3", "--start", "5,5", "--target",
+        "40,10", "--json",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v = json(&out);
+    assert_eq!(v["algorithm"], "saco");
+    assert_eq!(v["params"]["ants"], 2);
+    assert_eq!(v["params"]["beta"], 1.0, "β is kept but SACO does not use it");
+    assert_eq!(v["path"][0], serde_json::json!([5, 5]));
+    assert!(v["epochs_run"].as_u64().expect("u64") <= 3);
+}
+
+#[test]
+fn narrow_gap_only_fits_a_small_robot() {
+    let m = root("maps/narrow_gap50.json");
+    assert_eq!(acotc(&["optimal", &m]).status.code(), Some(0));
+    let out = acotc(&["optimal", &m, "--radius", "1"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    let out = acotc(&["run", &m, "--radius", "1", "--preset", "exp2"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("no route"), "{}", stderr(&out));
+}
+
+#[test]
+fn optimal_on_a_moving_ai_map() {
+    let m = root("tests/data/maze-32-32-2.map");
+    let out = acotc(&["optimal", &m, "--start", "15,2", "--target", "1,27", "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v = json(&out);
+    assert!((v["length"].as_f64().expect("f64") - 64.31370850).abs() < 1e-6);
+}
+
+#[test]
+fn experiment_reports_runs_and_summary() {
+    let m = root("maps/free50.json");
+    let out = acotc(&["experiment", &m, "--preset", "exp2", "--runs", "5", "--seed", "10", "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v = json(&out);
+    let runs = v["runs"].as_array().expect("runs");
+    assert_eq!(runs.len(), 5);
+    assert_eq!(runs[4]["seed"], 14);
+    for key in ["seed", "cost", "length", "elapsed_ms"] {
+        assert!(runs[0].get(key).is_some(), "run lacks {key}");
+    }
+    let s = &v["summary"];
+    for key in ["time_ms", "cost", "best_found", "optimum_found", "optimal_length", "mean_gap_percent"] {
+        assert!(s.get(key).is_some(), "summary lacks {key}");
+    }
+    assert_eq!(s["optimum_found"], 5);
+}
+
+#[test]
+fn bad_input_exits_2_and_names_file_and_line() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let bad = dir.path().join("bad.map");
+    std::fs::write(&bad, "type octile\nheight 4\nwidth 4\nmap\n....\n..\n").expect("write");
+    let out = acotc(&["run", &bad.to_string_lossy(), "--start", "0,0", "--target", "1,1"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = stderr(&out);
+    assert!(err.contains("bad.map, line 6: row 1 has 2 cells, but width is 4"), "{err}");
+    assert!(!err.contains("panicked"));
+
+    let out = acotc(&["run", &root("maps/free50.json"), "--start", "60,2"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("start (60,2) is blocked: it is off the map"), "{}", stderr(&out));
+
+    let out = acotc(&["run", &root("maps/free50.json"), "--rho", "2"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("rho = 2"), "{}", stderr(&out));
+
+    let out = acotc(&["run", &root("maps/nothing-here.json")]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("nothing-here.json"), "{}", stderr(&out));
+
+    let out = acotc(&["run", &root("maps/free50.json"), "--start", "1;2"]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn start_on_an_obstacle_means_no_route() {
+    let out = acotc(&["run", &root("maps/cluttered50.json"), "--start", "9,10"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("start (9,10) is blocked: it is an obstacle"), "{}", stderr(&out));
+}
