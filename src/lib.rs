@@ -8,6 +8,7 @@
 #![warn(missing_docs)]
 
 pub mod aco;
+pub mod app;
 pub mod baseline;
 pub mod bench;
 pub mod cli;

@@ -7,9 +7,13 @@ use clap::Parser;
 fn main() -> ExitCode {
     let cli = acotc::cli::Cli::parse();
     let Some(command) = cli.command else {
-        use clap::CommandFactory;
-        let _ = acotc::cli::Cli::command().print_help();
-        return ExitCode::SUCCESS;
+        return match acotc::app::run_native() {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("acotc: cannot open a window: {e}");
+                ExitCode::from(2)
+            }
+        };
     };
     let stdout = std::io::stdout();
     match acotc::cli::execute(command, &mut stdout.lock()) {

@@ -206,16 +206,19 @@ impl Colony {
         let mut best: Option<(Vec<u32>, CostParts, usize)> = None;
         let mut history = Vec::with_capacity(p.epochs);
         let mut total_steps = 0u64;
+        let mut escapes = 0usize;
         let mut stop = StopReason::MaxEpochs;
         let mut cells: Vec<Cell> = Vec::new();
         let mut costs: Vec<Option<CostParts>> = vec![None; p.ants];
         let mut cancelled = false;
 
+        #[allow(clippy::needless_range_loop)] // `k` also names the ant's walk buffer
         for epoch in 0..p.epochs {
             let mut ants = Vec::with_capacity(p.ants);
             for k in 0..p.ants {
                 let walk = self.walk(k, s, t, gamma, budget, rng, observer);
                 total_steps += walk.steps as u64;
+                escapes += usize::from(walk.escaped);
                 if walk.cancelled {
                     cancelled = true;
                     break;
@@ -241,6 +244,7 @@ impl Colony {
                     path: (p.keep_routes && walk.reached).then(|| cells.clone()),
                     cost: costs[k],
                     steps: walk.steps,
+                    escaped: walk.escaped,
                 });
             }
             if cancelled {
@@ -303,6 +307,7 @@ impl Colony {
                 best_epoch,
                 stop,
                 total_steps,
+                escapes,
                 history,
             }),
             None if cancelled => Err(PlanError::Cancelled),
@@ -332,10 +337,26 @@ impl Colony {
         let mut cur = s;
         let mut steps = 0usize;
         let mut weights = [0.0f64; 8];
-        let mut result = Walk { reached: false, cancelled: false, steps: 0 };
+        let mut result = Walk { reached: false, cancelled: false, escaped: false, steps: 0 };
+        let escape_at = match self.params.escape_after {
+            0 if self.params.effective_beta() > 0.0 => (20 * (self.map.width() + self.map.height())).min(budget / 2),
+            0 => budget / 2,
+            n => n.min(budget),
+        };
         while cur != t {
             if steps >= budget {
                 break;
+            }
+            if steps == escape_at && !result.escaped {
+                // Stagnation escape: half the budget is gone, so the rest of the walk is a
+                // depth-first search with the same weights. Every node of the route so far, and
+                // each node entered from now on, stays marked; a dead end steps back along the
+                // route. That reaches the target within 2 × (free cells) further steps.
+                result.escaped = true;
+                self.next_stamp();
+                for &i in &path {
+                    self.mark[i as usize] = self.stamp;
+                }
             }
             if steps % CANCEL_POLL == CANCEL_POLL - 1 && observer.cancelled() {
                 result.cancelled = true;
@@ -354,7 +375,7 @@ impl Colony {
                     continue;
                 }
                 let j = (cur as isize + self.offsets[d]) as usize;
-                if gamma > 0 && self.mark[j] == self.stamp {
+                if (gamma > 0 || result.escaped) && self.mark[j] == self.stamp {
                     continue;
                 }
                 let w = self.heur[8 * cur + d] * self.tau_alpha[j];
@@ -366,6 +387,10 @@ impl Colony {
                 if path.len() >= 2 {
                     // Dead end (§3 step 4): step back to the predecessor.
                     path[path.len() - 2] as usize
+                } else if result.escaped {
+                    // The search has exhausted everything reachable: cannot happen when the
+                    // target is reachable, which `check_endpoints` made sure of.
+                    break;
                 } else {
                     // Boxed in at the start by its own memory: release the marks and retry.
                     self.next_stamp();
@@ -389,7 +414,9 @@ impl Colony {
             };
             // Memory (§4): the node just left is marked as an obstacle; once γ nodes are marked,
             // the marks are released before a new one is made.
-            if gamma > 0 {
+            if result.escaped {
+                self.mark[next] = self.stamp;
+            } else if gamma > 0 {
                 if marks >= gamma {
                     self.next_stamp();
                     marks = 0;
@@ -572,6 +599,7 @@ fn component_labels(cs: &CSpace) -> Vec<u32> {
 
 struct Walk {
     reached: bool,
+    escaped: bool,
     cancelled: bool,
     steps: usize,
 }

@@ -124,6 +124,8 @@ pub struct AntRecord {
     pub cost: Option<CostParts>,
     /// How many steps it walked (loops included).
     pub steps: usize,
+    /// Whether it used up half its step budget and finished by the stagnation escape.
+    pub escaped: bool,
 }
 
 /// One epoch of a run.
@@ -162,6 +164,8 @@ pub struct RunResult {
     pub stop: StopReason,
     /// Ant steps walked in all.
     pub total_steps: u64,
+    /// Ant walks that finished by the stagnation escape (see [`Params::max_steps`]).
+    pub escapes: usize,
     /// Every epoch.
     pub history: Vec<EpochRecord>,
 }

@@ -78,8 +78,15 @@ pub struct Params {
     pub acceptable_cost: Option<f64>,
     /// Stop criterion c: stop when all ants (at least two) followed the same route in an epoch.
     pub stop_when_converged: bool,
-    /// Step budget per ant; 0 chooses `max(10 000, 100 × free cells)`. An ant over budget fails.
+    /// Step budget per ant; 0 chooses `max(10 000, 100 × free cells)`. An ant that has used half
+    /// of it without reaching the target finishes as a depth-first search (stagnation escape:
+    /// visited nodes stay marked, dead ends step back); an ant over budget fails.
     pub max_steps: usize,
+    /// Steps after which a walk that has not reached the target continues as a depth-first search
+    /// (the stagnation escape). 0 chooses: with a distance influence (β > 0), 20 × (W + H) steps,
+    /// since a goal-directed ant that has not arrived by then is trapped in a pocket; without
+    /// one (SACO's random walk), half the step budget.
+    pub escape_after: usize,
     /// Keep every ant's route in the per-epoch history (for replay and animation).
     pub keep_routes: bool,
     /// Shorten every ant's route before it is judged (not in the paper): a stretch of the route
@@ -206,6 +213,7 @@ impl Preset {
             acceptable_cost: None,
             stop_when_converged: true,
             max_steps: 0,
+            escape_after: 0,
             keep_routes: false,
             smooth: false,
         }
@@ -239,8 +247,7 @@ mod tests {
 
     #[test]
     fn bad_values_are_named() {
-        let mut p = Params::default();
-        p.rho = 1.5;
+        let p = Params { rho: 1.5, ..Params::default() };
         assert_eq!(p.validate().expect_err("bad rho").to_string(), "bad parameter rho = 1.5: must lie in [0, 1]");
     }
 }

@@ -1,7 +1,10 @@
 //! The command-line interface: a thin shell over the library.
 //!
 //! Exit codes: 0 a route was found, 1 no route exists, 2 bad input (the message names the file,
-//! the line and the problem).
+//! the line and the problem), 3 a robot link failure.
+
+pub mod interop;
+pub mod navigate;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -36,6 +39,14 @@ pub enum Command {
     Optimal(OptimalArgs),
     /// Time the paper's experiments against the optimal planner on the shipped maps.
     Bench(BenchArgs),
+    /// Convert a map between formats, chosen by the file extensions.
+    Convert(interop::ConvertArgs),
+    /// Run the queries of a Moving AI scenario file.
+    Scen(interop::ScenArgs),
+    /// Mode II: drive a robot (simulated, serial/Bluetooth SPP or BLE) along the planned route.
+    Navigate(navigate::NavigateArgs),
+    /// A simulated Boe-Bot on a pseudo-terminal: prints its device path, then speaks the protocol.
+    SimRobot(navigate::SimRobotArgs),
 }
 
 /// The map and what overrides its start, target and robot size.
@@ -102,6 +113,9 @@ pub struct AcoArgs {
     /// Step budget per ant (0 = automatic).
     #[arg(long)]
     pub max_steps: Option<usize>,
+    /// Steps after which a stuck ant finishes as a depth-first search (0 = automatic).
+    #[arg(long)]
+    pub escape_after: Option<usize>,
     /// Shorten each ant's route by free straight-and-diagonal shortcuts (not in the paper).
     #[arg(long)]
     pub smooth: bool,
@@ -167,13 +181,14 @@ pub struct BenchArgs {
 /// An error with the exit code it maps to.
 #[derive(Debug)]
 pub struct Failure {
-    /// 1 = no route, 2 = bad input.
+    /// 1 = no route, 2 = bad input, 3 = robot link failure.
     pub code: u8,
     /// What went wrong.
     pub error: anyhow::Error,
 }
 
-fn bad(error: impl Into<anyhow::Error>) -> Failure {
+/// A bad-input failure (exit code 2).
+pub fn bad(error: impl Into<anyhow::Error>) -> Failure {
     Failure { code: 2, error: error.into() }
 }
 
@@ -208,7 +223,10 @@ pub fn parse_cell(s: &str) -> Result<Cell, String> {
 
 impl MapArgs {
     /// Loads the map and applies the overrides.
-    fn load(&self) -> Result<GridMap, Failure> {
+    ///
+    /// # Errors
+    /// A bad-input [`Failure`] naming the file and the problem.
+    pub fn load(&self) -> Result<GridMap, Failure> {
         let mut m = map::formats::load(&self.map).map_err(bad)?;
         if let Some(s) = self.start {
             m.set_start(s);
@@ -234,7 +252,8 @@ impl AcoArgs {
             ($($f:ident => $g:ident),*) => { $(if let Some(v) = self.$f { p.$g = v; })* };
         }
         set!(ants => ants, epochs => epochs, tau0 => tau0, rho => rho, alpha => alpha, beta => beta,
-             gamma => gamma, k => k, deposit => deposit, distance => distance, max_steps => max_steps);
+             gamma => gamma, k => k, deposit => deposit, distance => distance, max_steps => max_steps,
+             escape_after => escape_after);
         if self.epsilon.is_some() {
             p.acceptable_cost = self.epsilon;
         }
@@ -258,10 +277,15 @@ pub fn execute(command: Command, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Experiment(a) => cmd_experiment(a, out),
         Command::Optimal(a) => cmd_optimal(a, out),
         Command::Bench(a) => cmd_bench(a, out),
+        Command::Convert(a) => interop::convert(a, out),
+        Command::Scen(a) => interop::scen(a, out),
+        Command::Navigate(a) => navigate::navigate(a, out),
+        Command::SimRobot(a) => navigate::sim_robot(a, out),
     }
 }
 
-fn io(e: std::io::Error) -> Failure {
+/// A failure to write the output (exit code 2).
+pub fn io(e: std::io::Error) -> Failure {
     Failure { code: 2, error: anyhow::Error::from(e).context("writing the output") }
 }
 
@@ -311,6 +335,7 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
             "best_epoch": result.best_epoch,
             "stop": result.stop,
             "total_steps": result.total_steps,
+            "escapes": result.escapes,
             "elapsed_ms": elapsed_ms,
             "optimal_length": opt_len,
             "optimal_ms": optimal_ms,

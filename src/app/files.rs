@@ -1,0 +1,228 @@
+//! Files: the menu bar, the location bar, file dialogs, recent files and the PNG export.
+
+use std::path::{Path, PathBuf};
+
+use super::Command;
+use super::canvas::{BEST, Layers, OPTIMAL, ant_color, map_image};
+use crate::aco::EpochRecord;
+use crate::map::{CSpace, Cell, GridMap};
+
+/// How many recent files are remembered.
+pub const RECENT: usize = 8;
+
+/// Puts `path` first in `recent`.
+pub fn remember(recent: &mut Vec<PathBuf>, path: &Path) {
+    recent.retain(|p| p != path);
+    recent.insert(0, path.to_path_buf());
+    recent.truncate(RECENT);
+}
+
+/// Asks for a map to open (blocks while the native dialog is up).
+pub fn pick_open() -> Option<PathBuf> {
+    rfd::FileDialog::new()
+        .set_title("Open map")
+        .add_filter("Maps (.json, .map)", &["json", "map"])
+        .add_filter("All files", &["*"])
+        .pick_file()
+}
+
+/// Asks where to save a file with one of `exts`.
+pub fn pick_save(title: &str, name: &str, filter: &str, exts: &[&str]) -> Option<PathBuf> {
+    rfd::FileDialog::new().set_title(title).set_file_name(name).add_filter(filter, exts).save_file()
+}
+
+/// The menu bar.
+#[derive(Default)]
+pub struct FilesPanel;
+
+impl FilesPanel {
+    /// Draws the menu bar; returns the command the user asked for.
+    pub fn menu(
+        &mut self,
+        ui: &mut egui::Ui,
+        recent: &[PathBuf],
+        layers: &mut Layers,
+        panels: (&mut bool, &mut bool),
+        can_undo: bool,
+        can_redo: bool,
+    ) -> Option<Command> {
+        let mut cmd = None;
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                if ui.button("New map").on_hover_text("Ctrl+N").clicked() {
+                    cmd = Some(Command::NewDefault);
+                }
+                if ui.button("Open…").on_hover_text("Ctrl+O").clicked() {
+                    cmd = Some(Command::OpenDialog);
+                }
+                ui.menu_button("Open recent", |ui| {
+                    if recent.is_empty() {
+                        ui.weak("No recent files");
+                    }
+                    for p in recent {
+                        if ui.button(p.display().to_string()).clicked() {
+                            cmd = Some(Command::Open(p.clone()));
+                        }
+                    }
+                });
+                if ui.button("Open default map").on_hover_text("The cluttered map of the paper's Fig. 1").clicked() {
+                    cmd = Some(Command::OpenDefault);
+                }
+                ui.separator();
+                if ui.button("Save").on_hover_text("Ctrl+S").clicked() {
+                    cmd = Some(Command::Save);
+                }
+                if ui.button("Save As…").on_hover_text("Ctrl+Shift+S").clicked() {
+                    cmd = Some(Command::SaveAsDialog);
+                }
+                if ui.button("Export PNG…").on_hover_text("The map with its routes as an image").clicked() {
+                    cmd = Some(Command::ExportPngDialog);
+                }
+                ui.separator();
+                if ui.button("Quit").on_hover_text("Ctrl+Q").clicked() {
+                    cmd = Some(Command::Quit);
+                }
+            });
+            ui.menu_button("Edit", |ui| {
+                if ui.add_enabled(can_undo, egui::Button::new("Undo edit")).on_hover_text("Ctrl+Z").clicked() {
+                    cmd = Some(Command::Undo);
+                }
+                if ui.add_enabled(can_redo, egui::Button::new("Redo edit")).on_hover_text("Ctrl+Shift+Z").clicked() {
+                    cmd = Some(Command::Redo);
+                }
+            });
+            ui.menu_button("View", |ui| {
+                Self::layer_toggles(ui, layers);
+                ui.separator();
+                ui.checkbox(panels.0, "Run panel");
+                ui.checkbox(panels.1, "Analysis panel");
+                if ui.button("Fit map to window").on_hover_text("F").clicked() {
+                    cmd = Some(Command::Fit);
+                }
+            });
+        });
+        cmd
+    }
+
+    /// Checkboxes for the canvas layers.
+    pub fn layer_toggles(ui: &mut egui::Ui, layers: &mut Layers) {
+        ui.checkbox(&mut layers.cspace, "C-space").on_hover_text("Shade the cells the robot cannot stand on (C)");
+        ui.checkbox(&mut layers.pheromone, "Pheromone").on_hover_text("Pheromone heat map after the run (M)");
+        ui.checkbox(&mut layers.ants, "Ants").on_hover_text("Every ant's route of the shown epoch (A)");
+        ui.checkbox(&mut layers.best, "Best route").on_hover_text("The best route, bold (B)");
+        ui.checkbox(&mut layers.optimal, "Optimal route").on_hover_text("The exact shortest route, dashed (O)");
+        ui.checkbox(&mut layers.grid, "Grid").on_hover_text("Cell lines when zoomed in (G)");
+    }
+
+    /// The location bar: the current file, editable, with Open / Save buttons.
+    pub fn location(&mut self, ui: &mut egui::Ui, path: &mut String, dirty: bool) -> Option<Command> {
+        let mut cmd = None;
+        ui.horizontal(|ui| {
+            let label = ui.label(if dirty { "Map file (modified)" } else { "Map file" });
+            let edit = egui::TextEdit::singleline(path)
+                .hint_text("path to a .json or .map file")
+                .desired_width(ui.available_width() - 190.0);
+            let r = ui.add(edit).labelled_by(label.id);
+            let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+            let p = PathBuf::from(path.trim());
+            if (ui.button("Open path").on_hover_text("Open the file named on the left").clicked() || enter)
+                && !path.trim().is_empty()
+            {
+                cmd = Some(Command::Open(p.clone()));
+            }
+            if ui
+                .button("Save to path")
+                .on_hover_text("Save the map to the file named on the left (format by extension)")
+                .clicked()
+                && !path.trim().is_empty()
+            {
+                cmd = Some(Command::SaveAs(p));
+            }
+        });
+        cmd
+    }
+}
+
+/// What the PNG export draws.
+pub struct Picture<'a> {
+    /// The map.
+    pub map: &'a GridMap,
+    /// Its C-space.
+    pub cspace: &'a CSpace,
+    /// The layers.
+    pub layers: &'a Layers,
+    /// Pheromone per cell.
+    pub pheromone: Option<&'a [f64]>,
+    /// The shown epoch.
+    pub epoch: Option<&'a EpochRecord>,
+    /// The best route.
+    pub best: Option<&'a [Cell]>,
+    /// The optimal route.
+    pub optimal: Option<&'a [Cell]>,
+}
+
+/// Renders the canvas as an image, about 1000 pixels wide.
+pub fn render_png(pic: &Picture<'_>) -> image::RgbaImage {
+    let (w, h) = (pic.map.width(), pic.map.height());
+    let s = (1000 / w.max(h)).clamp(1, 20) as u32;
+    let base = map_image(pic.map, pic.cspace, pic.layers, pic.pheromone);
+    let mut img = image::RgbaImage::new(w as u32 * s, h as u32 * s);
+    for (i, c) in base.pixels.iter().enumerate() {
+        let (x, y) = ((i % w) as u32, (i / w) as u32);
+        for dy in 0..s {
+            for dx in 0..s {
+                img.put_pixel(x * s + dx, y * s + dy, image::Rgba([c.r(), c.g(), c.b(), 255]));
+            }
+        }
+    }
+    let mut mark = |cells: &[Cell], color: egui::Color32, frac: f32| {
+        let m = ((s as f32 * (1.0 - frac)) / 2.0) as u32;
+        for &(x, y) in cells {
+            if x < 0 || y < 0 || x as usize >= w || y as usize >= h {
+                continue;
+            }
+            for dy in m..s - m {
+                for dx in m..s - m {
+                    img.put_pixel(
+                        x as u32 * s + dx,
+                        y as u32 * s + dy,
+                        image::Rgba([color.r(), color.g(), color.b(), 255]),
+                    );
+                }
+            }
+        }
+    };
+    if pic.layers.ants
+        && let Some(ep) = pic.epoch
+    {
+        for (i, a) in ep.ants.iter().enumerate() {
+            if let Some(p) = &a.path {
+                mark(p, ant_color(i), 0.4);
+            }
+        }
+    }
+    if pic.layers.optimal
+        && let Some(p) = pic.optimal
+    {
+        mark(p, OPTIMAL, 0.5);
+    }
+    if pic.layers.best
+        && let Some(p) = pic.best
+    {
+        mark(p, BEST, 0.7);
+    }
+    mark(&[pic.map.start()], egui::Color32::from_rgb(30, 170, 70), 1.0);
+    mark(&[pic.map.target()], egui::Color32::from_rgb(215, 40, 40), 1.0);
+    img
+}
+
+/// Writes the canvas as a PNG, atomically.
+///
+/// # Errors
+/// Encoding or I/O errors, naming the file.
+pub fn export_png(pic: &Picture<'_>, path: &Path) -> Result<(), String> {
+    let img = render_png(pic);
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut bytes, image::ImageFormat::Png).map_err(|e| format!("{}: {e}", path.display()))?;
+    crate::map::formats::write_atomic(path, bytes.get_ref()).map_err(|e| e.to_string())
+}

@@ -1,0 +1,335 @@
+//! The run panel: algorithm, every parameter, presets, Run / Stop / Step, results and replay.
+
+use super::Command;
+use crate::aco::{Algorithm, DistanceForm, EpochRecord, Params, Preset, RunResult, StopReason};
+use crate::baseline::Optimal;
+
+/// A finished run as the window shows it.
+pub struct Outcome {
+    /// The run's result (for stepping: the best route over all steps).
+    pub result: RunResult,
+    /// Wall time of the colony run(s).
+    pub elapsed_ms: f64,
+    /// The optimal route, when one exists.
+    pub optimal: Option<Optimal>,
+}
+
+/// The state of planning that the panels read.
+#[derive(Default)]
+pub struct RunState {
+    /// A run or step is on the worker.
+    pub running: bool,
+    /// A colony is kept for stepping.
+    pub stepping: bool,
+    /// Epochs received so far (live during a run).
+    pub epochs: Vec<EpochRecord>,
+    /// The last finished run.
+    pub outcome: Option<Outcome>,
+    /// The error of the last run.
+    pub error: Option<String>,
+    /// Epochs asked for by the run on the worker.
+    pub epochs_asked: usize,
+}
+
+/// Replay and animation of the recorded epochs.
+pub struct Replay {
+    /// The epoch shown (index into the history).
+    pub epoch: usize,
+    /// Follow the newest epoch while a run is live.
+    pub follow: bool,
+    /// The ants are moving.
+    pub playing: bool,
+    /// Animation time: steps walked by each ant so far.
+    pub t: f32,
+}
+
+impl Default for Replay {
+    fn default() -> Self {
+        Self { epoch: 0, follow: true, playing: false, t: 0.0 }
+    }
+}
+
+fn stop_text(s: StopReason) -> &'static str {
+    match s {
+        StopReason::MaxEpochs => "all epochs run",
+        StopReason::Acceptable => "acceptable cost reached",
+        StopReason::Converged => "all ants on one route",
+        StopReason::Observer => "stopped",
+        StopReason::Cancelled => "stopped mid-epoch",
+    }
+}
+
+/// Tooltip for a preset.
+fn preset_tip(p: Preset) -> &'static str {
+    match p {
+        Preset::Exp1 => "Experiment 1: SACO in free space; 3 ants, 10 epochs, τ0 0.5, ρ 0.2, α 2",
+        Preset::Exp2 => "Experiment 2: SACOdm in free space; as Exp. 1 with β 1, γ 0",
+        Preset::Exp3a => "Experiment 3(a): SACO on the cluttered map; 3 ants, 20 epochs, ρ 0.2, α 2",
+        Preset::Exp3b => "Experiment 3(b): SACOdm; 3 ants, 15 epochs, ρ 0.2, α 2, β 1, γ 7",
+        Preset::Exp3c => "Experiment 3(c): SACOdm; 3 ants, 5 epochs, ρ 0.5, α 2, β 1, γ 1",
+    }
+}
+
+/// The button text of a preset.
+pub fn preset_label(p: Preset) -> &'static str {
+    match p {
+        Preset::Exp1 => "Exp 1",
+        Preset::Exp2 => "Exp 2",
+        Preset::Exp3a => "Exp 3a",
+        Preset::Exp3b => "Exp 3b",
+        Preset::Exp3c => "Exp 3c",
+    }
+}
+
+/// The run panel.
+#[derive(Default)]
+pub struct RunPanel;
+
+impl RunPanel {
+    /// Draws the panel; returns the command the user asked for.
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        params: &mut Params,
+        seed: &mut u64,
+        run: &RunState,
+        replay: &mut Replay,
+        speed: &mut f32,
+    ) -> Option<Command> {
+        let mut cmd = None;
+        ui.heading("Planner");
+        ui.horizontal_wrapped(|ui| {
+            for p in Preset::ALL {
+                if ui.button(preset_label(p)).on_hover_text(preset_tip(p)).clicked() {
+                    cmd = Some(Command::Preset(p));
+                }
+            }
+        });
+        ui.add_space(6.0);
+        ui.horizontal(|ui| {
+            let run_btn =
+                egui::Button::new(egui::RichText::new("Run").strong()).fill(egui::Color32::from_rgb(30, 110, 60));
+            if ui
+                .add_enabled(!run.running, run_btn)
+                .on_hover_text("Plan from start to target with these parameters (F5)")
+                .clicked()
+            {
+                cmd = Some(Command::Run);
+            }
+            if ui
+                .add_enabled(run.running, egui::Button::new("Stop"))
+                .on_hover_text("Stop the run, keeping the best route so far (Esc)")
+                .clicked()
+            {
+                cmd = Some(Command::Stop);
+            }
+            if ui
+                .add_enabled(!run.running, egui::Button::new("Step"))
+                .on_hover_text("Run one epoch on the kept colony (F6)")
+                .clicked()
+            {
+                cmd = Some(Command::Step);
+            }
+            if ui
+                .add_enabled(!run.running && run.stepping, egui::Button::new("Reset"))
+                .on_hover_text("Forget the stepped colony and its pheromone")
+                .clicked()
+            {
+                cmd = Some(Command::ResetSteps);
+            }
+        });
+        if run.running {
+            ui.horizontal(|ui| {
+                ui.spinner();
+                ui.label(format!("Running: epoch {} of {}", run.epochs.len(), run.epochs_asked));
+            });
+        }
+        if let Some(e) = &run.error {
+            ui.colored_label(ui.visuals().error_fg_color, format!("Error: {e}"));
+        }
+
+        ui.separator();
+        ui.heading("Result");
+        Self::results(ui, run);
+
+        ui.separator();
+        ui.heading("Replay");
+        let n = run.epochs.len();
+        if n == 0 {
+            ui.weak("Run to record the ants of every epoch.");
+        } else {
+            let mut e = replay.epoch.min(n - 1) + 1;
+            if ui
+                .add(egui::Slider::new(&mut e, 1..=n).text("Epoch"))
+                .on_hover_text("Show the ants of this epoch (← →)")
+                .changed()
+            {
+                replay.epoch = e - 1;
+                replay.follow = e == n;
+                replay.t = 0.0;
+            }
+            ui.horizontal(|ui| {
+                let label = if replay.playing { "Pause" } else { "Play" };
+                if ui.button(label).on_hover_text("Animate the ants walking, epoch after epoch").clicked() {
+                    replay.playing = !replay.playing;
+                    if replay.playing && replay.epoch + 1 >= n && replay.t > 0.0 {
+                        replay.epoch = 0;
+                    }
+                    replay.t = 0.0;
+                    replay.follow = false;
+                }
+                ui.add(egui::Slider::new(speed, 2.0..=400.0).logarithmic(true).text("cells/s"))
+                    .on_hover_text("Animation speed");
+            });
+            if let Some(ep) = run.epochs.get(replay.epoch) {
+                ui.label(format!(
+                    "Epoch {}: {} of {} ants reached the target; best {}, mean {}",
+                    ep.epoch + 1,
+                    ep.reached,
+                    ep.ants.len(),
+                    fmt_opt(ep.best_cost),
+                    fmt_opt(ep.mean_cost)
+                ));
+            }
+        }
+        ui.separator();
+        egui::CollapsingHeader::new("Parameters").default_open(true).show(ui, |ui| {
+            ui.add_space(4.0);
+            let editable = !run.running;
+            ui.add_enabled_ui(editable, |ui| {
+                ui.horizontal(|ui| {
+                    ui.label("Algorithm");
+                    ui.radio_value(&mut params.algorithm, Algorithm::Saco, "SACO")
+                        .on_hover_text("Simple ACO: pheromone only (β = γ = 0)");
+                    ui.radio_value(&mut params.algorithm, Algorithm::Sacodm, "SACOdm")
+                        .on_hover_text("SACO with distance influence β and memory γ");
+                });
+                let sacodm = params.algorithm == Algorithm::Sacodm;
+                egui::Grid::new("params").num_columns(2).spacing([8.0, 4.0]).show(ui, |ui| {
+                    ui.label("Ants").on_hover_text("Ants per epoch");
+                    ui.add(egui::DragValue::new(&mut params.ants).range(1..=10_000));
+                    ui.end_row();
+                    ui.label("Epochs").on_hover_text("Maximum number of epochs (stop criterion a)");
+                    ui.add(egui::DragValue::new(&mut params.epochs).range(1..=1_000_000));
+                    ui.end_row();
+                    ui.label("τ0").on_hover_text("Initial pheromone on every node");
+                    ui.add(egui::DragValue::new(&mut params.tau0).range(1e-6..=100.0).speed(0.01));
+                    ui.end_row();
+                    ui.label("ρ").on_hover_text("Evaporation rate (eq. 8)");
+                    ui.add(egui::Slider::new(&mut params.rho, 0.0..=1.0));
+                    ui.end_row();
+                    ui.label("α").on_hover_text("Pheromone gain (eq. 7)");
+                    ui.add(egui::DragValue::new(&mut params.alpha).range(0.0..=20.0).speed(0.05));
+                    ui.end_row();
+                    ui.label("β").on_hover_text("Distance influence (eq. 10); SACOdm only");
+                    ui.add_enabled(sacodm, egui::DragValue::new(&mut params.beta).range(0.0..=20.0).speed(0.05));
+                    ui.end_row();
+                    ui.label("γ").on_hover_text("Memory: visited nodes kept as obstacles; SACOdm only");
+                    ui.add_enabled(sacodm, egui::DragValue::new(&mut params.gamma).range(0..=1000));
+                    ui.end_row();
+                    ui.label("STA k").on_hover_text("Tuning factor of the fuzzy cost's input MFs");
+                    ui.add(egui::Slider::new(&mut params.k, 0.0..=1.0));
+                    ui.end_row();
+                    ui.label("Q").on_hover_text("Deposit constant (eq. 9)");
+                    ui.add(egui::DragValue::new(&mut params.deposit).range(0.0..=1000.0).speed(0.05));
+                    ui.end_row();
+                    ui.label("Distance form")
+                        .on_hover_text("How ξ weighs a candidate: ξ^−β (Inverse) or exp(−β·detour/σ) (Detour)");
+                    egui::ComboBox::from_id_salt("distance_form")
+                        .selected_text(match params.distance {
+                            DistanceForm::Inverse => "Inverse",
+                            DistanceForm::Detour => "Detour",
+                        })
+                        .show_ui(ui, |ui| {
+                            ui.selectable_value(&mut params.distance, DistanceForm::Inverse, "Inverse");
+                            ui.selectable_value(&mut params.distance, DistanceForm::Detour, "Detour");
+                        });
+                    ui.end_row();
+                    ui.label("Seed").on_hover_text("The same seed gives the same run");
+                    ui.add(egui::DragValue::new(seed));
+                    ui.end_row();
+                    ui.label("Max steps").on_hover_text("Step budget per ant; 0 = automatic");
+                    ui.add(egui::DragValue::new(&mut params.max_steps).range(0..=100_000_000));
+                    ui.end_row();
+                });
+                ui.checkbox(&mut params.smooth, "Smooth routes")
+                    .on_hover_text("Shorten every ant's route before it is judged (not in the paper)");
+                ui.checkbox(&mut params.stop_when_converged, "Stop when converged")
+                    .on_hover_text("Stop criterion c: all ants followed the same route");
+                ui.horizontal(|ui| {
+                    let mut on = params.acceptable_cost.is_some();
+                    if ui
+                        .checkbox(&mut on, "Acceptable cost ε")
+                        .on_hover_text("Stop criterion b: stop when a route costs less than ε")
+                        .changed()
+                    {
+                        params.acceptable_cost = on.then_some(70.0);
+                    }
+                    if let Some(e) = &mut params.acceptable_cost {
+                        ui.add(egui::DragValue::new(e).range(0.0..=1e9).speed(0.1));
+                    }
+                });
+            });
+        });
+        cmd
+    }
+
+    fn results(ui: &mut egui::Ui, run: &RunState) {
+        let dash = "—".to_string();
+        let o = run.outcome.as_ref();
+        let r = o.map(|o| &o.result);
+        let line = |ui: &mut egui::Ui, name: &str, value: String, tip: &str| {
+            ui.label(format!("{name}: {value}")).on_hover_text(tip);
+        };
+        line(ui, "Time", o.map_or(dash.clone(), |o| format!("{:.1} ms", o.elapsed_ms)), "Wall time of the colony run");
+        line(
+            ui,
+            "Length",
+            r.map_or(dash.clone(), |r| format!("{:.2} cells", r.cost.length)),
+            "Route length: straight steps 1, diagonal steps √2",
+        );
+        line(ui, "Effort", r.map_or(dash.clone(), |r| format!("{:.3}", r.cost.effort)), "Turning effort of the route");
+        line(
+            ui,
+            "Fuzzy weight",
+            r.map_or(dash.clone(), |r| format!("{:.3}", r.cost.fuzzy_weight)),
+            "D0 · FIS(Effort/D0, Length/D0)",
+        );
+        line(ui, "Cost", r.map_or(dash.clone(), |r| format!("{:.3}", r.cost.cost)), "Length + fuzzy weight");
+        line(
+            ui,
+            "Epochs run",
+            r.map_or(dash.clone(), |r| {
+                format!("{} (best in {}, {})", r.epochs_run, r.best_epoch + 1, stop_text(r.stop))
+            }),
+            "Epochs run, the epoch of the best route, why the run ended",
+        );
+        let opt = o.and_then(|o| o.optimal.as_ref());
+        line(
+            ui,
+            "Optimum",
+            match (o, opt) {
+                (None, _) => dash.clone(),
+                (Some(_), None) => "no route".into(),
+                (Some(_), Some(op)) => format!("{:.2} cells", op.length),
+            },
+            "The shortest route under the same moves (exact planner)",
+        );
+        line(
+            ui,
+            "Gap",
+            match (r, opt) {
+                (Some(r), Some(op)) if op.length > 0.0 => {
+                    format!("{:.1} %", (r.cost.length - op.length) / op.length * 100.0)
+                }
+                _ => dash,
+            },
+            "How much longer the route is than the optimum",
+        );
+    }
+}
+
+/// A cost or "—".
+pub fn fmt_opt(v: Option<f64>) -> String {
+    v.map_or_else(|| "—".into(), |v| format!("{v:.2}"))
+}

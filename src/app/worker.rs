@@ -1,0 +1,211 @@
+//! Worker threads: colony runs and experiment batches, reporting over a channel.
+//!
+//! The UI thread never waits: it polls the channel once per frame. Every message carries the
+//! generation number of the job that sent it, so messages of a job the user has replaced are
+//! dropped.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::Sender;
+use std::time::Instant;
+
+use crate::aco::{Algorithm, Colony, Control, EpochRecord, Observer, Params, PlanError, RunResult};
+use crate::baseline::{self, Optimal};
+use crate::experiment::{self, Experiment, Progress, RunSummary, SeededRng};
+use crate::map::{CSpace, GridMap};
+
+/// A colony kept between "Step one epoch" presses, with its generator.
+pub struct StepSession {
+    /// The colony, pheromone included.
+    pub colony: Colony,
+    /// The generator, so stepping is reproducible from the seed.
+    pub rng: SeededRng,
+    /// Epochs stepped so far.
+    pub epochs_done: usize,
+}
+
+/// A finished colony run.
+pub struct RunDone {
+    /// The run's outcome.
+    pub result: Result<RunResult, PlanError>,
+    /// The pheromone per cell after the run (empty when the colony could not be built).
+    pub pheromone: Vec<f64>,
+    /// The optimal route under the same rules, when one exists.
+    pub optimal: Option<Optimal>,
+    /// Wall time of the colony run.
+    pub elapsed_ms: f64,
+    /// The colony to step on, for a step.
+    pub session: Option<StepSession>,
+}
+
+/// What a worker reports.
+pub enum Msg {
+    /// One epoch of the current run finished.
+    Epoch(u64, Box<EpochRecord>),
+    /// The run finished.
+    RunDone(u64, Box<RunDone>),
+    /// `done` of `total` runs of an experiment batch finished.
+    ExpProgress(u64, usize, usize),
+    /// The batch finished (possibly cancelled: then it holds the finished runs).
+    ExpDone(u64, Box<Result<Vec<(Algorithm, Experiment)>, String>>),
+}
+
+/// Sends every epoch and stops when asked.
+struct RunObserver {
+    tx: Sender<Msg>,
+    ctx: egui::Context,
+    cancel: Arc<AtomicBool>,
+    generation: u64,
+    offset: usize,
+    stop_after: Option<usize>,
+    seen: usize,
+}
+
+impl Observer for RunObserver {
+    fn epoch(&mut self, record: &EpochRecord) -> Control {
+        let mut r = record.clone();
+        r.epoch += self.offset;
+        let _ = self.tx.send(Msg::Epoch(self.generation, Box::new(r)));
+        self.ctx.request_repaint();
+        self.seen += 1;
+        if self.cancel.load(Ordering::Relaxed) || self.stop_after.is_some_and(|n| self.seen >= n) {
+            Control::Stop
+        } else {
+            Control::Continue
+        }
+    }
+
+    fn cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+}
+
+/// What a run job needs.
+pub struct RunJob {
+    /// The map (start, target, radius included).
+    pub map: GridMap,
+    /// The colony's parameters.
+    pub params: Params,
+    /// The seed of a fresh run.
+    pub seed: u64,
+    /// A colony to go on stepping; `None` starts afresh.
+    pub session: Option<StepSession>,
+    /// Stop after one epoch and hand the colony back.
+    pub step: bool,
+}
+
+/// Starts a colony run on its own thread.
+pub fn spawn_run(ctx: egui::Context, job: RunJob, tx: Sender<Msg>, cancel: Arc<AtomicBool>, generation: u64) {
+    std::thread::spawn(move || {
+        let RunJob { map, params, seed, session, step } = job;
+        let (mut colony, mut rng, offset) = match session {
+            Some(s) => (s.colony, s.rng, s.epochs_done),
+            None => match Colony::new(&map, &params) {
+                Ok(c) => (c, experiment::rng(seed), 0),
+                Err(e) => {
+                    let done = RunDone {
+                        result: Err(e),
+                        pheromone: Vec::new(),
+                        optimal: None,
+                        elapsed_ms: 0.0,
+                        session: None,
+                    };
+                    let _ = tx.send(Msg::RunDone(generation, Box::new(done)));
+                    ctx.request_repaint();
+                    return;
+                }
+            },
+        };
+        let mut obs = RunObserver {
+            tx: tx.clone(),
+            ctx: ctx.clone(),
+            cancel,
+            generation,
+            offset,
+            stop_after: step.then_some(1),
+            seen: 0,
+        };
+        let t0 = Instant::now();
+        let result = colony.run(map.start(), &mut rng, &mut obs);
+        let elapsed_ms = t0.elapsed().as_secs_f64() * 1e3;
+        let optimal = baseline::optimal(&CSpace::new(&map), map.start(), map.target());
+        let pheromone = colony.pheromone().to_vec();
+        let session = step.then(|| StepSession { colony, rng, epochs_done: offset + obs.seen });
+        let done = RunDone { result, pheromone, optimal, elapsed_ms, session };
+        let _ = tx.send(Msg::RunDone(generation, Box::new(done)));
+        ctx.request_repaint();
+    });
+}
+
+/// Reports batch progress and passes on Cancel.
+struct BatchProgress {
+    tx: Sender<Msg>,
+    ctx: egui::Context,
+    cancel: Arc<AtomicBool>,
+    generation: u64,
+    offset: usize,
+    total: usize,
+}
+
+impl Progress for BatchProgress {
+    fn run_done(&mut self, done: usize, _total: usize, _run: Option<&RunSummary>) {
+        let _ = self.tx.send(Msg::ExpProgress(self.generation, self.offset + done, self.total));
+        self.ctx.request_repaint();
+    }
+
+    fn cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+}
+
+/// What a batch job needs.
+pub struct BatchJob {
+    /// The map.
+    pub map: GridMap,
+    /// The parameters (the algorithm is replaced by each of `algorithms`).
+    pub params: Params,
+    /// One experiment per algorithm, in this order.
+    pub algorithms: Vec<Algorithm>,
+    /// First seed.
+    pub seed: u64,
+    /// Runs per algorithm.
+    pub runs: usize,
+}
+
+/// Starts an experiment batch on its own thread.
+pub fn spawn_batch(ctx: egui::Context, job: BatchJob, tx: Sender<Msg>, cancel: Arc<AtomicBool>, generation: u64) {
+    std::thread::spawn(move || {
+        let total = job.runs * job.algorithms.len();
+        let mut out = Vec::new();
+        let mut error = None;
+        for (i, &alg) in job.algorithms.iter().enumerate() {
+            if cancel.load(Ordering::Relaxed) {
+                break;
+            }
+            let mut params = job.params.clone();
+            params.algorithm = alg;
+            params.keep_routes = false;
+            let mut progress = BatchProgress {
+                tx: tx.clone(),
+                ctx: ctx.clone(),
+                cancel: cancel.clone(),
+                generation,
+                offset: i * job.runs,
+                total,
+            };
+            match experiment::run_experiment(&job.map, &params, job.seed, job.runs, &mut progress) {
+                Ok(e) => out.push((alg, e)),
+                Err(e) => {
+                    error = Some(format!("{}: {e}", alg.name()));
+                    break;
+                }
+            }
+        }
+        let result = match error {
+            Some(e) => Err(e),
+            None => Ok(out),
+        };
+        let _ = tx.send(Msg::ExpDone(generation, Box::new(result)));
+        ctx.request_repaint();
+    });
+}

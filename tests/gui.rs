@@ -1,0 +1,267 @@
+//! The window driven through egui_kittest: the real App, widgets found by label.
+
+use std::time::{Duration, Instant};
+
+use acotc::app::{App, Persisted};
+use acotc::map::{Cell, GridMap};
+use egui::{Key, Modifiers, Pos2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::{NodeT, Queryable};
+
+fn harness() -> Harness<'static, App> {
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_accessibility_check(false)
+        .with_max_steps(20)
+        .build_eframe(|cc| App::with_state(cc.egui_ctx.clone(), Persisted::default(), None))
+}
+
+/// Steps the harness until `done` holds, at most `limit` (real time); panics on timeout.
+fn wait_until(h: &mut Harness<'static, App>, limit: Duration, done: impl Fn(&App) -> bool) {
+    let t0 = Instant::now();
+    while !done(h.state()) {
+        assert!(t0.elapsed() < limit, "timed out after {limit:?}");
+        h.step();
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    h.step();
+    h.step();
+}
+
+fn label_text(h: &Harness<'static, App>, prefix: &str) -> String {
+    let node = h.get_by_label_contains(prefix).accesskit_node();
+    node.value().or_else(|| node.label()).unwrap_or_default()
+}
+
+/// A horizontal run of `n` free cells on the map, away from start and target.
+fn free_run(map: &GridMap, n: i32) -> (Cell, Cell) {
+    for y in 5..map.height() as i32 - 5 {
+        for x in 5..map.width() as i32 - 5 - n {
+            if (x..x + n).all(|i| !map.is_obstacle((i, y))) {
+                return ((x, y), (x + n - 1, y));
+            }
+        }
+    }
+    panic!("no free run on the map");
+}
+
+fn press_release(h: &mut Harness<'static, App>, p: Pos2) {
+    h.hover_at(p);
+    h.step();
+    h.drag_at(p);
+    h.step();
+    h.drop_at(p);
+    h.step();
+}
+
+#[test]
+fn paint_by_dragging_then_undo_and_redo() {
+    let mut h = harness();
+    h.get_by_label("Paint").click();
+    h.run_ok();
+    let (a, b) = free_run(h.state().map(), 6);
+    let (pa, pb) = (h.state().cell_pos(a), h.state().cell_pos(b));
+    h.hover_at(pa);
+    h.step();
+    h.drag_at(pa);
+    h.step();
+    for i in 1..=6 {
+        h.hover_at(pa + (pb - pa) * (i as f32 / 6.0));
+        h.step();
+    }
+    h.drop_at(pb);
+    h.run_ok();
+    let map = h.state().map();
+    for x in a.0..=b.0 {
+        assert!(map.is_obstacle((x, a.1)), "cell ({x}, {}) was not painted", a.1);
+    }
+    assert!(h.state().state().dirty);
+
+    h.get_by_label("Undo").click();
+    h.run_ok();
+    for x in a.0..=b.0 {
+        assert!(!h.state().map().is_obstacle((x, a.1)), "undo left ({x}, {})", a.1);
+    }
+    // Ctrl+Shift+Z redoes, Ctrl+Z undoes again.
+    h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    h.run_ok();
+    assert!(h.state().map().is_obstacle(a));
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_ok();
+    assert!(!h.state().map().is_obstacle(a));
+}
+
+#[test]
+fn set_start_and_target_by_clicking() {
+    let mut h = harness();
+    let (a, b) = free_run(h.state().map(), 8);
+    h.get_by_label("Set start").click();
+    h.run_ok();
+    let p = h.state().cell_pos(a);
+    press_release(&mut h, p);
+    h.run_ok();
+    assert_eq!(h.state().map().start(), a);
+
+    h.get_by_label("Set target").click();
+    h.run_ok();
+    let p = h.state().cell_pos(b);
+    press_release(&mut h, p);
+    h.run_ok();
+    assert_eq!(h.state().map().target(), b);
+    assert!(h.state().state().dirty);
+}
+
+#[test]
+fn preset_run_shows_the_result() {
+    let mut h = harness();
+    assert!(label_text(&h, "Length: ").contains('—'));
+    h.get_by_label("Exp 3b").click();
+    h.run_ok();
+    assert_eq!(h.state().state().params.epochs, 15);
+    assert_eq!(h.state().state().params.gamma, 7);
+    h.get_by_label("Run").click();
+    h.step();
+    assert!(h.state().is_running() || h.state().state().params.epochs > 0);
+    wait_until(&mut h, Duration::from_secs(60), |a| !a.is_running());
+    let length = label_text(&h, "Length: ");
+    assert!(length.contains("cells"), "{length}");
+    assert!(label_text(&h, "Cost: ").chars().any(|c| c.is_ascii_digit()));
+    assert!(label_text(&h, "Optimum: ").contains("cells"));
+    assert!(label_text(&h, "Gap: ").contains('%'));
+    assert!(label_text(&h, "Epochs run: ").contains("best in"));
+    // The replay slider is there once epochs were recorded.
+    assert!(h.query_by_label_contains("Epoch 15").is_some() || h.query_by_label("Play").is_some());
+}
+
+#[test]
+fn step_runs_one_epoch_at_a_time() {
+    let mut h = harness();
+    h.get_by_label("Exp 3c").click();
+    h.run_ok();
+    for n in 1..=2 {
+        h.get_by_label("Step").click();
+        h.step();
+        wait_until(&mut h, Duration::from_secs(30), |a| !a.is_running());
+        let epochs = label_text(&h, "Epochs run: ");
+        assert!(epochs.starts_with(&format!("Epochs run: {n} ")), "{epochs}");
+    }
+}
+
+#[test]
+fn stop_ends_a_long_run_quickly() {
+    let mut h = harness();
+    {
+        let p = &mut h.state_mut().state_mut().params;
+        p.epochs = 1_000_000;
+        p.stop_when_converged = false;
+        p.acceptable_cost = None;
+    }
+    h.get_by_label("Run").click();
+    h.step();
+    // Let some epochs go by.
+    let t0 = Instant::now();
+    while t0.elapsed() < Duration::from_millis(300) {
+        h.step();
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    assert!(h.state().is_running(), "the long run ended on its own");
+    h.get_by_label("Stop").click();
+    let stopped = Instant::now();
+    wait_until(&mut h, Duration::from_secs(2), |a| !a.is_running());
+    assert!(stopped.elapsed() < Duration::from_millis(1500), "stop took {:?}", stopped.elapsed());
+    assert!(label_text(&h, "Epochs run: ").contains("stopped"));
+}
+
+#[test]
+fn errors_show_in_the_window() {
+    let mut h = harness();
+    // Put the start on an obstacle: the run must report it, not panic.
+    let map = h.state().map().clone();
+    let blocked =
+        (0..map.len()).map(|i| map.cell(i)).find(|&c| map.is_obstacle(c)).expect("the default map has obstacles");
+    h.state_mut().apply(acotc::app::Command::SetStart { cell: blocked, begin: true });
+    h.get_by_label("Run").click();
+    h.step();
+    wait_until(&mut h, Duration::from_secs(10), |a| !a.is_running());
+    let err = label_text(&h, "Error: ");
+    assert!(err.contains("start"), "{err}");
+}
+
+#[test]
+fn save_and_open_maps_in_a_temp_dir() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let saved = dir.path().join("mine.json");
+    let mut h = harness();
+    h.get_by_role(egui::accesskit::Role::TextInput).set_text_value_accesskit(&saved.display().to_string());
+    h.run_ok();
+    h.get_by_label("Save to path").click();
+    h.run_ok();
+    assert!(saved.exists(), "{:?}", h.state().message());
+    let back = acotc::map::formats::load(&saved).expect("the saved map loads");
+    assert_eq!(&back, h.state().map());
+    assert!(!h.state().state().dirty);
+
+    // An edit, then opening another map asks first.
+    h.get_by_label("Clear").click();
+    h.run_ok();
+    assert!(h.state().state().dirty);
+    let other = dir.path().join("free.map");
+    let free = GridMap::new(30, 20).expect("valid size");
+    acotc::map::formats::save(&free, &other).expect("save a Moving AI map");
+    h.get_by_role(egui::accesskit::Role::TextInput).set_text_value_accesskit(&other.display().to_string());
+    h.run_ok();
+    h.get_by_label("Open path").click();
+    h.run_ok();
+    assert_eq!(h.state().map().width(), 50, "opened without asking");
+    h.get_by_label("Discard changes").click();
+    h.run_ok();
+    assert_eq!((h.state().map().width(), h.state().map().height()), (30, 20));
+    assert!(!h.state().state().dirty);
+    assert_eq!(h.state().state().recent.first(), Some(&other));
+
+    // A bad file is reported in the window.
+    let bad = dir.path().join("bad.json");
+    std::fs::write(&bad, "{ not a map").expect("write");
+    h.get_by_role(egui::accesskit::Role::TextInput).set_text_value_accesskit(&bad.display().to_string());
+    h.run_ok();
+    h.get_by_label("Open path").click();
+    h.run_ok();
+    assert!(h.state().message().is_some_and(|m| m.contains("cannot open")));
+    assert!(h.query_by_label_contains("cannot open").is_some());
+}
+
+#[test]
+fn experiment_batch_fills_the_table() {
+    let mut h = harness();
+    {
+        let s = h.state_mut().state_mut();
+        s.params = acotc::aco::Preset::Exp3c.params();
+        s.batch.runs = 3;
+    }
+    h.get_by_label("Experiments").click();
+    h.run_ok();
+    h.get_by_label("SACO vs SACOdm").click();
+    h.step();
+    wait_until(&mut h, Duration::from_secs(60), |a| !a.is_batch_running());
+    h.run_ok();
+    assert!(h.query_by_label("Runs succeeded").is_some());
+    assert!(h.query_by_label("Mean gap to optimum").is_some());
+    assert!(h.query_by_label_contains("6 / 6 runs").is_some());
+    assert!(h.query_all_by_label("3 / 3").count() == 2);
+
+    let dir = tempfile::tempdir().expect("temp dir");
+    let csv = dir.path().join("runs.csv");
+    h.state_mut().apply(acotc::app::Command::ExportBatchTo(csv.clone()));
+    let text = std::fs::read_to_string(&csv).expect("csv written");
+    assert_eq!(text.lines().count(), 7, "{text}");
+}
+
+#[test]
+fn export_png_writes_an_image() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let png = dir.path().join("canvas.png");
+    let mut h = harness();
+    h.state_mut().apply(acotc::app::Command::ExportPng(png.clone()));
+    let bytes = std::fs::read(&png).expect("png written");
+    assert_eq!(&bytes[1..4], b"PNG");
+}
