@@ -139,26 +139,9 @@ impl History {
     }
 }
 
-/// SplitMix64: a small deterministic generator for random maps.
-fn splitmix(state: &mut u64) -> u64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
 /// Puts obstacles on `map` with probability `density` per cell (start and target stay free).
 pub fn randomise(map: &mut GridMap, density: f64, seed: u64) {
-    let mut s = seed;
-    let (start, target) = (map.start(), map.target());
-    for y in 0..map.height() as i32 {
-        for x in 0..map.width() as i32 {
-            let u = (splitmix(&mut s) >> 11) as f64 / (1u64 << 53) as f64;
-            let c: Cell = (x, y);
-            map.set_obstacle(c, u < density && c != start && c != target);
-        }
-    }
+    map.randomize(density, seed);
 }
 
 /// The cells of a square brush of side `brush` around `c`.

@@ -176,6 +176,19 @@ impl GridMap {
     pub fn clear(&mut self) {
         self.obstacles.fill(false);
     }
+
+    /// Replaces the obstacles by random ones: each cell is an obstacle with probability
+    /// `density`, except the start and the target. The same seed gives the same map.
+    pub fn randomize(&mut self, density: f64, seed: u64) {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+        let (start, target) = (self.start, self.target);
+        for i in 0..self.obstacles.len() {
+            let c = self.cell(i);
+            let u: f64 = rng.random();
+            self.obstacles[i] = u < density && c != start && c != target;
+        }
+    }
 }
 
 /// The paper's start and target for a map of this size.
@@ -213,6 +226,20 @@ mod tests {
         for i in 0..m.len() {
             assert_eq!(m.index(m.cell(i)), i);
         }
+    }
+
+    #[test]
+    fn random_maps_repeat_by_seed_and_keep_the_ends_free() {
+        let mut a = GridMap::new(40, 30).expect("size");
+        let mut b = a.clone();
+        a.randomize(0.3, 7);
+        b.randomize(0.3, 7);
+        assert_eq!(a, b);
+        assert!(!a.is_obstacle(a.start()) && !a.is_obstacle(a.target()));
+        let share = a.obstacle_count() as f64 / a.len() as f64;
+        assert!((0.25..0.35).contains(&share), "{share}");
+        b.randomize(0.3, 8);
+        assert_ne!(a, b);
     }
 
     #[test]
