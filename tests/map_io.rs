@@ -18,8 +18,10 @@ fn native_save_is_atomic_and_round_trips() {
     m.set_obstacle((4, 4), true);
     formats::save(&m, &path).expect("saves again");
     assert_eq!(formats::load(&path).expect("loads"), m);
-    let names: Vec<String> =
-        std::fs::read_dir(dir.path()).expect("dir").map(|e| e.expect("entry").file_name().to_string_lossy().into()).collect();
+    let names: Vec<String> = std::fs::read_dir(dir.path())
+        .expect("dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into())
+        .collect();
     assert_eq!(names, vec!["lab.json".to_string()]);
 }
 
