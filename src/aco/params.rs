@@ -95,9 +95,13 @@ pub struct Params {
     pub smooth: bool,
 }
 
+/// The recommended settings when no preset is chosen: Experiment 3(b)'s colony (3 ants, 15
+/// epochs, ρ 0.2, α 2, β 1, γ 7) with the route shortcut on. On the 32 × 32 Moving AI maps and the
+/// Dragon Age maps `arena` and `den312d` these answer every query within 1 s at a mean length
+/// within a few percent of the optimum (docs/BENCHMARKS.md).
 impl Default for Params {
     fn default() -> Self {
-        Preset::Exp2.params()
+        Params { smooth: true, ..Preset::Exp3b.params() }
     }
 }
 

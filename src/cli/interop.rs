@@ -1,40 +1,414 @@
 //! `acotc convert` and `acotc scen`: map formats and Moving AI scenario runs (issue 5).
+//!
+//! - `acotc convert IN OUT`: any supported map format to any other, chosen by the file extensions
+//!   (see [`crate::map::formats`] and `docs/FORMATS.md`).
+//! - `acotc scen FILE.scen`: runs every query of a Moving AI scenario file with the optimal baseline
+//!   (checking the file's optimal lengths) or with SACO / SACOdm (success rate and length ratios).
 
+use std::collections::BTreeMap;
 use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 use anyhow::anyhow;
-use clap::Args;
+use clap::{Args, ValueEnum};
+use serde_json::json;
 
-use super::Failure;
+use super::{AcoArgs, Failure, bad, io};
+use crate::aco::{self, Algorithm};
+use crate::baseline;
+use crate::map::formats::{self, Format, LoadOptions, ros, scen::Scenario};
+use crate::map::{CSpace, GridMap};
+
+/// What unknown cells of a ROS map (or bare PGM) become.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Unknown {
+    /// Unknown cells are obstacles (the default).
+    Obstacle,
+    /// Unknown cells are free.
+    Free,
+}
 
 /// `acotc convert IN OUT`.
 #[derive(Debug, Args)]
 pub struct ConvertArgs {
-    /// Input map.
-    pub input: std::path::PathBuf,
-    /// Output map.
-    pub output: std::path::PathBuf,
+    /// Input map: `.json`, `.map`, `.yaml`/`.yml` (ROS), `.pgm`, `.png`, `.jpg`/`.jpeg`.
+    pub input: PathBuf,
+    /// Output map: `.json`, `.map`, `.yaml` (writes the `.pgm` beside it), `.pgm`, `.png`.
+    pub output: PathBuf,
+    /// Robot radius in cm; stored as radius in cells (radius / cell size) in `.json` and `.yaml` output.
+    #[arg(long)]
+    pub radius_cm: Option<f64>,
+    /// Downscale to cells of about this size in cm (blocks of whole cells; any obstacle blocks a cell).
+    #[arg(long)]
+    pub cell_cm: Option<f64>,
+    /// Pictures: pixels darker than this fraction of white are obstacles.
+    #[arg(long, default_value_t = 0.5)]
+    pub threshold: f64,
+    /// Pictures and bare `.pgm`: the size of one pixel in cm.
+    #[arg(long, default_value_t = crate::map::DEFAULT_CELL_CM)]
+    pub pixel_cm: f64,
+    /// ROS maps: what unknown cells become.
+    #[arg(long, value_enum, default_value_t = Unknown::Obstacle)]
+    pub unknown: Unknown,
+}
+
+/// Which planner `acotc scen` runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ScenAlgo {
+    /// The exact optimal baseline (A*): checks every optimal length of the file.
+    Optimal,
+    /// Simple ACO.
+    Saco,
+    /// SACOdm.
+    Sacodm,
 }
 
 /// `acotc scen FILE.scen`.
 #[derive(Debug, Args)]
+#[command(mut_arg("algo", |a| a.long("aco-algo").hide(true)))]
 pub struct ScenArgs {
-    /// Scenario file.
-    pub file: std::path::PathBuf,
+    /// Scenario file (Moving AI `.scen`).
+    pub file: PathBuf,
+    /// The map; by default the one the scenario names, looked up from the scenario file's folder.
+    #[arg(long)]
+    pub map: Option<PathBuf>,
+    /// Planner.
+    #[arg(long = "algo", value_enum, default_value_t = ScenAlgo::Optimal)]
+    pub method: ScenAlgo,
+    /// Colony options (for saco / sacodm).
+    #[command(flatten)]
+    pub aco: AcoArgs,
+    /// Run only the first N scenarios.
+    #[arg(long)]
+    pub limit: Option<usize>,
+    /// Run N scenarios spread evenly over the file (every bucket, short and long queries).
+    #[arg(long, conflicts_with = "limit")]
+    pub sample: Option<usize>,
+    /// ACO: stop a query's colony after the first epoch that ends past this many milliseconds.
+    #[arg(long)]
+    pub query_ms: Option<f64>,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress lines on stderr.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Runs `acotc convert`.
 ///
 /// # Errors
-/// Not available yet.
-pub fn convert(_a: ConvertArgs, _out: &mut dyn Write) -> Result<(), Failure> {
-    Err(super::bad(anyhow!("convert is not available in this build yet")))
+/// A bad-input [`Failure`] (exit 2) naming the file and the problem.
+pub fn convert(a: ConvertArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    let in_format = Format::from_path(&a.input).map_err(bad)?;
+    let out_format = Format::from_path(&a.output).map_err(bad)?;
+    let mut options = LoadOptions::default();
+    options.ros.unknown_is_obstacle = a.unknown == Unknown::Obstacle;
+    options.image.threshold = a.threshold;
+    options.image.pixel_cm = a.pixel_cm;
+    options.cell_cm = a.cell_cm;
+    if !(0.0..=1.0).contains(&a.threshold) {
+        return Err(bad(anyhow!("--threshold {}: must be within 0..=1", a.threshold)));
+    }
+    if !(a.pixel_cm.is_finite() && a.pixel_cm > 0.0) {
+        return Err(bad(anyhow!("--pixel-cm {}: must be a positive number", a.pixel_cm)));
+    }
+    // A ROS input keeps its metadata (origin, thresholds) for a ROS output.
+    let (mut map, meta) = if in_format == Format::Ros {
+        let r = ros::load_with(&a.input, &options.ros).map_err(bad)?;
+        let m = match a.cell_cm {
+            Some(cm) => formats::coarsen(&r.map, cm).map_err(bad)?,
+            None => r.map,
+        };
+        (m, Some(r.meta))
+    } else {
+        (formats::load_with(&a.input, &options).map_err(bad)?, None)
+    };
+    if let Some(cm) = a.radius_cm {
+        if !(cm.is_finite() && cm >= 0.0) {
+            return Err(bad(anyhow!("--radius-cm {cm}: must be a number ≥ 0")));
+        }
+        map.set_robot_radius(cm / map.cell_size_cm()).map_err(bad)?;
+    }
+    match (out_format, meta) {
+        (Format::Ros, Some(meta)) => ros::save_with(&map, &a.output, &meta).map_err(bad)?,
+        _ => formats::save(&map, &a.output).map_err(bad)?,
+    }
+    if matches!(out_format, Format::MovingAi | Format::Pgm | Format::Image) && map.robot_radius() > 0.0 {
+        eprintln!(
+            "note: {} keeps only the obstacles; the robot radius ({:.3} cells) and cell size are not stored",
+            out_format.name(),
+            map.robot_radius()
+        );
+    }
+    writeln!(
+        out,
+        "{} ({}) -> {} ({}): {} × {} cells of {} cm, {} obstacles, robot radius {} cells",
+        a.input.display(),
+        in_format.name(),
+        a.output.display(),
+        out_format.name(),
+        map.width(),
+        map.height(),
+        map.cell_size_cm(),
+        map.obstacle_count(),
+        map.robot_radius()
+    )
+    .map_err(io)?;
+    Ok(())
+}
+
+/// The places where the map a scenario names may be, in the order they are tried.
+pub fn map_candidates(scen_file: &Path, name: &str) -> Vec<PathBuf> {
+    let dir = scen_file.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let base = Path::new(name).file_name().map(PathBuf::from).unwrap_or_else(|| PathBuf::from(name));
+    let sub = dir.file_name().map(PathBuf::from);
+    let mut v = vec![dir.join(name), dir.join(&base)];
+    if let Some(own) = scen_file.file_name().and_then(|f| f.to_str()).and_then(|f| f.strip_suffix(".scen")) {
+        v.push(dir.join(own));
+    }
+    let mut a = Some(dir);
+    for _ in 0..3 {
+        let Some(d) = a.and_then(Path::parent) else { break };
+        let d = if d.as_os_str().is_empty() { Path::new("..") } else { d };
+        v.push(d.join(name));
+        v.push(d.join(&base));
+        v.push(d.join("maps").join(name));
+        v.push(d.join("maps").join(&base));
+        if let Some(s) = &sub {
+            v.push(d.join("maps").join(s).join(&base));
+        }
+        a = Some(d);
+    }
+    let mut seen = std::collections::HashSet::new();
+    v.retain(|p| seen.insert(p.clone()));
+    v
+}
+
+fn find_map(scen_file: &Path, name: &str) -> Result<PathBuf, Failure> {
+    let c = map_candidates(scen_file, name);
+    c.iter().find(|p| p.is_file()).cloned().ok_or_else(|| {
+        let tried: Vec<String> = c.iter().take(6).map(|p| p.display().to_string()).collect();
+        bad(anyhow!(
+            "{}: cannot find the map '{name}' it names (tried {}, …); give it with --map",
+            scen_file.display(),
+            tried.join(", ")
+        ))
+    })
+}
+
+#[derive(Default)]
+struct Bucket {
+    n: usize,
+    ok: usize,
+    ratios: Vec<f64>,
+    mismatches: usize,
+}
+
+struct Deadline {
+    t0: Instant,
+    ms: Option<f64>,
+}
+
+impl aco::Observer for Deadline {
+    fn epoch(&mut self, _r: &aco::EpochRecord) -> aco::Control {
+        match self.ms {
+            Some(ms) if self.t0.elapsed().as_secs_f64() * 1e3 > ms => aco::Control::Stop,
+            _ => aco::Control::Continue,
+        }
+    }
 }
 
 /// Runs `acotc scen`.
 ///
 /// # Errors
-/// Not available yet.
-pub fn scen(_a: ScenArgs, _out: &mut dyn Write) -> Result<(), Failure> {
-    Err(super::bad(anyhow!("scen is not available in this build yet")))
+/// A bad-input [`Failure`] (exit 2) for an unreadable scenario file or map, a scenario made for
+/// another map size, bad options; exit 1 when `--algo optimal` finds a mismatch.
+pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    let mut scens = formats::scen::load(&a.file).map_err(bad)?;
+    if let Some(n) = a.limit {
+        scens.truncate(n);
+    }
+    if let Some(n) = a.sample
+        && n < scens.len()
+    {
+        let len = scens.len();
+        scens = (0..n).map(|i| scens[i * len / n].clone()).collect();
+    }
+    let mut params = a.aco.params();
+    params.algorithm = match a.method {
+        ScenAlgo::Saco => Algorithm::Saco,
+        ScenAlgo::Sacodm | ScenAlgo::Optimal => Algorithm::Sacodm,
+    };
+    params.keep_routes = false;
+    if a.method != ScenAlgo::Optimal {
+        params.validate().map_err(Failure::from)?;
+    }
+    let mut maps: BTreeMap<String, (PathBuf, GridMap, CSpace)> = BTreeMap::new();
+    let progress = !a.quiet && scens.len() > 1;
+    let total = scens.len();
+    let t_all = Instant::now();
+    let mut last_report = Instant::now();
+    let (mut mismatches, mut succeeded, mut query_ms) = (0usize, 0usize, 0.0f64);
+    let mut ratios = Vec::new();
+    let mut buckets: BTreeMap<u32, Bucket> = BTreeMap::new();
+    let mut failures: Vec<serde_json::Value> = Vec::new();
+    for (i, s) in scens.iter().enumerate() {
+        let key = if a.map.is_some() { String::new() } else { s.map.clone() };
+        if !maps.contains_key(&key) {
+            let path = match &a.map {
+                Some(p) => p.clone(),
+                None => find_map(&a.file, &s.map)?,
+            };
+            let m = formats::load(&path).map_err(bad)?;
+            let cs = CSpace::new(&m);
+            maps.insert(key.clone(), (path, m, cs));
+        }
+        let Some((path, map, cs)) = maps.get(&key) else { continue };
+        if (s.width, s.height) != (map.width(), map.height()) {
+            return Err(bad(anyhow!(
+                "{}, line {}: the scenario is for a {} × {} map, but {} is {} × {}",
+                a.file.display(),
+                s.line,
+                s.width,
+                s.height,
+                path.display(),
+                map.width(),
+                map.height()
+            )));
+        }
+        let b = buckets.entry(s.bucket).or_default();
+        b.n += 1;
+        let t0 = Instant::now();
+        let (length, why) = run_query(&a, &params, map, cs, s, i, t0);
+        query_ms += t0.elapsed().as_secs_f64() * 1e3;
+        let tol = 1e-4 * s.optimal.max(1.0);
+        match length {
+            Some(d) => {
+                succeeded += 1;
+                b.ok += 1;
+                let ratio = if s.optimal > 0.0 {
+                    d / s.optimal
+                } else if d == 0.0 {
+                    1.0
+                } else {
+                    f64::INFINITY
+                };
+                ratios.push(ratio);
+                b.ratios.push(ratio);
+                if a.method == ScenAlgo::Optimal && (d - s.optimal).abs() > tol {
+                    mismatches += 1;
+                    b.mismatches += 1;
+                    failures.push(json!({"line": s.line, "length": d, "optimal": s.optimal}));
+                }
+            }
+            None => {
+                if a.method == ScenAlgo::Optimal {
+                    mismatches += 1;
+                    b.mismatches += 1;
+                }
+                failures.push(json!({"line": s.line, "length": null, "optimal": s.optimal, "why": why}));
+            }
+        }
+        if progress && last_report.elapsed().as_secs_f64() >= 1.0 {
+            last_report = Instant::now();
+            eprintln!("scen: {}/{total} queries, {succeeded} answered, {mismatches} mismatches", i + 1);
+        }
+    }
+    let elapsed_ms = t_all.elapsed().as_secs_f64() * 1e3;
+    let n = scens.len();
+    let mean = |v: &[f64]| if v.is_empty() { None } else { Some(v.iter().sum::<f64>() / v.len() as f64) };
+    let max = |v: &[f64]| v.iter().copied().fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
+    let success_rate = if n > 0 { succeeded as f64 / n as f64 } else { 0.0 };
+    let qps = if query_ms > 0.0 { n as f64 / (query_ms / 1e3) } else { 0.0 };
+    let map_names: Vec<String> = maps.values().map(|(p, _, _)| p.display().to_string()).collect();
+    if a.json {
+        let per_bucket: Vec<serde_json::Value> = buckets
+            .iter()
+            .map(|(k, b)| {
+                json!({"bucket": k, "scenarios": b.n, "answered": b.ok, "mismatches": b.mismatches,
+                       "mean_ratio": mean(&b.ratios), "max_ratio": max(&b.ratios)})
+            })
+            .collect();
+        failures.truncate(50);
+        let v = json!({
+            "file": a.file.display().to_string(),
+            "maps": map_names,
+            "algorithm": match a.method { ScenAlgo::Optimal => "optimal", _ => params.algorithm.name() },
+            "scenarios": n,
+            "answered": succeeded,
+            "mismatches": mismatches,
+            "success_rate": success_rate,
+            "mean_ratio": mean(&ratios),
+            "max_ratio": max(&ratios),
+            "elapsed_ms": elapsed_ms,
+            "query_ms_total": query_ms,
+            "ms_per_query": if n > 0 { query_ms / n as f64 } else { 0.0 },
+            "queries_per_second": qps,
+            "seed": a.aco.seed,
+            "params": if a.method == ScenAlgo::Optimal { serde_json::Value::Null } else { json!(params) },
+            "buckets": per_bucket,
+            "failures": failures,
+        });
+        writeln!(out, "{v}").map_err(io)?;
+    } else {
+        let algo = match a.method {
+            ScenAlgo::Optimal => "optimal",
+            _ => params.algorithm.name(),
+        };
+        writeln!(out, "{algo} on {} ({}): {n} scenarios", a.file.display(), map_names.join(", ")).map_err(io)?;
+        writeln!(
+            out,
+            "  answered {succeeded}/{n} ({:.1}%), mismatches {mismatches}, length ratio mean {:.4} max {:.4}",
+            100.0 * success_rate,
+            mean(&ratios).unwrap_or(f64::NAN),
+            max(&ratios).unwrap_or(f64::NAN)
+        )
+        .map_err(io)?;
+        writeln!(
+            out,
+            "  {:.1} ms in all, {:.3} ms per query, {:.0} queries/s",
+            elapsed_ms,
+            if n > 0 { query_ms / n as f64 } else { 0.0 },
+            qps
+        )
+        .map_err(io)?;
+        for f in failures.iter().take(10) {
+            writeln!(out, "  line {}: length {} vs optimal {}", f["line"], f["length"], f["optimal"]).map_err(io)?;
+        }
+    }
+    if a.method == ScenAlgo::Optimal && mismatches > 0 {
+        return Err(Failure { code: 1, error: anyhow!("{mismatches} of {n} optimal lengths do not match the file") });
+    }
+    Ok(())
+}
+
+fn run_query(
+    a: &ScenArgs,
+    params: &aco::Params,
+    map: &GridMap,
+    cs: &CSpace,
+    s: &Scenario,
+    i: usize,
+    t0: Instant,
+) -> (Option<f64>, Option<String>) {
+    if a.method == ScenAlgo::Optimal {
+        return match baseline::optimal(cs, s.start, s.goal) {
+            Some(o) => (Some(o.length), None),
+            None => (None, Some("no route".into())),
+        };
+    }
+    if s.start == s.goal {
+        return (Some(0.0), None);
+    }
+    let mut m = map.clone();
+    m.set_start(s.start);
+    m.set_target(s.goal);
+    let mut rng = crate::experiment::rng(a.aco.seed.wrapping_add(i as u64));
+    match aco::run(&m, params, &mut rng, &mut Deadline { t0, ms: a.query_ms }) {
+        Ok(r) if !r.path.is_empty() => (Some(r.cost.length), None),
+        Ok(_) => (None, Some("no ant reached the goal".into())),
+        Err(e) => (None, Some(e.to_string())),
+    }
 }

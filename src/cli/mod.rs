@@ -52,7 +52,7 @@ pub enum Command {
 /// The map and what overrides its start, target and robot size.
 #[derive(Debug, Args)]
 pub struct MapArgs {
-    /// Map file: native `.json` or Moving AI `.map`.
+    /// Map file: any supported format (.json, .map, .yaml, .pgm, .png, .jpg); see docs/FORMATS.md.
     pub map: PathBuf,
     /// Start cell `X,Y` (x = column, y = row, 0-based from the top-left).
     #[arg(long, value_parser = parse_cell)]

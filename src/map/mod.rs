@@ -42,7 +42,7 @@ pub enum MapError {
         source: std::io::Error,
     },
     /// The file's extension names no supported format.
-    #[error("{}: unknown map format (expected .json or .map)", path.display())]
+    #[error("{}: unknown map format (expected .json, .map, .yaml/.yml, .pgm, .png, .jpg/.jpeg)", path.display())]
     UnknownFormat {
         /// The file.
         path: PathBuf,

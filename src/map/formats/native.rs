@@ -127,11 +127,30 @@ pub fn parse(text: &str, path: &Path) -> Result<GridMap, MapError> {
         }
     }
     map.set_name(file.name);
-    map.set_cell_size_cm(file.cell_size_cm).map_err(|e| at("cell_size_cm", e))?;
-    map.set_robot_radius(file.robot_radius).map_err(|e| at("robot_radius", e))?;
+    // serde_json's float parser may be one ulp off; the literal, read by `str::parse`, is exact.
+    let cell_size_cm = exact_number(text, "cell_size_cm", file.cell_size_cm);
+    let robot_radius = exact_number(text, "robot_radius", file.robot_radius);
+    map.set_cell_size_cm(cell_size_cm).map_err(|e| at("cell_size_cm", e))?;
+    map.set_robot_radius(robot_radius).map_err(|e| at("robot_radius", e))?;
     map.set_start((file.start[0], file.start[1]));
     map.set_target((file.target[0], file.target[1]));
     Ok(map)
+}
+
+/// The number literal after `"key":` in `text`, parsed exactly, when it is within a few ulps of
+/// `parsed` (the value serde read); otherwise `parsed`.
+fn exact_number(text: &str, key: &str, parsed: f64) -> f64 {
+    let pat = format!("\"{key}\"");
+    let Some(i) = text.find(&pat) else { return parsed };
+    let rest = text[i + pat.len()..].trim_start();
+    let Some(rest) = rest.strip_prefix(':') else { return parsed };
+    let rest = rest.trim_start();
+    let end =
+        rest.find(|c: char| !(c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-'))).unwrap_or(rest.len());
+    match rest[..end].parse::<f64>() {
+        Ok(v) if (v - parsed).abs() <= 4.0 * f64::EPSILON * parsed.abs().max(f64::MIN_POSITIVE) => v,
+        _ => parsed,
+    }
 }
 
 #[cfg(test)]
