@@ -6,8 +6,10 @@
 # the window to OUT.png. Installs Xvfb, ImageMagick and Mesa with apt-get when they are missing.
 #
 # Environment: ACOTC_AUTORUN (exp1 exp2 exp3a exp3b exp3c), WAIT (seconds before the capture, 10),
-# SIZE (1280x800), DISPLAY_NUM (99); the app also reads ACOTC_MAP=FILE, ACOTC_HEATMAP=1 and
-# ACOTC_TAB=fuzzy|experiments.
+# SIZE (1280x800), DISPLAY_NUM (99); the app also reads ACOTC_MAP=FILE, ACOTC_HEATMAP=1,
+# ACOTC_TAB=fuzzy|experiments|robot, ACOTC_AUTONAV=sim (a simulated Mode II navigation with a hidden
+# obstacle on the way; ACOTC_NAV_SPEED, default 4× real time) and ACOTC_FRAME_LOG=1 (frame statistics
+# on stderr, kept in the app log).
 set -euo pipefail
 
 out=${1:?usage: scripts/screenshot.sh OUT.png}

@@ -4,6 +4,7 @@
 //! - [`aco`]: the SACO / SACOdm ant colony planner.
 //! - [`fuzzy`]: Mamdani fuzzy inference, the Simple Tuning Algorithm, the paper's route-cost FIS.
 //! - [`baseline`]: the exact optimal route under the same rules, for comparison.
+//! - [`robot`]: Mode II: robot link protocol, transports, simulated Boe-Bot, navigator with replanning.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -15,3 +16,4 @@ pub mod cli;
 pub mod experiment;
 pub mod fuzzy;
 pub mod map;
+pub mod robot;

@@ -265,3 +265,103 @@ fn export_png_writes_an_image() {
     let bytes = std::fs::read(&png).expect("png written");
     assert_eq!(&bytes[1..4], b"PNG");
 }
+
+/// Drags from `a` to `b` in `n` steps without releasing; the caller drops.
+fn drag_to(h: &mut Harness<'static, App>, a: Pos2, b: Pos2, n: usize) {
+    h.hover_at(a);
+    h.step();
+    h.drag_at(a);
+    h.step();
+    for i in 1..=n {
+        h.hover_at(a + (b - a) * (i as f32 / n as f32));
+        h.step();
+    }
+}
+
+#[test]
+fn painting_a_512_map_patches_the_texture_and_updates_the_cspace_after_the_stroke() {
+    let mut h = harness();
+    h.state_mut().apply(acotc::app::Command::NewMap(512, 512));
+    h.state_mut().apply(acotc::app::Command::SetRadius(1.0));
+    h.run_ok();
+    h.get_by_label("Paint").click();
+    h.run_ok();
+    let (a, b) = ((200, 250), (300, 250));
+    let (pa, pb) = (h.state().cell_pos(a), h.state().cell_pos(b));
+    let before = h.state().partial_texture_uploads();
+    drag_to(&mut h, pa, pb, 8);
+    // Mid-stroke: the map changed, the texture was patched, and new obstacles are already
+    // inflated incrementally (the C-space stays current while painting obstacles).
+    let painted = (a.0..=b.0).filter(|&x| h.state().map().is_obstacle((x, 250))).count();
+    assert!(painted > 50, "only {painted} cells painted");
+    assert!(h.state().partial_texture_uploads() > before, "no partial texture upload while painting");
+    assert!(h.state().cspace_is_current());
+    h.drop_at(pb);
+    h.run_ok();
+    assert!(h.state().cspace_is_current());
+    assert!(!h.state().cspace_free((250, 251)), "the cell next to the stroke is still free in the C-space");
+
+    // Erasing: the C-space waits for the end of the stroke, then frees the cells.
+    h.get_by_label("Erase").click();
+    h.run_ok();
+    drag_to(&mut h, pa, pb, 8);
+    assert!(!h.state().map().is_obstacle((250, 250)));
+    assert!(!h.state().cspace_is_current(), "the C-space was rebuilt during the erase stroke");
+    h.drop_at(pb);
+    h.run_ok();
+    assert!(h.state().cspace_is_current());
+    assert!(h.state().cspace_free((250, 251)));
+}
+
+#[test]
+fn the_heat_map_follows_the_run_epoch_by_epoch() {
+    let mut h = harness();
+    h.state_mut().state_mut().layers.pheromone = true;
+    h.get_by_label("Exp 3b").click();
+    h.run_ok();
+    let v0 = h.state().pheromone_version();
+    h.get_by_label("Run").click();
+    h.step();
+    wait_until(&mut h, Duration::from_secs(60), |a| !a.is_running());
+    let epochs = h.state().state().params.epochs as u64;
+    // One snapshot per epoch on a small map, plus the final field.
+    assert!(h.state().pheromone_version() - v0 > epochs.min(3), "only {} updates", h.state().pheromone_version() - v0);
+}
+
+#[test]
+fn open_accepts_the_new_formats_or_shows_the_loader_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let pgm = dir.path().join("tiny.pgm");
+    std::fs::write(&pgm, "P2\n6 4\n255\n255 255 255 255 255 255\n255 0 0 255 255 255\n255 255 255 255 255 255\n255 255 255 255 255 255\n").unwrap();
+    let bmp = dir.path().join("tiny.bmp");
+    std::fs::write(&bmp, "BM").unwrap();
+    let mut h = harness();
+    h.state_mut().apply(acotc::app::Command::Open(pgm.clone()));
+    h.run_ok();
+    let m = h.state().message().unwrap_or_default().to_string();
+    let opened = (h.state().map().width(), h.state().map().height()) == (6, 4);
+    assert!(opened || m.starts_with("cannot open"), "neither opened nor an error: {m}");
+    h.state_mut().apply(acotc::app::Command::Open(bmp));
+    h.run_ok();
+    let m = h.state().message().unwrap_or_default().to_string();
+    assert!(m.starts_with("cannot open"), "{m}");
+    h.get_by_label_contains("cannot open");
+}
+
+#[test]
+fn a_big_maze_opens_whole_with_usable_endpoints() {
+    let maze = std::path::Path::new("/work/shared/benchmarks/movingai/maps/mazes/maze512-1-0.map");
+    if !maze.exists() {
+        eprintln!("skipped: {} not here", maze.display());
+        return;
+    }
+    let mut h = harness();
+    h.state_mut().apply(acotc::app::Command::Open(maze.to_path_buf()));
+    h.run_ok();
+    let app = h.state();
+    assert_eq!((app.map().width(), app.map().height()), (512, 512));
+    // Fit to view: both corners of the map are on the canvas.
+    let (a, b) = (app.cell_pos((0, 0)), app.cell_pos((511, 511)));
+    assert!(a.x >= 0.0 && a.y >= 0.0 && b.x <= 1280.0 && b.y <= 800.0, "{a:?} {b:?}");
+    assert!(app.cspace_free(app.map().start()) && app.cspace_free(app.map().target()));
+}

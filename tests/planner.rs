@@ -231,3 +231,25 @@ fn dynamic_obstacle_replans_from_the_robot_cell_with_the_pheromone_kept() {
     check_route(colony.map(), &second.path, here);
     assert!(second.path.iter().all(|c| !ahead.contains(c)), "the new route avoids the obstacle");
 }
+
+#[test]
+fn observer_sees_the_pheromone_after_every_epoch() {
+    struct Field(Vec<Vec<f64>>);
+    impl aco::Observer for Field {
+        fn pheromone(&mut self, epoch: usize, tau: &[f64]) {
+            assert_eq!(epoch, self.0.len());
+            self.0.push(tau.to_vec());
+        }
+    }
+    let map = shipped("cluttered50.json");
+    let mut colony = Colony::new(&map, &Preset::Exp3a.params()).expect("colony");
+    let mut seen = Field(Vec::new());
+    let r = colony.run(map.start(), &mut rng(2), &mut seen).expect("route");
+    assert_eq!(seen.0.len(), r.epochs_run);
+    assert_eq!(seen.0.last().map(Vec::as_slice), Some(colony.pheromone()));
+    // Evaporation: a cell no ant visited keeps τ0 · (1 − ρ)^epochs.
+    let untouched = map.index((49, 0));
+    let p = Preset::Exp3a.params();
+    let want = p.tau0 * (1.0 - p.rho).powi(r.epochs_run as i32);
+    assert!((colony.pheromone()[untouched] - want).abs() < 1e-12 || colony.pheromone()[untouched] > want);
+}

@@ -265,6 +265,7 @@ impl Colony {
                 }
             }
             self.refresh_tau_alpha();
+            observer.pheromone(epoch, &self.tau);
 
             let done: Vec<f64> = costs.iter().flatten().map(|c| c.cost).collect();
             let record = EpochRecord {

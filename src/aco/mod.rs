@@ -94,6 +94,11 @@ pub trait Observer {
     fn cancelled(&self) -> bool {
         false
     }
+    /// Called after every epoch's pheromone update (before [`Observer::epoch`]) with the field
+    /// per cell, row-major, for live heat maps; copy what you need.
+    fn pheromone(&mut self, epoch: usize, tau: &[f64]) {
+        let _ = (epoch, tau);
+    }
 }
 
 /// The observer that watches nothing.

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::Command;
 use super::editor::{Tool, brush_cells, line_cells};
+use super::navigate::NavOverlay;
 use crate::aco::EpochRecord;
 use crate::map::{CSpace, Cell, GridMap};
 
@@ -38,8 +39,10 @@ pub struct Scene<'a> {
     pub map: &'a GridMap,
     /// Its configuration space.
     pub cspace: &'a CSpace,
-    /// Bumped whenever the map changes.
-    pub map_version: u64,
+    /// Bumped whenever the whole map texture must be redrawn (a paint stroke only adds `damage`).
+    pub texture_version: u64,
+    /// Cells changed since the last frame by a paint stroke: an inclusive bounding box.
+    pub damage: Option<(Cell, Cell)>,
     /// Pheromone per cell, if a run left one, and its version.
     pub pheromone: Option<(&'a [f64], u64)>,
     /// The layers.
@@ -56,6 +59,10 @@ pub struct Scene<'a> {
     pub tool: Tool,
     /// Brush side in cells.
     pub brush: usize,
+    /// Mode II: the robot, its trail, reported obstacles and routes.
+    pub nav: Option<NavOverlay<'a>>,
+    /// A click belongs to the navigation (drops an obstacle), not to the editor's tool.
+    pub nav_clicks: bool,
 }
 
 /// Colours of the map texture.
@@ -66,6 +73,14 @@ pub const OBSTACLE: Color32 = Color32::from_rgb(48, 52, 64);
 pub const INFLATED: Color32 = Color32::from_rgb(200, 186, 168);
 /// Best route colour.
 pub const BEST: Color32 = Color32::from_rgb(20, 70, 200);
+/// Mode II route colour.
+pub const ROUTE: Color32 = Color32::from_rgb(0, 150, 170);
+/// Reported obstacle colour.
+pub const REPORTED: Color32 = Color32::from_rgb(220, 30, 30);
+/// Hidden (world-only) obstacle outline colour.
+pub const HIDDEN: Color32 = Color32::from_rgb(150, 60, 200);
+/// The robot's trail colour.
+pub const TRAIL: Color32 = Color32::from_rgb(240, 120, 0);
 /// Optimal route colour.
 pub const OPTIMAL: Color32 = Color32::from_rgb(0, 150, 60);
 
@@ -111,46 +126,68 @@ fn lerp(a: Color32, b: Color32, t: f32) -> Color32 {
     Color32::from_rgb(f(a.r(), b.r()), f(a.g(), b.g()), f(a.b(), b.b()))
 }
 
-/// The map as an image: one pixel per cell, overlays blended in.
-pub fn map_image(map: &GridMap, cspace: &CSpace, layers: &Layers, pheromone: Option<&[f64]>) -> egui::ColorImage {
-    let n = map.len();
+/// The log-scale normalisation of a pheromone field over the free cells: `(ln lo, ln hi)`.
+pub fn pheromone_norm(cspace: &CSpace, pheromone: Option<&[f64]>) -> (f64, f64) {
     let free = cspace.free_mask();
-    let obstacles = map.obstacles();
-    let pher = pheromone.filter(|p| layers.pheromone && p.len() == n);
-    // Log-scale normalisation over the free cells.
-    let (lo, hi) = pher.map_or((0.0, 1.0), |p| {
+    pheromone.filter(|p| p.len() == free.len()).map_or((0.0, 1.0), |p| {
         let mut lo = f64::INFINITY;
         let mut hi = f64::NEG_INFINITY;
-        for (i, &t) in p.iter().enumerate() {
-            if free[i] {
-                lo = lo.min(t);
-                hi = hi.max(t);
-            }
+        for (t, _) in p.iter().zip(free).filter(|(_, f)| **f) {
+            lo = lo.min(*t);
+            hi = hi.max(*t);
         }
         (lo.max(1e-12).ln(), hi.max(1e-12).ln())
-    });
+    })
+}
+
+/// The map as an image: one pixel per cell, overlays blended in.
+pub fn map_image(map: &GridMap, cspace: &CSpace, layers: &Layers, pheromone: Option<&[f64]>) -> egui::ColorImage {
+    let norm = pheromone_norm(cspace, pheromone.filter(|_| layers.pheromone));
+    map_image_region(map, cspace, layers, pheromone, norm, (0, 0), (map.width(), map.height()))
+}
+
+/// The part of [`map_image`] at `(x0, y0)` of size `(w, h)` cells, with a given pheromone
+/// normalisation (so a patch matches the rest of the texture).
+pub fn map_image_region(
+    map: &GridMap,
+    cspace: &CSpace,
+    layers: &Layers,
+    pheromone: Option<&[f64]>,
+    (lo, hi): (f64, f64),
+    (x0, y0): (usize, usize),
+    (w, h): (usize, usize),
+) -> egui::ColorImage {
+    let mw = map.width();
+    let free = cspace.free_mask();
+    let obstacles = map.obstacles();
+    let pher = pheromone.filter(|p| layers.pheromone && p.len() == map.len());
     let span = (hi - lo).max(1e-9);
-    let mut pixels = Vec::with_capacity(n);
-    for i in 0..n {
-        let c = if obstacles[i] {
-            OBSTACLE
-        } else if layers.cspace && !free[i] {
-            INFLATED
-        } else if let Some(p) = pher {
-            let v = ((p[i].max(1e-12).ln() - lo) / span) as f32;
-            lerp(FREE, heat(v), (v * 1.6).min(1.0))
-        } else {
-            FREE
-        };
-        pixels.push(c);
+    let mut pixels = Vec::with_capacity(w * h);
+    for y in y0..y0 + h {
+        for x in x0..x0 + w {
+            let i = y * mw + x;
+            let c = if obstacles[i] {
+                OBSTACLE
+            } else if layers.cspace && !free[i] {
+                INFLATED
+            } else if let Some(p) = pher {
+                let v = ((p[i].max(1e-12).ln() - lo) / span) as f32;
+                lerp(FREE, heat(v), (v * 1.6).min(1.0))
+            } else {
+                FREE
+            };
+            pixels.push(c);
+        }
     }
-    egui::ColorImage::new([map.width(), map.height()], pixels)
+    egui::ColorImage::new([w, h], pixels)
 }
 
 /// View and interaction state of the canvas.
 pub struct Canvas {
     texture: Option<egui::TextureHandle>,
-    texture_key: Option<(u64, u64, bool, bool)>,
+    texture_key: Option<(u64, u64, bool, bool, usize, usize)>,
+    /// The pheromone normalisation of the last full texture build.
+    norm: (f64, f64),
     /// Screen points per cell.
     zoom: f32,
     /// Screen offset of the map's top-left corner from the canvas' top-left corner.
@@ -169,6 +206,8 @@ pub struct Canvas {
     pub hover: Option<Cell>,
     /// The canvas' screen rectangle last frame.
     pub rect_on_screen: Rect,
+    /// How many partial texture uploads were made (for tests and the frame-time readout).
+    pub partial_uploads: u64,
 }
 
 impl Default for Canvas {
@@ -176,6 +215,7 @@ impl Default for Canvas {
         Self {
             texture: None,
             texture_key: None,
+            norm: (0.0, 1.0),
             zoom: 10.0,
             offset: Vec2::ZERO,
             fit: true,
@@ -185,11 +225,17 @@ impl Default for Canvas {
             was_down: false,
             hover: None,
             rect_on_screen: Rect::NOTHING,
+            partial_uploads: 0,
         }
     }
 }
 
 impl Canvas {
+    /// True while a paint or erase stroke is under way.
+    pub fn stroking(&self) -> bool {
+        self.stroke_last.is_some()
+    }
+
     /// Fits the map to the view on the next frame.
     pub fn request_fit(&mut self) {
         self.fit = true;
@@ -221,10 +267,20 @@ impl Canvas {
             self.fit = false;
         }
 
-        // Texture: rebuilt only when the map or an overlay changed.
-        let key = (scene.map_version, scene.pheromone.map_or(0, |p| p.1), scene.layers.cspace, scene.layers.pheromone);
+        // Texture: rebuilt when the map is replaced or an overlay changed; a paint stroke only
+        // uploads the changed rectangle.
+        let key = (
+            scene.texture_version,
+            scene.pheromone.map_or(0, |p| p.1),
+            scene.layers.cspace,
+            scene.layers.pheromone,
+            w,
+            h,
+        );
+        let pher = scene.pheromone.map(|p| p.0);
         if self.texture.is_none() || self.texture_key != Some(key) {
-            let img = map_image(map, scene.cspace, scene.layers, scene.pheromone.map(|p| p.0));
+            self.norm = pheromone_norm(scene.cspace, pher.filter(|_| scene.layers.pheromone));
+            let img = map_image_region(map, scene.cspace, scene.layers, pher, self.norm, (0, 0), (w, h));
             match &mut self.texture {
                 Some(t) => t.set(img, egui::TextureOptions::NEAREST),
                 None => {
@@ -232,6 +288,14 @@ impl Canvas {
                 }
             }
             self.texture_key = Some(key);
+        } else if let (Some((a, b)), Some(t)) = (scene.damage, &mut self.texture) {
+            let clamp = |v: i32, n: usize| v.clamp(0, n as i32 - 1) as usize;
+            let (x0, x1) = (clamp(a.0.min(b.0), w), clamp(a.0.max(b.0), w));
+            let (y0, y1) = (clamp(a.1.min(b.1), h), clamp(a.1.max(b.1), h));
+            let size = (x1 - x0 + 1, y1 - y0 + 1);
+            let img = map_image_region(map, scene.cspace, scene.layers, pher, self.norm, (x0, y0), size);
+            t.set_partial([x0, y0], img, egui::TextureOptions::NEAREST);
+            self.partial_uploads += 1;
         }
 
         // Zoom about the mouse, pan with middle/right drag, Space+drag or the Pan tool.
@@ -277,6 +341,18 @@ impl Canvas {
         if space || scene.tool == Tool::Pan {
             self.stroke_last = None;
             return None;
+        }
+        if scene.nav_clicks {
+            self.stroke_last = None;
+            self.rect = None;
+            let c = pos.filter(|&c| map.contains(c))?;
+            if !begin {
+                return None;
+            }
+            let mut cells = Vec::new();
+            brush_cells(c, scene.brush, &mut cells);
+            cells.retain(|&c| map.contains(c));
+            return Some(Command::NavClick(cells));
         }
         match scene.tool {
             Tool::Paint | Tool::Erase => {
@@ -422,6 +498,10 @@ impl Canvas {
             painter.text(p, egui::Align2::CENTER_CENTER, text, font.clone(), Color32::WHITE);
         }
 
+        if let Some(nav) = &scene.nav {
+            paint_nav(&painter, nav, origin, z);
+        }
+
         // Tool previews.
         if let Some((a, b)) = self.rect {
             let r = Rect::from_two_pos(
@@ -439,5 +519,45 @@ impl Canvas {
             let r = Rect::from_min_size(min, Vec2::splat(b as f32 * z));
             painter.rect_stroke(r, 0.0, Stroke::new(1.5, Color32::from_rgb(230, 97, 0)), egui::StrokeKind::Outside);
         }
+    }
+}
+
+/// Draws Mode II: hidden and reported obstacles, every route (older ones faded), the trail and
+/// the robot with its heading.
+fn paint_nav(painter: &egui::Painter, nav: &NavOverlay<'_>, origin: Pos2, z: f32) {
+    let cell_rect = |c: Cell| Rect::from_min_size(origin + vec2(c.0 as f32, c.1 as f32) * z, Vec2::splat(z));
+    let at = |c: Cell| origin + vec2(c.0 as f32 + 0.5, c.1 as f32 + 0.5) * z;
+    let cm = |x: f64, y: f64| origin + vec2((x / nav.cell_cm) as f32, (y / nav.cell_cm) as f32) * z;
+    for &c in nav.hidden {
+        let r = cell_rect(c);
+        painter.rect_filled(r, 0.0, Color32::from_rgba_unmultiplied(150, 60, 200, 90));
+        painter.rect_stroke(r, 0.0, Stroke::new(1.0, HIDDEN), egui::StrokeKind::Inside);
+    }
+    let Some(run) = nav.run else { return };
+    let n = run.routes.len();
+    for (i, route) in run.routes.iter().enumerate() {
+        let last = i + 1 == n;
+        let fade = if last { 1.0 } else { 0.2 + 0.4 * (i as f32 + 1.0) / n as f32 };
+        let width = if last { (z * 0.3).clamp(2.0, 6.0) } else { (z * 0.18).clamp(1.0, 3.5) };
+        let pts: Vec<Pos2> = route.iter().map(|&c| at(c)).collect();
+        painter.add(Shape::line(pts, Stroke::new(width, ROUTE.gamma_multiply(fade))));
+    }
+    for &c in &run.reported {
+        let r = cell_rect(c).expand((z * 0.08).max(1.0));
+        painter.rect_filled(r, 0.0, REPORTED);
+        painter.line_segment([r.left_top(), r.right_bottom()], Stroke::new(1.5, Color32::WHITE));
+        painter.line_segment([r.right_top(), r.left_bottom()], Stroke::new(1.5, Color32::WHITE));
+    }
+    if run.trail.len() >= 2 {
+        let pts: Vec<Pos2> = run.trail.iter().map(|p| cm(p[0], p[1])).collect();
+        painter.add(Shape::line(pts, Stroke::new((z * 0.15).clamp(1.5, 3.0), TRAIL)));
+    }
+    if let Some((x, y, h)) = run.pose {
+        let p = cm(x, y);
+        let r = ((nav.robot_radius as f32 + 0.5) * z).max(7.0);
+        let dir = vec2((h.to_radians().cos()) as f32, (h.to_radians().sin()) as f32);
+        painter.circle(p, r, Color32::from_rgba_unmultiplied(30, 30, 30, 200), Stroke::new(2.0, Color32::WHITE));
+        painter.line_segment([p, p + dir * r * 1.6], Stroke::new(3.0, Color32::from_rgb(255, 210, 0)));
+        painter.circle_filled(p + dir * r * 1.6, 3.0, Color32::from_rgb(255, 210, 0));
     }
 }

@@ -17,11 +17,20 @@ pub fn remember(recent: &mut Vec<PathBuf>, path: &Path) {
     recent.truncate(RECENT);
 }
 
+/// The extensions the Open dialog offers: native JSON, Moving AI `.map`, ROS map_server `.yaml`,
+/// and occupancy images (`.pgm`, `.png`, `.jpg`).
+pub const OPEN_EXTENSIONS: [&str; 7] = ["json", "map", "yaml", "pgm", "png", "jpg", "jpeg"];
+
+/// True when `path` has one of [`OPEN_EXTENSIONS`] (any case).
+pub fn is_map_file(path: &Path) -> bool {
+    path.extension().and_then(|e| e.to_str()).is_some_and(|e| OPEN_EXTENSIONS.iter().any(|x| x.eq_ignore_ascii_case(e)))
+}
+
 /// Asks for a map to open (blocks while the native dialog is up).
 pub fn pick_open() -> Option<PathBuf> {
     rfd::FileDialog::new()
         .set_title("Open map")
-        .add_filter("Maps (.json, .map)", &["json", "map"])
+        .add_filter("Maps (.json, .map, .yaml, .pgm, .png, .jpg)", &OPEN_EXTENSIONS)
         .add_filter("All files", &["*"])
         .pick_file()
 }
@@ -120,7 +129,7 @@ impl FilesPanel {
         ui.horizontal(|ui| {
             let label = ui.label(if dirty { "Map file (modified)" } else { "Map file" });
             let edit = egui::TextEdit::singleline(path)
-                .hint_text("path to a .json or .map file")
+                .hint_text("path to a map: .json .map .yaml .pgm .png .jpg")
                 .desired_width(ui.available_width() - 190.0);
             let r = ui.add(edit).labelled_by(label.id);
             let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));

@@ -11,6 +11,7 @@ mod editor;
 mod experiments;
 mod files;
 mod fuzzy_panel;
+mod navigate;
 mod plots;
 mod run_panel;
 mod worker;
@@ -35,6 +36,8 @@ use editor::{EditorPanel, EditorSettings, History};
 use experiments::{BatchSettings, BatchState, ExperimentsPanel};
 use files::{FilesPanel, Picture};
 use fuzzy_panel::FuzzyPanel;
+pub use navigate::{LinkKind, NavCommand, NavSettings};
+use navigate::{NavOverlay, NavPanel};
 use plots::ConvergencePanel;
 use run_panel::{Outcome, Replay, RunPanel, RunState};
 use worker::{BatchJob, Msg, RunJob, StepSession};
@@ -49,6 +52,49 @@ pub const TITLE: &str = "ACO Test Center";
 pub fn default_map() -> GridMap {
     native::parse(DEFAULT_MAP, Path::new("assets/default_map.json"))
         .unwrap_or_else(|_| GridMap::new(50, 50).expect("50 × 50 is a supported map size"))
+}
+
+/// The free C-space cell nearest to `from` (breadth-first over the grid), if any.
+fn nearest_free(cs: &CSpace, map: &GridMap, from: Cell, avoid: Option<Cell>) -> Option<Cell> {
+    let (w, h) = (map.width() as i32, map.height() as i32);
+    let mut seen = vec![false; map.len()];
+    let mut queue = std::collections::VecDeque::new();
+    let from = (from.0.clamp(0, w - 1), from.1.clamp(0, h - 1));
+    seen[map.index(from)] = true;
+    queue.push_back(from);
+    while let Some(c) = queue.pop_front() {
+        if cs.is_free(c) && Some(c) != avoid {
+            return Some(c);
+        }
+        for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
+            let n = (c.0 + dx, c.1 + dy);
+            if map.contains(n) && !seen[map.index(n)] {
+                seen[map.index(n)] = true;
+                queue.push_back(n);
+            }
+        }
+    }
+    None
+}
+
+/// Moves a start or target the robot cannot stand on (a format's default corner on a maze, say)
+/// to the nearest cell it can; returns a note for the status bar ("" when nothing moved).
+fn usable_endpoints(map: &mut GridMap) -> String {
+    let cs = CSpace::new(map);
+    let mut notes = Vec::new();
+    if !cs.is_free(map.start())
+        && let Some(c) = nearest_free(&cs, map, map.start(), Some(map.target()))
+    {
+        notes.push(format!("start moved to ({}, {})", c.0, c.1));
+        map.set_start(c);
+    }
+    if !cs.is_free(map.target())
+        && let Some(c) = nearest_free(&cs, map, map.target(), Some(map.start()))
+    {
+        notes.push(format!("target moved to ({}, {})", c.0, c.1));
+        map.set_target(c);
+    }
+    if notes.is_empty() { String::new() } else { format!(" ({}: the file's cells are blocked)", notes.join(", ")) }
 }
 
 /// Something the user asked for; applied by the app after layout.
@@ -147,6 +193,10 @@ pub enum Command {
     },
     /// Export the batch results to this file (CSV or JSON by extension).
     ExportBatchTo(PathBuf),
+    /// Mode II: open the chooser, start, stop.
+    Nav(NavCommand),
+    /// A click on the map during a navigation (or with the chooser open): these cells.
+    NavClick(Vec<Cell>),
 }
 
 impl Command {
@@ -174,6 +224,8 @@ pub enum Tab {
     Fuzzy,
     /// Seeded batches.
     Experiments,
+    /// Mode II: the robot link and navigation.
+    Robot,
 }
 
 /// What the window remembers between sessions.
@@ -206,6 +258,8 @@ pub struct Persisted {
     pub show_run_panel: bool,
     /// Show the analysis panel.
     pub show_analysis: bool,
+    /// The robot connection chooser's settings.
+    pub nav: NavSettings,
 }
 
 impl Default for Persisted {
@@ -224,6 +278,7 @@ impl Default for Persisted {
             anim_speed: 30.0,
             show_run_panel: true,
             show_analysis: true,
+            nav: NavSettings::default(),
         }
     }
 }
@@ -235,6 +290,14 @@ pub struct Runtime {
     map_version: u64,
     cspace: CSpace,
     cspace_version: u64,
+    /// Bumped when the whole map texture must be redrawn.
+    texture_version: u64,
+    /// Cells a paint stroke changed since the last frame (inclusive bounding box).
+    damage: Option<(Cell, Cell)>,
+    /// A paint stroke is under way: the C-space is brought up to date when it ends.
+    stroking: bool,
+    /// The obstacle count and the map version it was counted at.
+    obstacle_count: (u64, usize),
     history: History,
     canvas: Canvas,
     editor: EditorPanel,
@@ -243,6 +306,7 @@ pub struct Runtime {
     convergence: ConvergencePanel,
     fuzzy: FuzzyPanel,
     experiments: ExperimentsPanel,
+    nav: NavPanel,
     tx: Sender<Msg>,
     rx: Receiver<Msg>,
     run: RunState,
@@ -261,8 +325,46 @@ pub struct Runtime {
     confirm: Option<Command>,
     allow_close: bool,
     autorun: Option<Preset>,
+    /// Start a simulated navigation at the first frame (`ACOTC_AUTONAV=sim`).
+    autonav: bool,
     frame_ms: f32,
+    /// Smoothed interval between frames (ms).
+    interval_ms: f32,
     last_frame: Option<Instant>,
+    /// `ACOTC_FRAME_LOG=1`: redraw continuously and print frame statistics to stderr.
+    frame_log: Option<FrameLog>,
+}
+
+/// Frame statistics printed every two seconds (`ACOTC_FRAME_LOG=1`, for benchmarks).
+#[derive(Default)]
+struct FrameLog {
+    since: Option<Instant>,
+    ui_ms: Vec<f32>,
+    interval_ms: Vec<f32>,
+}
+
+impl FrameLog {
+    fn record(&mut self, ui_ms: f32, interval_ms: Option<f32>, what: &str) {
+        let since = *self.since.get_or_insert_with(Instant::now);
+        self.ui_ms.push(ui_ms);
+        self.interval_ms.extend(interval_ms);
+        if since.elapsed().as_secs_f32() >= 2.0 {
+            let stats = |v: &mut Vec<f32>| {
+                v.sort_by(f32::total_cmp);
+                let mean = v.iter().sum::<f32>() / v.len().max(1) as f32;
+                let p95 = v.get(v.len() * 95 / 100).copied().unwrap_or(0.0);
+                let max = v.last().copied().unwrap_or(0.0);
+                format!("mean {mean:.2} p95 {p95:.2} max {max:.2}")
+            };
+            eprintln!(
+                "frames {} [{what}] ui ms: {} | interval ms: {}",
+                self.ui_ms.len(),
+                stats(&mut self.ui_ms),
+                stats(&mut self.interval_ms)
+            );
+            *self = Self { since: Some(Instant::now()), ..Self::default() };
+        }
+    }
 }
 
 /// The ACO Test Center application.
@@ -294,7 +396,10 @@ impl App {
     ///
     /// The environment variable `ACOTC_AUTORUN=exp1|exp2|exp3a|exp3b|exp3c` loads that preset and
     /// starts a run at the first frame (used by `scripts/screenshot.sh`); `ACOTC_MAP=FILE` opens
-    /// that map at start; `ACOTC_HEATMAP=1` turns the pheromone layer on; `ACOTC_TAB=fuzzy|experiments` picks the tab.
+    /// that map at start; `ACOTC_HEATMAP=1` turns the pheromone layer on; `ACOTC_TAB=fuzzy|experiments|robot` picks
+    /// the tab; `ACOTC_AUTONAV=sim` starts a simulated navigation (with a hidden obstacle half-way along the shortest
+    /// route, at `ACOTC_NAV_SPEED`× real time, default 4); `ACOTC_FRAME_LOG=1` redraws continuously and prints frame
+    /// statistics to stderr.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
         let state: Persisted = cc.storage.and_then(|s| eframe::get_value(s, eframe::APP_KEY)).unwrap_or_default();
         let autorun = std::env::var("ACOTC_AUTORUN")
@@ -307,10 +412,28 @@ impl App {
         match std::env::var("ACOTC_TAB").as_deref() {
             Ok("fuzzy") => app.state.tab = Tab::Fuzzy,
             Ok("experiments") => app.state.tab = Tab::Experiments,
+            Ok("robot") => app.state.tab = Tab::Robot,
             _ => {}
         }
         if std::env::var_os("ACOTC_HEATMAP").is_some() {
             app.state.layers.pheromone = true;
+        }
+        if let Ok(v) = std::env::var("ACOTC_AUTONAV")
+            && v.trim() == "sim"
+        {
+            app.state.nav.kind = LinkKind::Simulated;
+            app.state.nav.time_scale =
+                std::env::var("ACOTC_NAV_SPEED").ok().and_then(|v| v.trim().parse().ok()).unwrap_or(4.0);
+            app.runtime.autonav = true;
+            // A hidden obstacle half-way along the shortest route, so the robot has to replan.
+            let map = &app.runtime.map;
+            if let Some(opt) = crate::baseline::optimal(&CSpace::new(map), map.start(), map.target()) {
+                let mid = opt.path[opt.path.len() / 2];
+                app.runtime.nav.hidden = vec![mid, (mid.0 + 1, mid.1), (mid.0, mid.1 + 1), (mid.0 + 1, mid.1 + 1)];
+            }
+        }
+        if std::env::var_os("ACOTC_FRAME_LOG").is_some() {
+            app.runtime.frame_log = Some(FrameLog::default());
         }
         app
     }
@@ -339,6 +462,10 @@ impl App {
             map_version: 1,
             cspace,
             cspace_version: 1,
+            texture_version: 1,
+            damage: None,
+            stroking: false,
+            obstacle_count: (0, 0),
             history: History::default(),
             canvas: Canvas::default(),
             editor: EditorPanel,
@@ -347,6 +474,7 @@ impl App {
             convergence: ConvergencePanel,
             fuzzy: FuzzyPanel::default(),
             experiments: ExperimentsPanel,
+            nav: NavPanel::default(),
             tx,
             rx,
             run: RunState::default(),
@@ -365,8 +493,11 @@ impl App {
             confirm: None,
             allow_close: false,
             autorun,
+            autonav: false,
             frame_ms: 0.0,
+            interval_ms: 0.0,
             last_frame: None,
+            frame_log: None,
         };
         Self { state, runtime }
     }
@@ -396,6 +527,41 @@ impl App {
         self.runtime.batch.running
     }
 
+    /// True while a robot navigation is under way.
+    pub fn is_navigating(&self) -> bool {
+        self.runtime.nav.active()
+    }
+
+    /// The current or last navigation's outcome, once it ended.
+    pub fn nav_outcome(&self) -> Option<&crate::robot::navigator::Outcome> {
+        self.runtime.nav.run.as_ref().and_then(|r| r.outcome.as_ref())
+    }
+
+    /// Replans of the current or last navigation.
+    pub fn nav_replans(&self) -> usize {
+        self.runtime.nav.run.as_ref().map_or(0, |r| r.replans)
+    }
+
+    /// The routes of the current or last navigation, oldest first.
+    pub fn nav_routes(&self) -> &[Vec<Cell>] {
+        self.runtime.nav.run.as_ref().map_or(&[], |r| r.routes.as_slice())
+    }
+
+    /// The robot's cell from its last reported pose.
+    pub fn robot_cell(&self) -> Option<Cell> {
+        self.runtime.nav.robot_cell(self.runtime.map.cell_size_cm())
+    }
+
+    /// The navigation's message log.
+    pub fn nav_log(&self) -> &[String] {
+        &self.runtime.nav.log
+    }
+
+    /// Bumped whenever a new pheromone field arrived (per epoch during a run, and at its end).
+    pub fn pheromone_version(&self) -> u64 {
+        self.runtime.pheromone_version
+    }
+
     /// The screen position of a cell's centre on the canvas (as of the last frame).
     pub fn cell_pos(&self, c: Cell) -> egui::Pos2 {
         self.runtime.canvas.cell_center(c)
@@ -416,6 +582,12 @@ impl App {
 
     /// The map changed: new version, stale C-space, stale stepped colony.
     fn map_edited(&mut self) {
+        self.map_painted();
+        self.runtime.texture_version += 1;
+    }
+
+    /// The map changed by a paint stroke: the texture is patched, not rebuilt.
+    fn map_painted(&mut self) {
         self.runtime.map_version += 1;
         self.state.dirty = true;
         self.runtime.session = None;
@@ -423,10 +595,27 @@ impl App {
     }
 
     fn refresh_cspace(&mut self) {
-        if self.runtime.cspace_version != self.runtime.map_version {
-            self.runtime.cspace = CSpace::new(&self.runtime.map);
-            self.runtime.cspace_version = self.runtime.map_version;
+        let r = &mut self.runtime;
+        if r.cspace_version != r.map_version {
+            r.cspace = CSpace::new(&r.map);
+            r.cspace_version = r.map_version;
+            r.texture_version += 1;
         }
+    }
+
+    /// The C-space as of now (a paint stroke defers the full rebuild to its end).
+    pub fn cspace_is_current(&self) -> bool {
+        self.runtime.cspace_version == self.runtime.map_version
+    }
+
+    /// How many times the map texture was patched instead of rebuilt.
+    pub fn partial_texture_uploads(&self) -> u64 {
+        self.runtime.canvas.partial_uploads
+    }
+
+    /// Whether the robot may stand on `c` in the C-space the window shows.
+    pub fn cspace_free(&self, c: Cell) -> bool {
+        self.runtime.cspace.is_free(c)
     }
 
     /// Replaces the map (open, new): no undo, results cleared, view refitted.
@@ -473,19 +662,46 @@ impl App {
     fn apply_confirmed(&mut self, cmd: Command) {
         match cmd {
             Command::Paint { cells, obstacle, begin } => {
+                let r = &mut self.runtime;
+                let in_sync = r.cspace_version == r.map_version;
                 if begin {
-                    self.runtime.history.push(&self.runtime.map);
+                    r.history.push(&r.map);
+                    r.stroking = true;
                 }
-                let map = &mut self.runtime.map;
-                let mut changed = false;
+                let mut changed = Vec::new();
                 for c in cells {
-                    if map.contains(c) && map.is_obstacle(c) != obstacle {
-                        map.set_obstacle(c, obstacle);
-                        changed = true;
+                    if r.map.contains(c) && r.map.is_obstacle(c) != obstacle {
+                        r.map.set_obstacle(c, obstacle);
+                        changed.push(c);
                     }
                 }
-                if changed || begin {
-                    self.map_edited();
+                if changed.is_empty() {
+                    if begin {
+                        self.map_painted();
+                        if in_sync {
+                            self.runtime.cspace_version = self.runtime.map_version;
+                        }
+                    }
+                    return;
+                }
+                // New obstacles inflate incrementally; erasing frees cells only after a full
+                // rebuild, done once when the stroke ends.
+                let grow = if obstacle {
+                    r.cspace.block(&changed);
+                    r.map.robot_radius().ceil() as i32 + 1
+                } else {
+                    0
+                };
+                let lo = changed.iter().fold((i32::MAX, i32::MAX), |m, c| (m.0.min(c.0), m.1.min(c.1)));
+                let hi = changed.iter().fold((i32::MIN, i32::MIN), |m, c| (m.0.max(c.0), m.1.max(c.1)));
+                let (lo, hi) = ((lo.0 - grow, lo.1 - grow), (hi.0 + grow, hi.1 + grow));
+                r.damage = Some(match r.damage {
+                    Some((a, b)) => ((a.0.min(lo.0), a.1.min(lo.1)), (b.0.max(hi.0), b.1.max(hi.1))),
+                    None => (lo, hi),
+                });
+                self.map_painted();
+                if obstacle && in_sync {
+                    self.runtime.cspace_version = self.runtime.map_version;
                 }
             }
             Command::Rect { a, b, obstacle } => {
@@ -561,8 +777,9 @@ impl App {
                 self.apply_confirmed(Command::NewMap(w, h));
             }
             Command::Open(path) => match formats::load(&path) {
-                Ok(m) => {
-                    self.info(format!("opened {}", path.display()));
+                Ok(mut m) => {
+                    let moved = usable_endpoints(&mut m);
+                    self.info(format!("opened {}{moved}", path.display()));
                     self.replace_map(m, Some(path));
                 }
                 Err(e) => self.error(format!("cannot open: {e}")),
@@ -646,6 +863,39 @@ impl App {
                 Ok(()) => self.info(format!("exported {}", path.display())),
                 Err(e) => self.error(format!("cannot export: {e}")),
             },
+            Command::Nav(NavCommand::Open) => {
+                let r = &mut self.runtime;
+                if r.nav.ports.is_none() {
+                    r.nav.refresh_ports(&r.ctx);
+                }
+                r.nav.chooser_open = true;
+                self.state.tab = Tab::Robot;
+                self.state.show_analysis = true;
+            }
+            Command::Nav(NavCommand::Start) => {
+                let r = &mut self.runtime;
+                r.nav.chooser_open = false;
+                r.nav.start(&r.ctx, &r.map, &self.state.params, self.state.seed, &self.state.nav);
+                self.state.tab = Tab::Robot;
+                self.state.show_analysis = true;
+                self.info("navigation started");
+            }
+            Command::Nav(NavCommand::Stop) => self.runtime.nav.stop(),
+            Command::Nav(NavCommand::KeepObstacles) => {
+                let cells: Vec<Cell> = self.runtime.nav.run.as_ref().map(|r| r.reported.clone()).unwrap_or_default();
+                if !cells.is_empty() {
+                    self.runtime.history.push(&self.runtime.map);
+                    for c in &cells {
+                        self.runtime.map.set_obstacle(*c, true);
+                    }
+                    self.map_edited();
+                    self.info(format!("{} reported obstacle cells put on the map", cells.len()));
+                }
+            }
+            Command::NavClick(cells) => {
+                let r = &mut self.runtime;
+                r.nav.click(&cells, &r.map);
+            }
         }
     }
 
@@ -699,7 +949,11 @@ impl App {
         while let Ok(msg) = self.runtime.rx.try_recv() {
             let r = &mut self.runtime;
             match msg {
-                Msg::Epoch(g, mut rec) if g == r.run_generation => {
+                Msg::Epoch(g, mut rec, snapshot) if g == r.run_generation => {
+                    if let Some(p) = snapshot {
+                        r.pheromone = Some(p);
+                        r.pheromone_version += 1;
+                    }
                     if let Some(prev) = r.run.epochs.last().and_then(|e| e.best_so_far) {
                         rec.best_so_far = Some(rec.best_so_far.map_or(prev, |b| b.min(prev)));
                     }
@@ -840,7 +1094,10 @@ impl App {
         let dropped: Vec<PathBuf> = ctx.input(|i| {
             i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).filter(|p| !p.as_os_str().is_empty()).collect()
         });
-        if let Some(p) = dropped.into_iter().next() {
+        // Prefer a file with a map extension; any other still goes to the loader, which names
+        // the problem in the status bar.
+        let pick = dropped.iter().find(|p| files::is_map_file(p)).or(dropped.first()).cloned();
+        if let Some(p) = pick {
             cmds.push(Command::Open(p));
         }
         cmds
@@ -872,7 +1129,10 @@ impl App {
         ctx.request_repaint();
     }
 
-    fn status_bar(&self, ui: &mut egui::Ui) {
+    fn status_bar(&mut self, ui: &mut egui::Ui) {
+        if self.runtime.obstacle_count.0 != self.runtime.map_version {
+            self.runtime.obstacle_count = (self.runtime.map_version, self.runtime.map.obstacle_count());
+        }
         let r = &self.runtime;
         ui.horizontal(|ui| {
             match r.canvas.hover {
@@ -902,7 +1162,7 @@ impl App {
                 r.map.name(),
                 r.map.width(),
                 r.map.height(),
-                r.map.obstacle_count(),
+                r.obstacle_count.1,
                 r.map.robot_radius()
             ));
             if self.state.dirty {
@@ -917,7 +1177,8 @@ impl App {
                 }
             }
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-                ui.weak(format!("frame {:.1} ms", r.frame_ms));
+                ui.weak(format!("frame {:.1} ms · every {:.0} ms", r.frame_ms, r.interval_ms))
+                    .on_hover_text("Time the app spent building this frame, and the smoothed interval between frames");
             });
         });
     }
@@ -972,8 +1233,17 @@ impl eframe::App for App {
         if self.runtime.confirm.is_none() {
             cmds.extend(self.shortcuts(&ctx));
         }
+        self.runtime.nav.poll();
+        if std::mem::take(&mut self.runtime.autonav) {
+            cmds.push(Command::Nav(NavCommand::Start));
+        }
         self.animate(&ctx);
-        self.refresh_cspace();
+        if self.runtime.stroking && !self.runtime.canvas.stroking() {
+            self.runtime.stroking = false;
+        }
+        if !self.runtime.stroking {
+            self.refresh_cspace();
+        }
 
         egui::Panel::top("menu").show(ui, |ui| {
             let s = &mut self.state;
@@ -998,6 +1268,18 @@ impl eframe::App for App {
                 FilesPanel::layer_toggles(ui, &mut s.layers);
                 if ui.button("Fit").on_hover_text("Fit the map to the window (F)").clicked() {
                     cmds.push(Command::Fit);
+                }
+                ui.separator();
+                let busy = r.nav.active();
+                if ui
+                    .add_enabled(!busy, egui::Button::new("Navigate…"))
+                    .on_hover_text("Mode II: connect to a robot (simulated, serial, Bluetooth LE) and drive the route")
+                    .clicked()
+                {
+                    cmds.push(Command::Nav(NavCommand::Open));
+                }
+                if busy && ui.button("Stop robot").on_hover_text("Tell the robot to halt").clicked() {
+                    cmds.push(Command::Nav(NavCommand::Stop));
                 }
             });
             ui.add_space(2.0);
@@ -1027,6 +1309,7 @@ impl eframe::App for App {
                     ui.selectable_value(&mut s.tab, Tab::Convergence, "Convergence");
                     ui.selectable_value(&mut s.tab, Tab::Fuzzy, "Fuzzy cost");
                     ui.selectable_value(&mut s.tab, Tab::Experiments, "Experiments");
+                    ui.selectable_value(&mut s.tab, Tab::Robot, "Robot");
                 });
                 ui.separator();
                 match s.tab {
@@ -1044,6 +1327,7 @@ impl eframe::App for App {
                             cmds.extend(r.experiments.ui(ui, &mut s.batch, &r.batch, s.params.algorithm));
                         });
                     }
+                    Tab::Robot => cmds.extend(r.nav.ui(ui).map(Command::Nav)),
                 }
             });
         }
@@ -1053,7 +1337,8 @@ impl eframe::App for App {
             let scene = Scene {
                 map: &r.map,
                 cspace: &r.cspace,
-                map_version: r.map_version,
+                texture_version: r.texture_version,
+                damage: r.damage.take(),
                 pheromone: r.pheromone.as_deref().map(|p| (p, r.pheromone_version)),
                 layers: &s.layers,
                 epoch: r.run.epochs.get(r.replay.epoch),
@@ -1062,21 +1347,39 @@ impl eframe::App for App {
                 optimal: r.run.outcome.as_ref().and_then(|o| o.optimal.as_ref()).map(|o| o.path.as_slice()),
                 tool: s.editor.tool,
                 brush: s.editor.brush,
+                nav: Some(NavOverlay {
+                    cell_cm: r.map.cell_size_cm(),
+                    robot_radius: r.map.robot_radius(),
+                    run: r.nav.run.as_ref(),
+                    hidden: &r.nav.hidden,
+                }),
+                nav_clicks: r.nav.wants_clicks(),
             };
             cmds.extend(r.canvas.ui(ui, &scene));
         });
+        cmds.extend(self.runtime.nav.chooser(&ctx, &mut self.state.nav).map(Command::Nav));
         cmds.extend(self.confirm_dialog(&ctx));
 
         for c in cmds {
             self.apply(c);
         }
-        if self.runtime.run.running || self.runtime.batch.running {
+        if self.runtime.run.running || self.runtime.batch.running || self.runtime.nav.active() {
             // Workers repaint on every message; this keeps the spinner turning in between.
             ctx.request_repaint_after(std::time::Duration::from_millis(50));
         }
+        let r = &mut self.runtime;
         let now = Instant::now();
-        self.runtime.frame_ms = (now - t0).as_secs_f32() * 1e3;
-        self.runtime.last_frame = Some(now);
+        r.frame_ms = (now - t0).as_secs_f32() * 1e3;
+        let interval = r.last_frame.map(|l| (t0 - l).as_secs_f32() * 1e3);
+        if let Some(i) = interval {
+            r.interval_ms = if r.interval_ms == 0.0 { i } else { r.interval_ms * 0.9 + i * 0.1 };
+        }
+        r.last_frame = Some(t0);
+        if let Some(log) = &mut r.frame_log {
+            let what = if r.stroking { "painting" } else { "idle" };
+            log.record(r.frame_ms, interval, what);
+            ctx.request_repaint();
+        }
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

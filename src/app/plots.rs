@@ -1,12 +1,35 @@
 //! The convergence plot: best and mean cost per epoch.
 
-use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
+use egui_plot::{GridInput, GridMark, Legend, Line, Plot, PlotPoints, VLine};
 
 use crate::aco::EpochRecord;
 
 /// The convergence panel.
 #[derive(Default)]
 pub struct ConvergencePanel;
+
+/// Whole-epoch ticks on the x axis: a 1-2-5 step of at least one epoch, about `max_ticks` marks
+/// over the visible range (so a 3-epoch run shows 1, 2, 3 and not 1.5, 2.5).
+pub fn epoch_marks(bounds: (f64, f64), max_ticks: usize) -> Vec<GridMark> {
+    let (lo, hi) = (bounds.0.min(bounds.1), bounds.0.max(bounds.1));
+    let span = (hi - lo).max(1.0);
+    let mut step = 1.0;
+    'outer: for decade in [1.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6] {
+        for m in [1.0, 2.0, 5.0] {
+            step = m * decade;
+            if span / step <= max_ticks.max(1) as f64 {
+                break 'outer;
+            }
+        }
+    }
+    let mut marks = Vec::new();
+    let mut v = (lo / step).ceil() * step;
+    while v <= hi && marks.len() < 1000 {
+        marks.push(GridMark { value: v, step_size: step });
+        v += step;
+    }
+    marks
+}
 
 impl ConvergencePanel {
     /// Draws best, mean and best-so-far cost per epoch; marks the shown epoch.
@@ -18,10 +41,28 @@ impl ConvergencePanel {
         let series = |f: fn(&EpochRecord) -> Option<f64>| -> PlotPoints<'static> {
             epochs.iter().filter_map(|e| f(e).map(|v| [e.epoch as f64 + 1.0, v])).collect()
         };
-        Plot::new("convergence")
-            .legend(Legend::default())
+        let last = epochs.last().map_or(1.0, |e| e.epoch as f64 + 1.0);
+        // A flat series (all ants on one route) gets a visible y range, not a 1e-12 wide one.
+        let costs = epochs.iter().flat_map(|e| [e.best_cost, e.mean_cost, e.best_so_far]).flatten();
+        let (lo, hi) = costs.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+        let pad = if lo.is_finite() { (hi.abs() * 0.02).max((hi - lo) * 0.05).max(1e-3) } else { 0.0 };
+        let mut plot = Plot::new("convergence");
+        if lo.is_finite() {
+            plot = plot.include_y(lo - pad).include_y(hi + pad);
+        }
+        plot.legend(Legend::default())
             .x_axis_label("epoch")
             .y_axis_label("cost")
+            .include_x(1.0)
+            .include_x(last.max(2.0))
+            .x_grid_spacer(|input: GridInput| epoch_marks(input.bounds, 8))
+            .x_axis_formatter(|mark, _range| {
+                if mark.value >= 0.5 && (mark.value - mark.value.round()).abs() < 1e-6 {
+                    format!("{}", mark.value.round() as i64)
+                } else {
+                    String::new()
+                }
+            })
             .height(ui.available_height().clamp(160.0, 320.0))
             .show(ui, |p| {
                 p.line(Line::new("best of epoch", series(|e| e.best_cost)).width(2.0));
@@ -31,5 +72,19 @@ impl ConvergencePanel {
                     p.vline(VLine::new("shown epoch", shown as f64 + 1.0).color(egui::Color32::GRAY));
                 }
             });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn short_runs_get_whole_epoch_ticks() {
+        let v: Vec<f64> = epoch_marks((0.8, 3.2), 8).iter().map(|m| m.value).collect();
+        assert_eq!(v, vec![1.0, 2.0, 3.0]);
+        let long = epoch_marks((0.0, 300.0), 8);
+        assert!(long.len() <= 8 && long.iter().all(|m| m.value.fract() == 0.0));
+        assert_eq!(long[1].value - long[0].value, 50.0);
     }
 }

@@ -7,7 +7,13 @@
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Sender;
-use std::time::Instant;
+use std::time::{Duration, Instant};
+
+/// Maps up to this many cells send a pheromone snapshot with every epoch; bigger maps at most
+/// every [`SNAPSHOT_PERIOD`].
+pub const SNAPSHOT_EVERY_EPOCH: usize = 128 * 128;
+/// The shortest interval between two pheromone snapshots of a big map (about 10 Hz).
+pub const SNAPSHOT_PERIOD: Duration = Duration::from_millis(100);
 
 use crate::aco::{Algorithm, Colony, Control, EpochRecord, Observer, Params, PlanError, RunResult};
 use crate::baseline::{self, Optimal};
@@ -40,8 +46,8 @@ pub struct RunDone {
 
 /// What a worker reports.
 pub enum Msg {
-    /// One epoch of the current run finished.
-    Epoch(u64, Box<EpochRecord>),
+    /// One epoch of the current run finished, with a pheromone snapshot when one is due.
+    Epoch(u64, Box<EpochRecord>, Option<Vec<f64>>),
     /// The run finished.
     RunDone(u64, Box<RunDone>),
     /// `done` of `total` runs of an experiment batch finished.
@@ -59,13 +65,44 @@ struct RunObserver {
     offset: usize,
     stop_after: Option<usize>,
     seen: usize,
+    pheromone: PheromoneSnapshots,
+}
+
+/// Copies of the colony's pheromone field for the live heat map: every epoch on small maps,
+/// at most [`SNAPSHOT_PERIOD`] apart on big ones (the colony hands the field over after each
+/// epoch's update through [`Observer::pheromone`]).
+#[derive(Default)]
+pub struct PheromoneSnapshots {
+    pending: Option<Vec<f64>>,
+    last_sent: Option<Instant>,
+}
+
+impl PheromoneSnapshots {
+    /// Keeps a copy of `tau` when one is due.
+    pub fn offer(&mut self, tau: &[f64]) {
+        let due = tau.len() <= SNAPSHOT_EVERY_EPOCH || self.last_sent.is_none_or(|t| t.elapsed() >= SNAPSHOT_PERIOD);
+        if due {
+            self.last_sent = Some(Instant::now());
+            self.pending = Some(tau.to_vec());
+        }
+    }
+
+    /// The copy kept since the last call, if any.
+    pub fn take(&mut self) -> Option<Vec<f64>> {
+        self.pending.take()
+    }
 }
 
 impl Observer for RunObserver {
+    fn pheromone(&mut self, _epoch: usize, tau: &[f64]) {
+        self.pheromone.offer(tau);
+    }
+
     fn epoch(&mut self, record: &EpochRecord) -> Control {
         let mut r = record.clone();
         r.epoch += self.offset;
-        let _ = self.tx.send(Msg::Epoch(self.generation, Box::new(r)));
+        let snapshot = self.pheromone.take();
+        let _ = self.tx.send(Msg::Epoch(self.generation, Box::new(r), snapshot));
         self.ctx.request_repaint();
         self.seen += 1;
         if self.cancel.load(Ordering::Relaxed) || self.stop_after.is_some_and(|n| self.seen >= n) {
@@ -124,6 +161,7 @@ pub fn spawn_run(ctx: egui::Context, job: RunJob, tx: Sender<Msg>, cancel: Arc<A
             offset,
             stop_after: step.then_some(1),
             seen: 0,
+            pheromone: PheromoneSnapshots::default(),
         };
         let t0 = Instant::now();
         let result = colony.run(map.start(), &mut rng, &mut obs);
@@ -208,4 +246,24 @@ pub fn spawn_batch(ctx: egui::Context, job: BatchJob, tx: Sender<Msg>, cancel: A
         let _ = tx.send(Msg::ExpDone(generation, Box::new(result)));
         ctx.request_repaint();
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn snapshots_are_throttled_on_big_maps_only() {
+        let mut small = PheromoneSnapshots::default();
+        small.offer(&[1.0; 16]);
+        assert_eq!(small.take(), Some(vec![1.0; 16]));
+        small.offer(&[2.0; 16]);
+        assert_eq!(small.take(), Some(vec![2.0; 16]), "small maps: every epoch");
+        let big = vec![0.5; SNAPSHOT_EVERY_EPOCH + 1];
+        let mut s = PheromoneSnapshots::default();
+        s.offer(&big);
+        assert!(s.take().is_some());
+        s.offer(&big);
+        assert!(s.take().is_none(), "big maps: at most one per period");
+    }
 }

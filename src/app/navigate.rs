@@ -1,0 +1,772 @@
+//! Mode II in the window: the connection chooser, the navigation on a worker thread, the robot,
+//! its trail, reported obstacles and every replanned route on the canvas, a message log and Stop.
+//!
+//! Every radio and simulator call runs on a worker thread (port listing, BLE scan, connecting,
+//! the navigator itself); the UI thread only polls a channel once per frame.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, Sender, channel};
+use std::time::{Duration, Instant};
+
+use serde::{Deserialize, Serialize};
+
+use crate::aco::Params;
+use crate::map::{Cell, GridMap};
+use crate::robot::link::{Framed, RobotLink, mem_pair};
+use crate::robot::navigator::{NavConfig, NavEvent, NavReport, Navigator, Outcome};
+use crate::robot::serial::{self, PortInfo};
+use crate::robot::sim::{self, SimConfig, SimHandle};
+use crate::robot::{ble, protocol::RobotState};
+
+/// How long a BLE scan listens (the start-up has its own 3 s deadline).
+pub const BLE_SCAN_TIME: Duration = Duration::from_secs(4);
+/// Lines kept in the message log.
+pub const LOG_LINES: usize = 400;
+/// Baud rates offered for serial links (the eb500 default first).
+pub const BAUDS: [u32; 5] = [9600, 19200, 38400, 57600, 115_200];
+
+/// Which kind of robot link to open.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LinkKind {
+    /// The in-process simulated Boe-Bot.
+    #[default]
+    Simulated,
+    /// A serial port (Bluetooth SPP, USB serial, a pseudo-terminal).
+    Serial,
+    /// A Bluetooth LE serial service.
+    Ble,
+}
+
+/// The chooser's settings, remembered between sessions.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default)]
+pub struct NavSettings {
+    /// The link kind.
+    pub kind: LinkKind,
+    /// Serial port path (a listed port or typed: `/dev/rfcomm0`, `/dev/pts/N`).
+    pub serial_path: String,
+    /// Serial baud rate.
+    pub baud: u32,
+    /// BLE device name.
+    pub ble_name: String,
+    /// Simulated seconds per real second.
+    pub time_scale: f64,
+}
+
+impl Default for NavSettings {
+    fn default() -> Self {
+        Self {
+            kind: LinkKind::Simulated,
+            serial_path: String::new(),
+            baud: serial::DEFAULT_BAUD,
+            ble_name: String::new(),
+            time_scale: 1.0,
+        }
+    }
+}
+
+/// What the navigation workers report.
+enum NavMsg {
+    Ports(Result<Vec<PortInfo>, String>),
+    Ble(Result<Vec<String>, String>),
+    Connecting(String),
+    Failed(String),
+    Event(NavEvent),
+    Done(Box<NavReport>),
+}
+
+/// A BLE scan's state.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum BleScan {
+    /// Not scanned yet.
+    #[default]
+    Idle,
+    /// Scanning on a worker.
+    Scanning,
+    /// Devices seen.
+    Found(Vec<String>),
+    /// Bluetooth LE could not start or the scan failed.
+    Failed(String),
+}
+
+/// One navigation, from Connect to its end.
+pub struct NavRun {
+    /// What the link is (for the header).
+    pub link: String,
+    /// The connection state, in words.
+    pub state: String,
+    /// The robot's last reported pose: x, y (cm), heading (degrees).
+    pub pose: Option<(f64, f64, f64)>,
+    /// The robot's state as it reported it.
+    pub robot_state: Option<RobotState>,
+    /// Every reported position (cm).
+    pub trail: Vec<[f64; 2]>,
+    /// Every route planned, oldest first.
+    pub routes: Vec<Vec<Cell>>,
+    /// Obstacle cells the robot reported.
+    pub reported: Vec<Cell>,
+    /// Replans after obstacle reports.
+    pub replans: usize,
+    /// Waypoints reached.
+    pub reached_waypoints: usize,
+    /// How it ended, once it has.
+    pub outcome: Option<Outcome>,
+    /// The final report.
+    pub report: Option<Box<NavReport>>,
+    /// The simulated robot, when simulated.
+    sim: Option<SimHandle>,
+    cancel: Arc<AtomicBool>,
+    generation: u64,
+    started: Instant,
+}
+
+impl NavRun {
+    /// True until the navigation ended.
+    pub fn active(&self) -> bool {
+        self.outcome.is_none()
+    }
+
+    /// True when the robot is the in-process simulation (clicks drop obstacles into its world).
+    pub fn simulated(&self) -> bool {
+        self.sim.is_some()
+    }
+}
+
+/// The navigation panel and its workers.
+pub struct NavPanel {
+    /// The chooser window is open.
+    pub chooser_open: bool,
+    /// Serial ports found (`None`: not listed yet).
+    pub ports: Option<Result<Vec<PortInfo>, String>>,
+    /// The BLE scan.
+    pub ble: BleScan,
+    /// Obstacles the simulated robot's world has and the planner's map lacks (placed by clicks
+    /// while the chooser is open, or dropped during a simulated navigation).
+    pub hidden: Vec<Cell>,
+    /// The current or last navigation.
+    pub run: Option<NavRun>,
+    /// The message log, oldest first.
+    pub log: Vec<String>,
+    tx: Sender<(u64, NavMsg)>,
+    rx: Receiver<(u64, NavMsg)>,
+    generation: u64,
+    /// The map's cell size of the current navigation (cm).
+    cell_cm: f64,
+}
+
+impl Default for NavPanel {
+    fn default() -> Self {
+        let (tx, rx) = channel();
+        Self {
+            chooser_open: false,
+            ports: None,
+            ble: BleScan::Idle,
+            hidden: Vec::new(),
+            run: None,
+            log: Vec::new(),
+            tx,
+            rx,
+            generation: 0,
+            cell_cm: 1.0,
+        }
+    }
+}
+
+/// What the panel asks the app for.
+#[must_use]
+#[derive(Clone, Debug, PartialEq)]
+pub enum NavCommand {
+    /// Open the chooser.
+    Open,
+    /// Connect with the chooser's settings and navigate.
+    Start,
+    /// Tell the robot to halt and end the navigation.
+    Stop,
+    /// Put the obstacles the robot reported on the editor's map.
+    KeepObstacles,
+}
+
+fn cell_of(x_cm: f64, y_cm: f64, cell_cm: f64) -> Cell {
+    ((x_cm / cell_cm).floor() as i32, (y_cm / cell_cm).floor() as i32)
+}
+
+/// A line for the log, or `None` for events that are only drawn (poses).
+pub fn describe(e: &NavEvent) -> Option<String> {
+    Some(match e {
+        NavEvent::Planned { route, cells, waypoints, length, replan } => format!(
+            "{} route {route}: {} cells, {} waypoints, length {length:.1}",
+            if *replan { "replanned" } else { "planned" },
+            cells.len(),
+            waypoints.len()
+        ),
+        NavEvent::Connected { link, robot, version } => {
+            format!("connected to {robot} over {link} (protocol v{version})")
+        }
+        NavEvent::Pose { .. } => return None,
+        NavEvent::Reached { index } => format!("waypoint {index} reached"),
+        NavEvent::Obstacle { cell, new } => {
+            format!("obstacle reported at ({}, {}){}", cell.0, cell.1, if *new { "" } else { " (already known)" })
+        }
+        NavEvent::Replanning { from, blocked } => {
+            format!("replanning from ({}, {}); {blocked} cells blocked for the robot", from.0, from.1)
+        }
+        NavEvent::Resumed { why } => format!("robot resumed (it had stopped: {why})"),
+        NavEvent::RobotReset => "the robot reset; sending its pose and route again".into(),
+        NavEvent::RobotError { code } => format!("the robot reported error {code}"),
+        NavEvent::LinkTrouble { why } => format!("link trouble: {why}"),
+        NavEvent::LinkRecovered => "link recovered".into(),
+        NavEvent::Finished { outcome } => format!("finished: {}", outcome_text(outcome)),
+    })
+}
+
+/// An outcome in words.
+pub fn outcome_text(o: &Outcome) -> String {
+    match o {
+        Outcome::Reached => "the robot reached the target".into(),
+        Outcome::NoRoute(why) => format!("no route left ({why}); the robot was told to stop"),
+        Outcome::LinkFailure(why) => format!("link failure: {why}"),
+        Outcome::Cancelled => "stopped by the user; the robot was told to halt".into(),
+    }
+}
+
+impl NavPanel {
+    fn push_log(&mut self, line: String) {
+        let t = self.run.as_ref().map(|r| r.started.elapsed().as_secs_f64());
+        self.log.push(match t {
+            Some(t) => format!("{t:6.1} s  {line}"),
+            None => line,
+        });
+        if self.log.len() > LOG_LINES {
+            self.log.drain(..self.log.len() - LOG_LINES);
+        }
+    }
+
+    /// True while a navigation is under way.
+    pub fn active(&self) -> bool {
+        self.run.as_ref().is_some_and(NavRun::active)
+    }
+
+    /// Lists the serial ports on a worker.
+    pub fn refresh_ports(&mut self, ctx: &egui::Context) {
+        let (tx, ctx) = (self.tx.clone(), ctx.clone());
+        std::thread::spawn(move || {
+            let r = serial::list_ports().map_err(|e| e.to_string());
+            let _ = tx.send((0, NavMsg::Ports(r)));
+            ctx.request_repaint();
+        });
+    }
+
+    /// Scans for BLE devices on a worker (the BLE module enforces its own start-up deadline).
+    pub fn scan_ble(&mut self, ctx: &egui::Context) {
+        if self.ble == BleScan::Scanning {
+            return;
+        }
+        self.ble = BleScan::Scanning;
+        let (tx, ctx) = (self.tx.clone(), ctx.clone());
+        std::thread::spawn(move || {
+            let r = ble::scan(BLE_SCAN_TIME).map_err(|e| e.to_string());
+            let _ = tx.send((0, NavMsg::Ble(r)));
+            ctx.request_repaint();
+        });
+    }
+
+    /// Starts a navigation of `map` with the chooser's settings: connects and runs the navigator
+    /// on a worker thread.
+    pub fn start(&mut self, ctx: &egui::Context, map: &GridMap, params: &Params, seed: u64, s: &NavSettings) {
+        if self.active() {
+            return;
+        }
+        self.generation += 1;
+        self.cell_cm = map.cell_size_cm();
+        let generation = self.generation;
+        let cancel = Arc::new(AtomicBool::new(false));
+        let mut sim_handle = None;
+        let mut params = params.clone();
+        params.keep_routes = false;
+        let link_desc = match s.kind {
+            LinkKind::Simulated => format!("simulated Boe-Bot ({}× real time)", s.time_scale),
+            LinkKind::Serial => format!("serial {} @ {} baud", s.serial_path.trim(), s.baud),
+            LinkKind::Ble => format!("Bluetooth LE {}", s.ble_name.trim()),
+        };
+        // The simulated robot: its world is the map plus the hidden obstacles.
+        let sim_parts = (s.kind == LinkKind::Simulated).then(|| {
+            let mut world = map.clone();
+            for &c in &self.hidden {
+                if world.contains(c) && c != map.start() && c != map.target() {
+                    world.set_obstacle(c, true);
+                }
+            }
+            let mut cfg = SimConfig::new(world);
+            cfg.start = map.start();
+            cfg.time_scale = s.time_scale.clamp(0.1, 100.0);
+            cfg.seed = seed;
+            let (host, robot) = mem_pair();
+            let (handle, _join) = sim::spawn(cfg, Box::new(robot));
+            sim_handle = Some(handle.clone());
+            (host, handle)
+        });
+        let kind = s.kind;
+        let (path, baud, name) = (s.serial_path.trim().to_string(), s.baud, s.ble_name.trim().to_string());
+        let (tx, wctx, flag) = (self.tx.clone(), ctx.clone(), cancel.clone());
+        let map = map.clone();
+        let spawned = std::thread::Builder::new().name("gui-navigate".into()).spawn(move || {
+            let send = |m: NavMsg| {
+                let _ = tx.send((generation, m));
+                wctx.request_repaint();
+            };
+            let (link, sim): (Result<Box<dyn RobotLink>, String>, Option<SimHandle>) = match (kind, sim_parts) {
+                (LinkKind::Simulated, Some((host, handle))) => {
+                    (Ok(Box::new(Framed::new(Box::new(host)))), Some(handle))
+                }
+                (LinkKind::Serial, _) if path.is_empty() => (Err("no serial port chosen".into()), None),
+                (LinkKind::Serial, _) => {
+                    send(NavMsg::Connecting(format!("opening {path} at {baud} baud…")));
+                    (
+                        serial::SerialTransport::open(&path, baud)
+                            .map(|t| Box::new(Framed::new(Box::new(t))) as Box<dyn RobotLink>)
+                            .map_err(|e| e.to_string()),
+                        None,
+                    )
+                }
+                (LinkKind::Ble, _) if name.is_empty() => (Err("no Bluetooth LE device chosen".into()), None),
+                (LinkKind::Ble, _) => {
+                    send(NavMsg::Connecting(format!("connecting to {name} over Bluetooth LE…")));
+                    (
+                        ble::BleTransport::connect(&name)
+                            .map(|t| Box::new(Framed::new(Box::new(t))) as Box<dyn RobotLink>)
+                            .map_err(|e| e.to_string()),
+                        None,
+                    )
+                }
+                (LinkKind::Simulated, None) => (Err("the simulated robot did not start".into()), None),
+            };
+            let mut link = match link {
+                Ok(l) => l,
+                Err(e) => {
+                    send(NavMsg::Failed(e));
+                    return;
+                }
+            };
+            let navigator = match Navigator::new(&map, &params, seed, NavConfig::default()) {
+                Ok(n) => n,
+                Err(e) => {
+                    send(NavMsg::Failed(e.to_string()));
+                    if let Some(h) = &sim {
+                        h.stop.store(true, Ordering::Relaxed);
+                    }
+                    return;
+                }
+            };
+            send(NavMsg::Connecting("handshake…".into()));
+            let report = navigator.run(link.as_mut(), &flag, &mut |e| send(NavMsg::Event(e.clone())));
+            drop(link);
+            if let Some(h) = &sim {
+                h.stop.store(true, Ordering::Relaxed);
+            }
+            send(NavMsg::Done(Box::new(report)));
+        });
+        let state = if spawned.is_ok() { "connecting…".to_string() } else { "could not start a thread".to_string() };
+        self.run = Some(NavRun {
+            link: link_desc.clone(),
+            state,
+            pose: None,
+            robot_state: None,
+            trail: Vec::new(),
+            routes: Vec::new(),
+            reported: Vec::new(),
+            replans: 0,
+            reached_waypoints: 0,
+            outcome: spawned.is_err().then(|| Outcome::LinkFailure("could not start a thread".into())),
+            report: None,
+            sim: sim_handle,
+            cancel,
+            generation,
+            started: Instant::now(),
+        });
+        self.log.clear();
+        self.push_log(format!("navigating with the {link_desc}"));
+    }
+
+    /// Tells the robot to halt: the navigator sends `STOP` and ends.
+    pub fn stop(&mut self) {
+        if let Some(r) = self.run.as_mut().filter(|r| r.active()) {
+            r.cancel.store(true, Ordering::Relaxed);
+            r.state = "stopping…".into();
+            self.push_log("Stop pressed: telling the robot to halt".into());
+        }
+    }
+
+    /// A click on the map: during a simulated navigation it drops obstacles into the robot's
+    /// world; with the chooser open it places or removes hidden obstacles. Returns true when used.
+    pub fn click(&mut self, cells: &[Cell], map: &GridMap) -> bool {
+        let cells: Vec<Cell> =
+            cells.iter().copied().filter(|&c| map.contains(c) && c != map.start() && c != map.target()).collect();
+        if cells.is_empty() {
+            return false;
+        }
+        if let Some(r) = self.run.as_ref().filter(|r| r.active())
+            && let Some(h) = &r.sim
+        {
+            for &c in &cells {
+                h.add_obstacle(c);
+                if !self.hidden.contains(&c) {
+                    self.hidden.push(c);
+                }
+            }
+            let c = cells[0];
+            self.push_log(format!("obstacle dropped at ({}, {}) in the robot's world", c.0, c.1));
+            return true;
+        }
+        if self.chooser_open && !self.active() {
+            let remove = cells.iter().all(|c| self.hidden.contains(c));
+            for c in cells {
+                if remove {
+                    self.hidden.retain(|&h| h != c);
+                } else if !self.hidden.contains(&c) {
+                    self.hidden.push(c);
+                }
+            }
+            return true;
+        }
+        false
+    }
+
+    /// True when a click on the map belongs to the navigation (not to the editor's tool).
+    pub fn wants_clicks(&self) -> bool {
+        self.run.as_ref().is_some_and(|r| r.active() && r.simulated()) || (self.chooser_open && !self.active())
+    }
+
+    /// Takes every message of the workers.
+    pub fn poll(&mut self) {
+        while let Ok((generation, msg)) = self.rx.try_recv() {
+            let current = self.run.as_ref().map_or(0, |r| r.generation);
+            if generation != 0 && generation != current {
+                continue;
+            }
+            match msg {
+                NavMsg::Ports(p) => self.ports = Some(p),
+                NavMsg::Ble(r) => {
+                    self.ble = match r {
+                        Ok(v) => BleScan::Found(v),
+                        Err(e) => BleScan::Failed(e),
+                    }
+                }
+                NavMsg::Connecting(s) => {
+                    if let Some(r) = self.run.as_mut().filter(|r| r.active()) {
+                        r.state = s.clone();
+                    }
+                    self.push_log(s);
+                }
+                NavMsg::Failed(e) => {
+                    if let Some(r) = self.run.as_mut().filter(|r| r.active()) {
+                        r.state = format!("not connected: {e}");
+                        r.outcome = Some(Outcome::LinkFailure(e.clone()));
+                    }
+                    self.push_log(format!("cannot connect: {e}"));
+                }
+                NavMsg::Event(e) => self.event(e),
+                NavMsg::Done(report) => {
+                    if let Some(r) = self.run.as_mut() {
+                        if r.outcome.is_none() {
+                            r.outcome = Some(report.outcome.clone());
+                        }
+                        r.replans = report.replans;
+                        r.report = Some(report);
+                    }
+                }
+            }
+        }
+    }
+
+    fn event(&mut self, e: NavEvent) {
+        let line = describe(&e);
+        let Some(r) = self.run.as_mut() else { return };
+        match e {
+            NavEvent::Planned { cells, replan, .. } => {
+                if replan {
+                    r.replans += 1;
+                }
+                r.routes.push(cells);
+                r.state = "following the route".into();
+            }
+            NavEvent::Connected { link, robot, .. } => {
+                r.trail.clear();
+                r.state = format!("connected to {robot}");
+                r.link = format!("{} · {link}", r.link);
+            }
+            NavEvent::Pose { x_cm, y_cm, heading_deg, state } => {
+                r.pose = Some((x_cm, y_cm, heading_deg));
+                r.robot_state = Some(state);
+                let jump = r.trail.last().map_or(0.0, |p| (p[0] - x_cm).hypot(p[1] - y_cm));
+                if jump > 2.0 * self.cell_cm && r.trail.len() < 3 {
+                    // The pose was set (after the handshake or a reset): a new trail.
+                    r.trail.clear();
+                }
+                if r.trail.is_empty() || jump > 0.2 {
+                    r.trail.push([x_cm, y_cm]);
+                }
+            }
+            NavEvent::Reached { .. } => r.reached_waypoints += 1,
+            NavEvent::Obstacle { cell, .. } => {
+                if !r.reported.contains(&cell) {
+                    r.reported.push(cell);
+                }
+                r.state = "obstacle reported: replanning".into();
+            }
+            NavEvent::LinkTrouble { .. } => r.state = "link trouble: reconnecting…".into(),
+            NavEvent::LinkRecovered => r.state = "connected".into(),
+            NavEvent::RobotReset => r.trail.clear(),
+            NavEvent::Finished { outcome } => {
+                r.state = match &outcome {
+                    Outcome::Reached => "arrived".into(),
+                    Outcome::Cancelled => "stopped".into(),
+                    _ => "ended".into(),
+                };
+                r.outcome = Some(outcome);
+            }
+            _ => {}
+        }
+        if let Some(l) = line {
+            self.push_log(l);
+        }
+    }
+
+    /// The robot's cell, from its last pose.
+    pub fn robot_cell(&self, cell_cm: f64) -> Option<Cell> {
+        self.run.as_ref()?.pose.map(|(x, y, _)| cell_of(x, y, cell_cm))
+    }
+
+    /// The chooser window.
+    pub fn chooser(&mut self, ctx: &egui::Context, s: &mut NavSettings) -> Option<NavCommand> {
+        if !self.chooser_open {
+            return None;
+        }
+        let mut cmd = None;
+        let mut open = true;
+        let mut close = false;
+        egui::Window::new("Navigate: connect to a robot")
+            .open(&mut open)
+            .collapsible(false)
+            .resizable(false)
+            .default_width(380.0)
+            .anchor(egui::Align2::CENTER_TOP, egui::vec2(0.0, 140.0))
+            .show(ctx, |ui| {
+                ui.label("The robot drives the planned route; when it reports an obstacle the planner replans from where it is.");
+                ui.add_space(4.0);
+                ui.horizontal(|ui| {
+                    ui.selectable_value(&mut s.kind, LinkKind::Simulated, "Simulated");
+                    ui.selectable_value(&mut s.kind, LinkKind::Serial, "Serial port");
+                    ui.selectable_value(&mut s.kind, LinkKind::Ble, "Bluetooth LE");
+                });
+                ui.separator();
+                match s.kind {
+                    LinkKind::Simulated => {
+                        ui.label("An in-process Boe-Bot (differential drive, IR sensors) in the current map.");
+                        ui.horizontal(|ui| {
+                            ui.label("Speed");
+                            ui.add(egui::Slider::new(&mut s.time_scale, 0.5..=20.0).logarithmic(true).suffix("× real time"));
+                        });
+                        ui.label(format!(
+                            "Hidden obstacles: {} (in the robot's world, not on the planner's map). Click the map to place or remove one.",
+                            self.hidden.len()
+                        ));
+                        if ui.add_enabled(!self.hidden.is_empty(), egui::Button::new("Clear hidden obstacles")).clicked() {
+                            self.hidden.clear();
+                        }
+                    }
+                    LinkKind::Serial => {
+                        ui.horizontal(|ui| {
+                            ui.label("Ports found:");
+                            if ui.button("Refresh").clicked() {
+                                self.refresh_ports(ctx);
+                            }
+                        });
+                        match &self.ports {
+                            None => {
+                                ui.weak("listing…");
+                            }
+                            Some(Err(e)) => {
+                                ui.colored_label(ui.visuals().error_fg_color, format!("cannot list ports: {e}"));
+                            }
+                            Some(Ok(v)) if v.is_empty() => {
+                                ui.weak("none (type a path below: /dev/rfcomm0, /dev/pts/N, COM3)");
+                            }
+                            Some(Ok(v)) => {
+                                for p in v {
+                                    let on = s.serial_path == p.path;
+                                    if ui.selectable_label(on, format!("{}  ({})", p.path, p.kind)).clicked() {
+                                        s.serial_path = p.path.clone();
+                                    }
+                                }
+                            }
+                        }
+                        ui.horizontal(|ui| {
+                            let l = ui.label("Port");
+                            ui.add(egui::TextEdit::singleline(&mut s.serial_path).hint_text("/dev/rfcomm0").desired_width(180.0))
+                                .labelled_by(l.id);
+                            egui::ComboBox::from_id_salt("baud").selected_text(format!("{} baud", s.baud)).show_ui(ui, |ui| {
+                                for b in BAUDS {
+                                    ui.selectable_value(&mut s.baud, b, format!("{b} baud"));
+                                }
+                            });
+                        });
+                    }
+                    LinkKind::Ble => {
+                        ui.horizontal(|ui| {
+                            let scanning = self.ble == BleScan::Scanning;
+                            if ui.add_enabled(!scanning, egui::Button::new("Scan")).clicked() {
+                                self.scan_ble(ctx);
+                            }
+                            if scanning {
+                                ui.spinner();
+                                ui.label("scanning…");
+                            }
+                        });
+                        match &self.ble {
+                            BleScan::Idle => {
+                                ui.weak("Press Scan to look for devices (Nordic UART or HM-10 serial).");
+                            }
+                            BleScan::Scanning => {}
+                            BleScan::Failed(e) => {
+                                ui.colored_label(ui.visuals().error_fg_color, e);
+                            }
+                            BleScan::Found(v) if v.is_empty() => {
+                                ui.weak("no devices seen");
+                            }
+                            BleScan::Found(v) => {
+                                for n in v {
+                                    if ui.selectable_label(s.ble_name == *n, n).clicked() {
+                                        s.ble_name = n.clone();
+                                    }
+                                }
+                            }
+                        }
+                        ui.horizontal(|ui| {
+                            let l = ui.label("Device");
+                            ui.add(egui::TextEdit::singleline(&mut s.ble_name).hint_text("device name").desired_width(180.0))
+                                .labelled_by(l.id);
+                        });
+                    }
+                }
+                ui.separator();
+                ui.horizontal(|ui| {
+                    let ready = match s.kind {
+                        LinkKind::Simulated => true,
+                        LinkKind::Serial => !s.serial_path.trim().is_empty(),
+                        LinkKind::Ble => !s.ble_name.trim().is_empty(),
+                    };
+                    if ui.add_enabled(ready, egui::Button::new("Connect and navigate")).clicked() {
+                        cmd = Some(NavCommand::Start);
+                        close = true;
+                    }
+                    if ui.button("Cancel").clicked() {
+                        close = true;
+                    }
+                });
+            });
+        if !open || close {
+            self.chooser_open = false;
+        }
+        cmd
+    }
+
+    /// The Robot tab: state, counters, Stop and the log.
+    pub fn ui(&mut self, ui: &mut egui::Ui) -> Option<NavCommand> {
+        let mut cmd = None;
+        if ui
+            .add_enabled(self.active(), egui::Button::new("Halt robot"))
+            .on_hover_text("Tell the robot to halt and end the navigation")
+            .clicked()
+        {
+            cmd = Some(NavCommand::Stop);
+        }
+        match &self.run {
+            None => {
+                ui.weak("No navigation yet. Press Navigate… in the toolbar to connect to the simulated Boe-Bot, a serial port or a Bluetooth LE robot.");
+            }
+            Some(r) => {
+                egui::Grid::new("nav_status").num_columns(2).show(ui, |ui| {
+                    ui.label("Link:");
+                    ui.label(&r.link);
+                    ui.end_row();
+                    ui.label("Connection:");
+                    if r.active() {
+                        ui.horizontal(|ui| {
+                            ui.spinner();
+                            ui.label(format!("State: {}", r.state));
+                        });
+                    } else {
+                        let ok = matches!(r.outcome, Some(Outcome::Reached));
+                        let color = if ok { egui::Color32::from_rgb(30, 150, 60) } else { ui.visuals().warn_fg_color };
+                        ui.colored_label(color, format!("State: {}", r.state));
+                    }
+                    ui.end_row();
+                    ui.label("Robot:");
+                    ui.label(match (r.pose, r.robot_state) {
+                        (Some((x, y, h)), st) => format!(
+                            "({x:.0}, {y:.0}) cm, heading {h:.0}°{}",
+                            st.map(|s| format!(", {s:?}").to_lowercase()).unwrap_or_default()
+                        ),
+                        (None, _) => "—".into(),
+                    });
+                    ui.end_row();
+                    ui.label("Progress:");
+                    ui.label(format!(
+                        "Replans: {} · obstacles reported: {} · waypoints reached: {}",
+                        r.replans,
+                        r.reported.len(),
+                        r.reached_waypoints
+                    ));
+                    ui.end_row();
+                    if let Some(rep) = &r.report {
+                        ui.label("Distance:");
+                        ui.label(format!(
+                            "{:.0} cm in {:.1} s, {} waypoints sent",
+                            rep.distance_cm, rep.elapsed_s, rep.waypoints_sent
+                        ));
+                        ui.end_row();
+                    }
+                });
+                if let Some(o) = &r.outcome {
+                    ui.label(format!("Outcome: {}", outcome_text(o)));
+                }
+                if r.active() && r.simulated() {
+                    ui.weak("Click the map to drop an obstacle in the robot's way (Experiment 4).");
+                }
+                if !r.active() && !r.reported.is_empty() && ui.button("Put reported obstacles on the map").clicked() {
+                    cmd = Some(NavCommand::KeepObstacles);
+                }
+            }
+        }
+        ui.separator();
+        ui.label("Messages");
+        egui::ScrollArea::vertical().stick_to_bottom(true).max_height(ui.available_height() - 4.0).show(ui, |ui| {
+            for l in &self.log {
+                ui.monospace(l);
+            }
+        });
+        cmd
+    }
+}
+
+impl Drop for NavPanel {
+    /// A closing window halts the robot.
+    fn drop(&mut self) {
+        if let Some(r) = &self.run {
+            r.cancel.store(true, Ordering::Relaxed);
+        }
+    }
+}
+
+/// What the canvas draws for Mode II.
+pub struct NavOverlay<'a> {
+    /// The map's cell size (cm): poses are in cm.
+    pub cell_cm: f64,
+    /// The robot's radius in cells (for its disc).
+    pub robot_radius: f64,
+    /// The navigation, if any.
+    pub run: Option<&'a NavRun>,
+    /// Hidden obstacles in the simulated world.
+    pub hidden: &'a [Cell],
+}

@@ -1,0 +1,15 @@
+//! Mode II: the robot link and navigation with dynamic replanning (paper §2, §4.4).
+//!
+//! - [`protocol`]: the line protocol, pure encoding and a streaming decoder (no I/O).
+//! - [`link`]: the [`link::Transport`] and [`link::RobotLink`] traits, framing, the in-process pipe.
+//! - [`serial`]: serial ports (Bluetooth SPP `/dev/rfcomm*`, USB serial, pseudo-terminals).
+//! - [`ble`]: Bluetooth LE serial services (Nordic UART, HM-10), started with a deadline.
+//! - [`sim`]: the simulated Boe-Bot, the executable specification of `firmware/`.
+//! - [`navigator`]: the navigation state machine with replanning.
+
+pub mod ble;
+pub mod link;
+pub mod navigator;
+pub mod protocol;
+pub mod serial;
+pub mod sim;

@@ -1,0 +1,722 @@
+//! Mode II: the navigation state machine (paper §2, §4.4, Experiment 4).
+//!
+//! Plan → connect → handshake (`HELLO`/`WELCOME`) → set the robot's pose → send the route
+//! (`ROUTE`, then a `WP` for every `NEXT` the robot pulls) → `GO` → follow the pose reports → on
+//! `OBST`: put the obstacle on the planner's map (pheromone around it set to the map minimum by
+//! [`Colony::add_obstacles`]), replan from the robot's cell warm-started from the existing
+//! pheromone, send the new route → `DONE` at the target. No route left: `STOP` and say why. A link
+//! that goes silent is reopened; a robot that reset is given its pose and route again; a link that
+//! stays dead ends the navigation with an explanation (the robot halts by itself when its heartbeat
+//! stops). The map with every reported obstacle is kept in the [`NavReport`].
+//!
+//! [`Navigator::run`] blocks; a GUI calls [`spawn`] and reads [`NavEvent`]s from a channel, with a
+//! cancel flag.
+
+use std::collections::VecDeque;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, Receiver};
+use std::time::{Duration, Instant};
+
+use serde::Serialize;
+
+use super::link::{LinkError, RobotLink};
+use super::protocol::{Frame, FromRobot, RobotState, ToRobot, VERSION};
+use crate::aco::{Colony, Observer, Params, PlanError};
+use crate::experiment::SeededRng;
+use crate::map::{Cell, GridMap};
+
+/// Errors of the navigator set-up.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NavError {
+    /// The planner could not be built (bad parameters).
+    #[error("planner: {0}")]
+    Plan(#[from] PlanError),
+}
+
+/// Timing of the navigator (real time).
+#[derive(Clone, Debug)]
+pub struct NavConfig {
+    /// No valid line from the robot for this long counts as a link fault.
+    pub link_timeout: Duration,
+    /// After a link fault, how long to keep trying to reconnect before giving up.
+    pub reconnect_window: Duration,
+    /// How long to wait for the robot to confirm a final `STOP`.
+    pub stop_timeout: Duration,
+    /// Give up after this many replans.
+    pub max_replans: usize,
+    /// Give up after this long in all.
+    pub deadline: Duration,
+}
+
+impl Default for NavConfig {
+    fn default() -> Self {
+        Self {
+            link_timeout: Duration::from_secs(2),
+            reconnect_window: Duration::from_secs(6),
+            stop_timeout: Duration::from_secs(2),
+            max_replans: 200,
+            deadline: Duration::from_secs(600),
+        }
+    }
+}
+
+/// Something that happened during a navigation.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum NavEvent {
+    /// A route was planned.
+    Planned {
+        /// Its id on the wire.
+        route: u8,
+        /// Its cells, from the robot's cell to the target.
+        cells: Vec<Cell>,
+        /// The waypoints sent (corners), cm.
+        waypoints: Vec<[i32; 2]>,
+        /// Its length in cells.
+        length: f64,
+        /// Whether it replaces a route (after an obstacle or a reset).
+        replan: bool,
+    },
+    /// The handshake succeeded.
+    Connected {
+        /// The link.
+        link: String,
+        /// The robot's name.
+        robot: String,
+        /// Its protocol version.
+        version: u16,
+    },
+    /// A pose report.
+    Pose {
+        /// x in cm.
+        x_cm: f64,
+        /// y in cm.
+        y_cm: f64,
+        /// Heading in degrees.
+        heading_deg: f64,
+        /// The robot's state.
+        state: RobotState,
+    },
+    /// A waypoint reached.
+    Reached {
+        /// Its index.
+        index: u16,
+    },
+    /// An obstacle reported.
+    Obstacle {
+        /// Its cell.
+        cell: Cell,
+        /// False when the planner already knew it.
+        new: bool,
+    },
+    /// Replanning from the robot's cell.
+    Replanning {
+        /// The cell planned from.
+        from: Cell,
+        /// Cells that became blocked for the robot.
+        blocked: usize,
+    },
+    /// The robot stopped by itself (heartbeat lost) and is told to resume.
+    Resumed {
+        /// Why it had stopped.
+        why: String,
+    },
+    /// The robot said `HELLO` again mid-route: it reset; it gets its pose and route again.
+    RobotReset,
+    /// The robot reported an error.
+    RobotError {
+        /// Its code.
+        code: u8,
+    },
+    /// The link stopped answering.
+    LinkTrouble {
+        /// Why.
+        why: String,
+    },
+    /// The link works again.
+    LinkRecovered,
+    /// The navigation ended.
+    Finished {
+        /// How.
+        outcome: Outcome,
+    },
+}
+
+/// How a navigation ended.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "result", content = "why", rename_all = "snake_case")]
+pub enum Outcome {
+    /// The robot reached the target.
+    Reached,
+    /// No route is left (or the planner gave up); the robot was told to stop.
+    NoRoute(String),
+    /// The link failed and did not come back.
+    LinkFailure(String),
+    /// Cancelled by the user; the robot was told to stop.
+    Cancelled,
+}
+
+/// An event with the time it happened, seconds since the start.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TimedEvent {
+    /// Seconds since the navigation started.
+    pub t_s: f64,
+    /// The event.
+    #[serde(flatten)]
+    pub event: NavEvent,
+}
+
+/// The result of a navigation.
+#[derive(Clone, Debug, Serialize)]
+pub struct NavReport {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// True when the robot reached the target.
+    pub reached: bool,
+    /// Replans after obstacle reports.
+    pub replans: usize,
+    /// Reported obstacle cells the planner did not know.
+    pub obstacles_reported: usize,
+    /// Distance driven, from the pose reports (cm).
+    pub distance_cm: f64,
+    /// Waypoints sent.
+    pub waypoints_sent: usize,
+    /// Reported poses `[x_cm, y_cm]` in the map frame.
+    pub trajectory: Vec<[f64; 2]>,
+    /// Everything that happened except pose reports.
+    pub events: Vec<TimedEvent>,
+    /// Lines from the robot rejected (checksum, shape).
+    pub rejected_lines: u64,
+    /// Requests the robot repeated (answered from the reply cache).
+    pub repeated_requests: u64,
+    /// Route re-sends after a robot reset.
+    pub recoveries: usize,
+    /// Seconds the navigation took.
+    pub elapsed_s: f64,
+    /// The planner's map with every reported obstacle.
+    #[serde(skip)]
+    pub map: GridMap,
+}
+
+/// Obstacle stops in a row without a new cell before the navigator gives up.
+const STALE_LIMIT: usize = 8;
+
+struct CancelObserver<'a>(&'a AtomicBool);
+impl Observer for CancelObserver<'_> {
+    fn cancelled(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+}
+
+/// The Mode II navigator: owns the colony (map, C-space, pheromone) for the whole navigation.
+pub struct Navigator {
+    colony: Colony,
+    rng: SeededRng,
+    cfg: NavConfig,
+    route_id: u8,
+    waypoints: Vec<[i32; 2]>,
+    route_active: bool,
+    pending: VecDeque<ToRobot>,
+    replan_needed: bool,
+    new_obstacles: Vec<Cell>,
+    last: Option<(Frame<FromRobot>, Frame<ToRobot>)>,
+    pose: Option<[f64; 2]>,
+    heading: f64,
+    welcomed: bool,
+    stale_reports: usize,
+    link_name: String,
+    t0: Instant,
+    report: NavReport,
+}
+
+/// Corners of a route: the first and last cell and every cell where the direction changes.
+pub fn corners(path: &[Cell]) -> Vec<Cell> {
+    let mut out = Vec::new();
+    for (i, &c) in path.iter().enumerate() {
+        let keep = i == 0
+            || i + 1 == path.len()
+            || (c.0 - path[i - 1].0, c.1 - path[i - 1].1) != (path[i + 1].0 - c.0, path[i + 1].1 - c.1);
+        if keep {
+            out.push(c);
+        }
+    }
+    out
+}
+
+impl Navigator {
+    /// A navigator for `map` (start, target, robot radius, cell size) with the colony `params` and
+    /// a seeded generator.
+    ///
+    /// # Errors
+    /// [`NavError::Plan`] for bad parameters.
+    pub fn new(map: &GridMap, params: &Params, seed: u64, cfg: NavConfig) -> Result<Self, NavError> {
+        let colony = Colony::new(map, params)?;
+        Ok(Self {
+            colony,
+            rng: crate::experiment::rng(seed),
+            cfg,
+            route_id: 0,
+            waypoints: Vec::new(),
+            route_active: false,
+            pending: VecDeque::new(),
+            replan_needed: false,
+            new_obstacles: Vec::new(),
+            last: None,
+            pose: None,
+            heading: 0.0,
+            welcomed: false,
+            stale_reports: 0,
+            link_name: String::new(),
+            t0: Instant::now(),
+            report: NavReport {
+                outcome: Outcome::Cancelled,
+                reached: false,
+                replans: 0,
+                obstacles_reported: 0,
+                distance_cm: 0.0,
+                waypoints_sent: 0,
+                trajectory: Vec::new(),
+                events: Vec::new(),
+                rejected_lines: 0,
+                repeated_requests: 0,
+                recoveries: 0,
+                elapsed_s: 0.0,
+                map: map.clone(),
+            },
+        })
+    }
+
+    /// The planner's map as it is now (with reported obstacles).
+    pub fn map(&self) -> &GridMap {
+        self.colony.map()
+    }
+
+    fn cell_cm(&self) -> f64 {
+        self.colony.map().cell_size_cm()
+    }
+
+    fn centre_cm(&self, c: Cell) -> [i32; 2] {
+        let s = self.cell_cm();
+        [((f64::from(c.0) + 0.5) * s).round() as i32, ((f64::from(c.1) + 0.5) * s).round() as i32]
+    }
+
+    fn cell_of(&self, x: f64, y: f64) -> Cell {
+        let s = self.cell_cm();
+        ((x / s).floor() as i32, (y / s).floor() as i32)
+    }
+
+    fn emit(&mut self, on_event: &mut dyn FnMut(&NavEvent), e: NavEvent) {
+        on_event(&e);
+        if !matches!(e, NavEvent::Pose { .. }) {
+            self.report.events.push(TimedEvent { t_s: self.t0.elapsed().as_secs_f64(), event: e });
+        }
+    }
+
+    fn record_pose(&mut self, x: f64, y: f64) {
+        if let Some([px, py]) = self.pose {
+            self.report.distance_cm += (x - px).hypot(y - py);
+        }
+        if self.pose != Some([x, y]) {
+            self.report.trajectory.push([x, y]);
+        }
+        self.pose = Some([x, y]);
+    }
+
+    /// The robot's cell, or the nearest cell it may stand on (within 3 cells).
+    fn plan_from(&self) -> Cell {
+        let Some([x, y]) = self.pose else { return self.colony.map().start() };
+        let c = self.cell_of(x, y);
+        let cs = self.colony.cspace();
+        if cs.is_free(c) {
+            return c;
+        }
+        let mut best = c;
+        let mut best_d = f64::INFINITY;
+        for dy in -3..=3 {
+            for dx in -3..=3 {
+                let n = (c.0 + dx, c.1 + dy);
+                let d = f64::from(dx * dx + dy * dy);
+                if cs.is_free(n) && d < best_d {
+                    best = n;
+                    best_d = d;
+                }
+            }
+        }
+        best
+    }
+
+    /// Plans from `from`; on success the route becomes the current one and `ROUTE`, `GO` are queued.
+    fn plan(
+        &mut self,
+        from: Cell,
+        replan: bool,
+        cancel: &AtomicBool,
+        on_event: &mut dyn FnMut(&NavEvent),
+    ) -> Result<(), String> {
+        let r = self.colony.run(from, &mut self.rng, &mut CancelObserver(cancel)).map_err(|e| e.to_string())?;
+        self.route_id = self.route_id.wrapping_add(1);
+        let cells = corners(&r.path);
+        self.waypoints = cells.iter().map(|&c| self.centre_cm(c)).collect();
+        self.pending.retain(|m| !matches!(m, ToRobot::Route { .. } | ToRobot::Go { .. }));
+        self.pending.push_back(ToRobot::Route { route: self.route_id, count: self.waypoints.len() as u16 });
+        self.pending.push_back(ToRobot::Go { route: self.route_id });
+        self.route_active = true;
+        let e = NavEvent::Planned {
+            route: self.route_id,
+            cells: r.path,
+            waypoints: self.waypoints.clone(),
+            length: r.cost.length,
+            replan,
+        };
+        self.emit(on_event, e);
+        Ok(())
+    }
+
+    /// Runs the navigation over `link` until the robot arrives, no route is left, the link fails
+    /// for good, or `cancel` is set. Every event goes to `on_event` as it happens.
+    pub fn run(
+        mut self,
+        link: &mut dyn RobotLink,
+        cancel: &AtomicBool,
+        on_event: &mut dyn FnMut(&NavEvent),
+    ) -> NavReport {
+        self.t0 = Instant::now();
+        self.link_name = link.describe();
+        let outcome = self.drive(link, cancel, on_event);
+        self.report.rejected_lines = link.rejected();
+        self.report.reached = outcome == Outcome::Reached;
+        self.report.outcome = outcome.clone();
+        self.report.elapsed_s = self.t0.elapsed().as_secs_f64();
+        self.report.map = self.colony.map().clone();
+        self.emit(on_event, NavEvent::Finished { outcome });
+        self.report
+    }
+
+    fn drive(&mut self, link: &mut dyn RobotLink, cancel: &AtomicBool, on_event: &mut dyn FnMut(&NavEvent)) -> Outcome {
+        let start = self.colony.map().start();
+        if let Err(why) = self.plan(start, false, cancel, on_event) {
+            return Outcome::NoRoute(why);
+        }
+        let mut last_rx = Instant::now();
+        let mut last_reopen = Instant::now();
+        let mut trouble: Option<String> = None;
+        // Set when the navigation is over but the robot must first confirm a STOP.
+        let mut finishing: Option<(Outcome, Instant)> = None;
+        loop {
+            if let Some((o, until)) = &finishing
+                && Instant::now() > *until
+            {
+                return o.clone();
+            }
+            if finishing.is_none() {
+                if cancel.load(Ordering::Relaxed) {
+                    finishing = Some(self.stop_robot(Outcome::Cancelled));
+                } else if self.t0.elapsed() > self.cfg.deadline {
+                    let why = format!("gave up after {} s", self.cfg.deadline.as_secs());
+                    finishing = Some(self.stop_robot(Outcome::NoRoute(why)));
+                }
+            }
+            let polled = link.poll(Duration::from_millis(50));
+            match polled {
+                Ok(Some(frame)) => {
+                    last_rx = Instant::now();
+                    if trouble.take().is_some() {
+                        self.emit(on_event, NavEvent::LinkRecovered);
+                    }
+                    if let Some((req, reply)) = &self.last
+                        && *req == frame
+                    {
+                        // The robot did not get our reply: send the same one again.
+                        let reply = reply.clone();
+                        self.report.repeated_requests += 1;
+                        let _ = link.send(&reply);
+                        continue;
+                    }
+                    if let Some((o, _)) = &finishing {
+                        // A new request: the STOP reply was received.
+                        if self.last.as_ref().is_some_and(|(_, r)| r.msg == ToRobot::Stop) {
+                            return o.clone();
+                        }
+                    }
+                    let (reply, done) = self.respond(&frame.msg, cancel, on_event);
+                    if let ToRobot::Waypoint { .. } = reply {
+                        self.report.waypoints_sent += 1;
+                    }
+                    let reply = Frame { seq: frame.seq, msg: reply };
+                    let _ = link.send(&reply);
+                    self.last = Some((frame, reply));
+                    match done {
+                        Some((o, true)) => return o,
+                        Some((o, false)) if finishing.is_none() => {
+                            finishing = Some((o, Instant::now() + self.cfg.stop_timeout));
+                        }
+                        _ => {}
+                    }
+                }
+                Ok(None) => {
+                    let silent = last_rx.elapsed();
+                    if silent > self.cfg.link_timeout {
+                        if trouble.is_none() {
+                            let why = format!("no answer from the robot for {:.1} s", silent.as_secs_f64());
+                            trouble = Some(why.clone());
+                            self.emit(on_event, NavEvent::LinkTrouble { why });
+                        }
+                        // A silent serial link (an rfcomm port whose radio link dropped) is reopened
+                        // now and then; reopening a healthy one only drops a partial line.
+                        if last_reopen.elapsed() > Duration::from_secs(1) {
+                            last_reopen = Instant::now();
+                            let _ = link.reconnect();
+                        }
+                        if let Some(o) = self.check_give_up(silent, &trouble, &finishing, link) {
+                            return o;
+                        }
+                    }
+                }
+                Err(e) => {
+                    if trouble.is_none() {
+                        let why = e.to_string();
+                        trouble = Some(why.clone());
+                        self.emit(on_event, NavEvent::LinkTrouble { why });
+                    }
+                    if last_reopen.elapsed() > Duration::from_millis(300) {
+                        last_reopen = Instant::now();
+                        match link.reconnect() {
+                            Ok(()) => {}
+                            Err(LinkError::NoReconnect(_)) => {}
+                            Err(e) => {
+                                trouble = Some(format!("{} (reconnecting: {e})", trouble.take().unwrap_or_default()))
+                            }
+                        }
+                    } else {
+                        std::thread::sleep(Duration::from_millis(50));
+                    }
+                    if let Some(o) = self.check_give_up(last_rx.elapsed(), &trouble, &finishing, link) {
+                        return o;
+                    }
+                }
+            }
+        }
+    }
+
+    fn check_give_up(
+        &mut self,
+        silent: Duration,
+        trouble: &Option<String>,
+        finishing: &Option<(Outcome, Instant)>,
+        link: &mut dyn RobotLink,
+    ) -> Option<Outcome> {
+        if let Some((o, _)) = finishing {
+            if silent > self.cfg.stop_timeout {
+                return Some(o.clone());
+            }
+            return None;
+        }
+        if silent <= self.cfg.link_timeout + self.cfg.reconnect_window {
+            return None;
+        }
+        // Best effort: an unsolicited STOP, in case the robot still listens.
+        let seq = self.last.as_ref().map_or(0, |(r, _)| r.seq.wrapping_add(1));
+        let _ = link.send(&Frame { seq, msg: ToRobot::Stop });
+        let why = trouble.clone().unwrap_or_else(|| "the link went silent".into());
+        Some(Outcome::LinkFailure(format!(
+            "{why}; gave up after {:.1} s without a valid line (the robot halts by itself when its heartbeat stops)",
+            silent.as_secs_f64()
+        )))
+    }
+
+    fn stop_robot(&mut self, outcome: Outcome) -> (Outcome, Instant) {
+        self.pending.clear();
+        self.pending.push_back(ToRobot::Stop);
+        self.route_active = false;
+        (outcome, Instant::now() + self.cfg.stop_timeout)
+    }
+
+    fn next_pending(&mut self) -> ToRobot {
+        self.pending.pop_front().unwrap_or(ToRobot::Ok)
+    }
+
+    /// The reply to one new request, and whether the navigation ends with it (`true`: at once;
+    /// `false`: once the robot confirms the reply).
+    fn respond(
+        &mut self,
+        msg: &FromRobot,
+        cancel: &AtomicBool,
+        on_event: &mut dyn FnMut(&NavEvent),
+    ) -> (ToRobot, Option<(Outcome, bool)>) {
+        if self.replan_needed && !matches!(msg, FromRobot::Obstacle { .. } | FromRobot::Hello { .. }) {
+            self.replan_needed = false;
+            let cells = std::mem::take(&mut self.new_obstacles);
+            let blocked = self.colony.add_obstacles(&cells).len();
+            self.report.replans += 1;
+            self.stale_reports = if cells.is_empty() { self.stale_reports + 1 } else { 0 };
+            if self.stale_reports >= STALE_LIMIT {
+                let why = format!(
+                    "the robot stopped {STALE_LIMIT} times in a row for obstacles the map already holds (is its pose estimate off?)"
+                );
+                let (o, _) = self.stop_robot(Outcome::NoRoute(why));
+                return (self.next_pending(), Some((o, false)));
+            }
+            let from = self.plan_from();
+            self.emit(on_event, NavEvent::Replanning { from, blocked });
+            if self.report.replans > self.cfg.max_replans {
+                let (o, _) =
+                    self.stop_robot(Outcome::NoRoute(format!("gave up after {} replans", self.cfg.max_replans)));
+                return (self.next_pending(), Some((o, false)));
+            }
+            if let Err(why) = self.plan(from, true, cancel, on_event) {
+                let (o, _) = self.stop_robot(Outcome::NoRoute(format!("after the reported obstacles: {why}")));
+                return (self.next_pending(), Some((o, false)));
+            }
+        }
+        match msg {
+            FromRobot::Hello { version, name } => {
+                if *version != VERSION {
+                    let why = format!("the robot speaks protocol version {version}, this host speaks {VERSION}");
+                    return (ToRobot::Error { code: 3 }, Some((Outcome::LinkFailure(why), true)));
+                }
+                if self.welcomed {
+                    self.emit(on_event, NavEvent::RobotReset);
+                    self.report.recoveries += 1;
+                    self.pending.clear();
+                    let [x, y] = self.pose.map_or_else(
+                        || self.centre_cm(self.colony.map().start()),
+                        |[x, y]| [x.round() as i32, y.round() as i32],
+                    );
+                    self.pending.push_back(ToRobot::SetPose {
+                        x_cm: x,
+                        y_cm: y,
+                        heading_deg: self.heading.round() as i32,
+                    });
+                    let from = self.plan_from();
+                    if let Err(why) = self.plan(from, true, cancel, on_event) {
+                        let (o, _) = self.stop_robot(Outcome::NoRoute(why));
+                        self.pending.push_front(ToRobot::Welcome { version: VERSION });
+                        return (self.next_pending(), Some((o, false)));
+                    }
+                } else {
+                    self.welcomed = true;
+                    let link = self.link_name.clone();
+                    self.emit(on_event, NavEvent::Connected { link, robot: name.clone(), version: *version });
+                    let [x, y] = self.centre_cm(self.colony.map().start());
+                    self.pending.push_front(ToRobot::SetPose { x_cm: x, y_cm: y, heading_deg: 0 });
+                }
+                (ToRobot::Welcome { version: VERSION }, None)
+            }
+            FromRobot::Pose { x_cm, y_cm, heading_deg, state } => {
+                let (x, y) = (f64::from(*x_cm), f64::from(*y_cm));
+                self.heading = f64::from(*heading_deg);
+                if self.welcomed && !self.pending.iter().any(|m| matches!(m, ToRobot::SetPose { .. })) {
+                    self.record_pose(x, y);
+                }
+                self.emit(on_event, NavEvent::Pose { x_cm: x, y_cm: y, heading_deg: self.heading, state: *state });
+                let queued = self
+                    .pending
+                    .iter()
+                    .any(|m| matches!(m, ToRobot::Go { .. } | ToRobot::Route { .. } | ToRobot::Stop));
+                if self.route_active && *state != RobotState::Following && !queued {
+                    let why = match state {
+                        RobotState::Halted => "it lost the heartbeat",
+                        RobotState::Waiting => "it waits in front of an obstacle",
+                        _ => "it was idle",
+                    };
+                    self.emit(on_event, NavEvent::Resumed { why: why.into() });
+                    return (ToRobot::Go { route: self.route_id }, None);
+                }
+                (self.next_pending(), None)
+            }
+            FromRobot::Next { route, index } => {
+                if *route == self.route_id
+                    && let Some(&[x, y]) = self.waypoints.get(usize::from(*index))
+                {
+                    return (ToRobot::Waypoint { route: *route, index: *index, x_cm: x, y_cm: y }, None);
+                }
+                (self.next_pending(), None)
+            }
+            FromRobot::Reached { route, index, x_cm, y_cm } => {
+                self.record_pose(f64::from(*x_cm), f64::from(*y_cm));
+                if *route == self.route_id {
+                    self.emit(on_event, NavEvent::Reached { index: *index });
+                }
+                (self.next_pending(), None)
+            }
+            FromRobot::Obstacle { x_cm, y_cm } => {
+                let cell = self.cell_of(f64::from(*x_cm), f64::from(*y_cm));
+                let map = self.colony.map();
+                let new = map.contains(cell) && !map.is_obstacle(cell) && !self.new_obstacles.contains(&cell);
+                if new {
+                    self.new_obstacles.push(cell);
+                    self.report.obstacles_reported += 1;
+                }
+                self.emit(on_event, NavEvent::Obstacle { cell, new });
+                self.replan_needed = true;
+                self.pending.retain(|m| !matches!(m, ToRobot::Go { .. }));
+                (ToRobot::Ok, None)
+            }
+            FromRobot::Done { route } => {
+                if *route != self.route_id {
+                    return (self.next_pending(), None);
+                }
+                self.route_active = false;
+                let target = self.centre_cm(self.colony.map().target());
+                let near = self.pose.is_some_and(|[x, y]| {
+                    (x - f64::from(target[0])).hypot(y - f64::from(target[1])) <= self.cell_cm() + 1.0
+                });
+                if near {
+                    (ToRobot::Ok, Some((Outcome::Reached, true)))
+                } else {
+                    let from = self.plan_from();
+                    match self.plan(from, true, cancel, on_event) {
+                        Ok(()) => (self.next_pending(), None),
+                        Err(why) => {
+                            let (o, _) = self.stop_robot(Outcome::NoRoute(why));
+                            (self.next_pending(), Some((o, false)))
+                        }
+                    }
+                }
+            }
+            FromRobot::Error { code } => {
+                self.emit(on_event, NavEvent::RobotError { code: *code });
+                (self.next_pending(), None)
+            }
+        }
+    }
+}
+
+/// A navigation running on its own thread.
+pub struct NavHandle {
+    /// Events as they happen (the last one is [`NavEvent::Finished`]).
+    pub events: Receiver<NavEvent>,
+    /// Set to stop the robot and end the navigation.
+    pub cancel: Arc<AtomicBool>,
+    /// The thread; joins to the report.
+    pub join: std::thread::JoinHandle<NavReport>,
+}
+
+/// Runs `navigator` over `link` on a worker thread (for the GUI): events on a channel, a cancel flag.
+pub fn spawn(navigator: Navigator, mut link: Box<dyn RobotLink>) -> NavHandle {
+    let (tx, events) = mpsc::channel();
+    let cancel = Arc::new(AtomicBool::new(false));
+    let flag = cancel.clone();
+    let join = std::thread::Builder::new()
+        .name("navigator".into())
+        .spawn(move || {
+            navigator.run(link.as_mut(), &flag, &mut |e| {
+                let _ = tx.send(e.clone());
+            })
+        })
+        .expect("spawning a thread only fails when the system is out of resources");
+    NavHandle { events, cancel, join }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn corners_of_a_route() {
+        let p = vec![(0, 0), (1, 0), (2, 0), (3, 1), (4, 2), (4, 3)];
+        assert_eq!(corners(&p), vec![(0, 0), (2, 0), (4, 2), (4, 3)]);
+        assert_eq!(corners(&[(1, 1)]), vec![(1, 1)]);
+    }
+}
