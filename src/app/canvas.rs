@@ -103,22 +103,13 @@ pub fn ant_color(i: usize) -> Color32 {
 
 /// The heat colour for a normalised pheromone `v` in [0, 1].
 fn heat(v: f32) -> Color32 {
-    let stops = [
+    const STOPS: [(f32, [f32; 3]); 4] = [
         (0.0, [255.0, 250.0, 205.0]),
         (0.35, [255.0, 205.0, 60.0]),
         (0.7, [240.0, 100.0, 20.0]),
         (1.0, [170.0, 0.0, 30.0]),
     ];
-    let v = v.clamp(0.0, 1.0);
-    for w in stops.windows(2) {
-        let ((a, ca), (b, cb)) = (w[0], w[1]);
-        if v <= b {
-            let t = (v - a) / (b - a);
-            let c = |k: usize| (ca[k] + (cb[k] - ca[k]) * t) as u8;
-            return Color32::from_rgb(c(0), c(1), c(2));
-        }
-    }
-    Color32::from_rgb(170, 0, 30)
+    super::plots::ramp(&STOPS, v)
 }
 
 fn lerp(a: Color32, b: Color32, t: f32) -> Color32 {

@@ -22,23 +22,14 @@ pub struct FuzzyPanel {
 
 /// Colour for a surface value `v` in [0, 1] (dark blue → yellow).
 fn viridis(v: f64) -> Color32 {
-    let stops: [(f64, [f64; 3]); 5] = [
+    const STOPS: [(f32, [f32; 3]); 5] = [
         (0.0, [68.0, 1.0, 84.0]),
         (0.25, [59.0, 82.0, 139.0]),
         (0.5, [33.0, 145.0, 140.0]),
         (0.75, [94.0, 201.0, 98.0]),
         (1.0, [253.0, 231.0, 37.0]),
     ];
-    let v = v.clamp(0.0, 1.0);
-    for w in stops.windows(2) {
-        let ((a, ca), (b, cb)) = (w[0], w[1]);
-        if v <= b {
-            let t = (v - a) / (b - a);
-            let c = |k: usize| (ca[k] + (cb[k] - ca[k]) * t) as u8;
-            return Color32::from_rgb(c(0), c(1), c(2));
-        }
-    }
-    Color32::from_rgb(253, 231, 37)
+    super::plots::ramp(&STOPS, v as f32)
 }
 
 impl FuzzyPanel {

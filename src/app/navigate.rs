@@ -191,45 +191,6 @@ fn cell_of(x_cm: f64, y_cm: f64, cell_cm: f64) -> Cell {
     ((x_cm / cell_cm).floor() as i32, (y_cm / cell_cm).floor() as i32)
 }
 
-/// A line for the log, or `None` for events that are only drawn (poses).
-pub fn describe(e: &NavEvent) -> Option<String> {
-    Some(match e {
-        NavEvent::Planned { route, cells, waypoints, length, replan } => format!(
-            "{} route {route}: {} cells, {} waypoints, length {length:.1}",
-            if *replan { "replanned" } else { "planned" },
-            cells.len(),
-            waypoints.len()
-        ),
-        NavEvent::Connected { link, robot, version } => {
-            format!("connected to {robot} over {link} (protocol v{version})")
-        }
-        NavEvent::Pose { .. } => return None,
-        NavEvent::Reached { index } => format!("waypoint {index} reached"),
-        NavEvent::Obstacle { cell, new } => {
-            format!("obstacle reported at ({}, {}){}", cell.0, cell.1, if *new { "" } else { " (already known)" })
-        }
-        NavEvent::Replanning { from, blocked } => {
-            format!("replanning from ({}, {}); {blocked} cells blocked for the robot", from.0, from.1)
-        }
-        NavEvent::Resumed { why } => format!("robot resumed (it had stopped: {why})"),
-        NavEvent::RobotReset => "the robot reset; sending its pose and route again".into(),
-        NavEvent::RobotError { code } => format!("the robot reported error {code}"),
-        NavEvent::LinkTrouble { why } => format!("link trouble: {why}"),
-        NavEvent::LinkRecovered => "link recovered".into(),
-        NavEvent::Finished { outcome } => format!("finished: {}", outcome_text(outcome)),
-    })
-}
-
-/// An outcome in words.
-pub fn outcome_text(o: &Outcome) -> String {
-    match o {
-        Outcome::Reached => "the robot reached the target".into(),
-        Outcome::NoRoute(why) => format!("no route left ({why}); the robot was told to stop"),
-        Outcome::LinkFailure(why) => format!("link failure: {why}"),
-        Outcome::Cancelled => "stopped by the user; the robot was told to halt".into(),
-    }
-}
-
 impl NavPanel {
     fn push_log(&mut self, line: String) {
         let t = self.run.as_ref().map(|r| r.started.elapsed().as_secs_f64());
@@ -480,7 +441,7 @@ impl NavPanel {
     }
 
     fn event(&mut self, e: NavEvent) {
-        let line = describe(&e);
+        let line = e.describe();
         let Some(r) = self.run.as_mut() else { return };
         match e {
             NavEvent::Planned { cells, replan, .. } => {
@@ -729,7 +690,7 @@ impl NavPanel {
                     }
                 });
                 if let Some(o) = &r.outcome {
-                    ui.label(format!("Outcome: {}", outcome_text(o)));
+                    ui.label(format!("Outcome: {o}"));
                 }
                 if r.active() && r.simulated() {
                     ui.weak("Click the map to drop an obstacle in the robot's way (Experiment 4).");

@@ -75,6 +75,22 @@ impl ConvergencePanel {
     }
 }
 
+/// The colour at `v` in [0, 1] on a piecewise-linear ramp of `(position, [r, g, b])` stops
+/// (positions increasing from 0 to 1).
+pub fn ramp(stops: &[(f32, [f32; 3])], v: f32) -> egui::Color32 {
+    let v = v.clamp(0.0, 1.0);
+    for w in stops.windows(2) {
+        let ((a, ca), (b, cb)) = (w[0], w[1]);
+        if v <= b {
+            let t = if b > a { (v - a) / (b - a) } else { 1.0 };
+            let c = |k: usize| (ca[k] + (cb[k] - ca[k]) * t) as u8;
+            return egui::Color32::from_rgb(c(0), c(1), c(2));
+        }
+    }
+    let last = stops.last().map_or([0.0; 3], |s| s.1);
+    egui::Color32::from_rgb(last[0] as u8, last[1] as u8, last[2] as u8)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

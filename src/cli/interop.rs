@@ -251,6 +251,7 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let t_all = Instant::now();
     let mut last_report = Instant::now();
     let (mut mismatches, mut succeeded, mut query_ms) = (0usize, 0usize, 0.0f64);
+    let (mut slowest_ms, mut within_1s) = (0.0f64, 0usize);
     let mut ratios = Vec::new();
     let mut buckets: BTreeMap<u32, Bucket> = BTreeMap::new();
     let mut failures: Vec<serde_json::Value> = Vec::new();
@@ -282,7 +283,10 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
         b.n += 1;
         let t0 = Instant::now();
         let (length, why) = run_query(&a, &params, map, cs, s, i, t0);
-        query_ms += t0.elapsed().as_secs_f64() * 1e3;
+        let this_ms = t0.elapsed().as_secs_f64() * 1e3;
+        query_ms += this_ms;
+        slowest_ms = slowest_ms.max(this_ms);
+        within_1s += usize::from(length.is_some() && this_ms <= 1000.0);
         let tol = 1e-4 * s.optimal.max(1.0);
         match length {
             Some(d) => {
@@ -346,6 +350,8 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
             "query_ms_total": query_ms,
             "ms_per_query": if n > 0 { query_ms / n as f64 } else { 0.0 },
             "queries_per_second": qps,
+            "max_query_ms": slowest_ms,
+            "within_1s_rate": if n > 0 { within_1s as f64 / n as f64 } else { 0.0 },
             "seed": a.aco.seed,
             "params": if a.method == ScenAlgo::Optimal { serde_json::Value::Null } else { json!(params) },
             "buckets": per_bucket,
@@ -368,9 +374,10 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
         .map_err(io)?;
         writeln!(
             out,
-            "  {:.1} ms in all, {:.3} ms per query, {:.0} queries/s",
+            "  {:.1} ms in all, {:.3} ms per query (slowest {:.1} ms), {:.0} queries/s; {within_1s}/{n} answered within 1 s",
             elapsed_ms,
             if n > 0 { query_ms / n as f64 } else { 0.0 },
+            slowest_ms,
             qps
         )
         .map_err(io)?;

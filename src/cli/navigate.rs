@@ -120,38 +120,6 @@ pub struct SimRobotArgs {
     sim: SimOptions,
 }
 
-fn describe(e: &NavEvent) -> Option<String> {
-    Some(match e {
-        NavEvent::Planned { route, waypoints, length, replan, .. } => format!(
-            "{} route {route}: {} waypoints, length {length:.2} cells",
-            if *replan { "replanned" } else { "planned" },
-            waypoints.len()
-        ),
-        NavEvent::Connected { link, robot, version } => {
-            format!("connected to {robot} (protocol {version}) over {link}")
-        }
-        NavEvent::Pose { .. } => return None,
-        NavEvent::Reached { index } => format!("waypoint {index} reached"),
-        NavEvent::Obstacle { cell, new } => {
-            format!("obstacle reported at ({},{}){}", cell.0, cell.1, if *new { "" } else { " (already known)" })
-        }
-        NavEvent::Replanning { from, blocked } => {
-            format!("replanning from ({},{}), {blocked} cells newly blocked", from.0, from.1)
-        }
-        NavEvent::Resumed { why } => format!("robot told to resume ({why})"),
-        NavEvent::RobotReset => "the robot reset: sending its pose and route again".into(),
-        NavEvent::RobotError { code } => format!("the robot reports error {code}"),
-        NavEvent::LinkTrouble { why } => format!("link trouble: {why}"),
-        NavEvent::LinkRecovered => "link recovered".into(),
-        NavEvent::Finished { outcome } => match outcome {
-            Outcome::Reached => "target reached".into(),
-            Outcome::NoRoute(w) => format!("stopped: no route left: {w}"),
-            Outcome::LinkFailure(w) => format!("stopped: link failure: {w}"),
-            Outcome::Cancelled => "stopped: cancelled".into(),
-        },
-    })
-}
-
 fn open_link(spec: &str) -> Result<Box<dyn RobotLink>, Failure> {
     let link_failure = |e: crate::robot::link::LinkError| Failure { code: 3, error: anyhow!("{e}") };
     if let Some(rest) = spec.strip_prefix("serial:") {
@@ -227,7 +195,7 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
             if poses % 20 == 1 {
                 eprintln!("navigate: pose ({x_cm:.0}, {y_cm:.0}) cm, heading {heading_deg:.0}°, {state:?}");
             }
-        } else if let Some(line) = describe(e) {
+        } else if let Some(line) = e.describe() {
             eprintln!("navigate: {line}");
         }
     });

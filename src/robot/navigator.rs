@@ -157,6 +157,49 @@ pub enum Outcome {
     Cancelled,
 }
 
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Outcome::Reached => write!(f, "the robot reached the target"),
+            Outcome::NoRoute(why) => write!(f, "no route left ({why}); the robot was told to stop"),
+            Outcome::LinkFailure(why) => write!(f, "link failure: {why}"),
+            Outcome::Cancelled => write!(f, "stopped by the user; the robot was told to halt"),
+        }
+    }
+}
+
+impl NavEvent {
+    /// One line for a log (the CLI's progress lines and the window's message log), or `None` for
+    /// the frequent pose updates.
+    pub fn describe(&self) -> Option<String> {
+        Some(match self {
+            NavEvent::Planned { route, cells, waypoints, length, replan } => format!(
+                "{} route {route}: {} cells, {} waypoints, length {length:.1}",
+                if *replan { "replanned" } else { "planned" },
+                cells.len(),
+                waypoints.len()
+            ),
+            NavEvent::Connected { link, robot, version } => {
+                format!("connected to {robot} over {link} (protocol v{version})")
+            }
+            NavEvent::Pose { .. } => return None,
+            NavEvent::Reached { index } => format!("waypoint {index} reached"),
+            NavEvent::Obstacle { cell, new } => {
+                format!("obstacle reported at ({}, {}){}", cell.0, cell.1, if *new { "" } else { " (already known)" })
+            }
+            NavEvent::Replanning { from, blocked } => {
+                format!("replanning from ({}, {}); {blocked} cells blocked for the robot", from.0, from.1)
+            }
+            NavEvent::Resumed { why } => format!("robot resumed (it had stopped: {why})"),
+            NavEvent::RobotReset => "the robot reset; sending its pose and route again".into(),
+            NavEvent::RobotError { code } => format!("the robot reported error {code}"),
+            NavEvent::LinkTrouble { why } => format!("link trouble: {why}"),
+            NavEvent::LinkRecovered => "link recovered".into(),
+            NavEvent::Finished { outcome } => format!("finished: {outcome}"),
+        })
+    }
+}
+
 /// An event with the time it happened, seconds since the start.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TimedEvent {
