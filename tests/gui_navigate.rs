@@ -52,7 +52,7 @@ fn navigate_with_the_simulated_robot_and_see_it_arrive() {
     open_chooser_and_connect(&mut h);
     wait_until(&mut h, Duration::from_secs(90), "the navigation to end", |a| a.nav_outcome().is_some());
     assert_eq!(h.state().nav_outcome(), Some(&Outcome::Reached), "log:\n{}", h.state().nav_log().join("\n"));
-    h.get_by_label_contains("State: arrived");
+    h.get_by_label("arrived");
     assert!(!h.state().nav_routes().is_empty());
     let target = h.state().map().target();
     let at = h.state().robot_cell().expect("the robot reported its pose");

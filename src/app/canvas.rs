@@ -185,6 +185,10 @@ pub struct Canvas {
     offset: Vec2,
     /// Fit the map to the view on the next frame.
     fit: bool,
+    /// The view is the fitted one (no zoom or pan since): refit when the canvas changes size.
+    fitted: bool,
+    /// The canvas size at the last frame.
+    last_rect: egui::Vec2,
     /// Size of the map last drawn (a new size refits).
     last_size: (usize, usize),
     /// Last cell of an active brush stroke.
@@ -210,6 +214,8 @@ impl Default for Canvas {
             zoom: 10.0,
             offset: Vec2::ZERO,
             fit: true,
+            fitted: true,
+            last_rect: egui::Vec2::ZERO,
             last_size: (0, 0),
             stroke_last: None,
             rect: None,
@@ -252,10 +258,15 @@ impl Canvas {
             self.last_size = (w, h);
             self.fit = true;
         }
+        if self.fitted && rect.size() != self.last_rect {
+            self.fit = true;
+        }
+        self.last_rect = rect.size();
         if self.fit && rect.width() > 10.0 && rect.height() > 10.0 {
             self.zoom = (rect.width() / w as f32).min(rect.height() / h as f32) * 0.96;
             self.offset = (rect.size() - vec2(w as f32, h as f32) * self.zoom) / 2.0;
             self.fit = false;
+            self.fitted = true;
         }
 
         // Texture: rebuilt when the map is replaced or an overlay changed; a paint stroke only
@@ -299,6 +310,7 @@ impl Canvas {
                 let anchor = p - rect.min;
                 self.offset = anchor - (anchor - self.offset) * (nz / self.zoom);
                 self.zoom = nz;
+                self.fitted = false;
             }
         }
         let space = ui.input(|i| i.key_down(egui::Key::Space));
@@ -307,6 +319,7 @@ impl Canvas {
             || ((space || scene.tool == Tool::Pan) && response.dragged_by(egui::PointerButton::Primary));
         if panning {
             self.offset += response.drag_delta();
+            self.fitted = false;
         }
 
         self.hover = hover_pos.map(|p| self.to_cell(p)).filter(|&c| map.contains(c));

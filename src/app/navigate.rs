@@ -655,12 +655,12 @@ impl NavPanel {
                     if r.active() {
                         ui.horizontal(|ui| {
                             ui.spinner();
-                            ui.label(format!("State: {}", r.state));
+                            ui.label(&r.state);
                         });
                     } else {
                         let ok = matches!(r.outcome, Some(Outcome::Reached));
                         let color = if ok { egui::Color32::from_rgb(30, 150, 60) } else { ui.visuals().warn_fg_color };
-                        ui.colored_label(color, format!("State: {}", r.state));
+                        ui.colored_label(color, &r.state);
                     }
                     ui.end_row();
                     ui.label("Robot:");
