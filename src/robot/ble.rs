@@ -64,16 +64,7 @@ pub fn scan(scan: Duration) -> Result<Vec<String>, LinkError> {
     let (ready_tx, ready_rx) = mpsc::channel::<Result<(), LinkError>>();
     spawn_runtime("ble-scan", move |rt| {
         rt.block_on(async move {
-            let adapter = match startup().await {
-                Ok(a) => {
-                    let _ = ready_tx.send(Ok(()));
-                    a
-                }
-                Err(e) => {
-                    let _ = ready_tx.send(Err(e));
-                    return;
-                }
-            };
+            let Some(adapter) = startup_reported(&ready_tx).await else { return };
             let _ = tx.send(scan_names(&adapter, scan).await);
         });
     })?;
@@ -94,6 +85,20 @@ fn spawn_runtime(name: &str, f: impl FnOnce(&tokio::runtime::Runtime) + Send + '
 
 fn log_err(e: &dyn std::fmt::Display) {
     eprintln!("acotc: Bluetooth LE runtime: {e}");
+}
+
+/// [`startup`], telling the waiting caller on `ready` how it went.
+async fn startup_reported(ready: &Sender<Result<(), LinkError>>) -> Option<btleplug::platform::Adapter> {
+    match startup().await {
+        Ok(a) => {
+            let _ = ready.send(Ok(()));
+            Some(a)
+        }
+        Err(e) => {
+            let _ = ready.send(Err(e));
+            None
+        }
+    }
 }
 
 async fn startup() -> Result<btleplug::platform::Adapter, LinkError> {
@@ -134,16 +139,7 @@ impl BleTransport {
         let wanted = name.to_string();
         spawn_runtime("ble-link", move |rt| {
             rt.block_on(async move {
-                let adapter = match startup().await {
-                    Ok(a) => {
-                        let _ = ready_tx.send(Ok(()));
-                        a
-                    }
-                    Err(e) => {
-                        let _ = ready_tx.send(Err(e));
-                        return;
-                    }
-                };
+                let Some(adapter) = startup_reported(&ready_tx).await else { return };
                 link_task(adapter, wanted, conn_tx, data_tx, cmd_rx).await;
             });
         })?;
