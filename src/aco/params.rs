@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use super::PlanError;
 
 /// Which algorithm runs. SACO is SACOdm with β = 0 and γ = 0, exactly as the paper says.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Algorithm {
     /// Simple ACO (§3): pheromone only.
@@ -13,15 +13,63 @@ pub enum Algorithm {
     /// SACOdm (§4): pheromone, distance influence β and memory γ.
     #[default]
     Sacodm,
+    /// MAX–MIN Ant System (Stützle & Hoos 2000) on SACOdm's walk: only the iteration-best or
+    /// best-so-far ant deposits, τ is bounded to [τmin, τmax], re-initialised on stagnation.
+    Mmas,
+    /// Ant Colony System (Dorigo & Gambardella 1997) on SACOdm's walk: pseudo-random-proportional
+    /// rule with q0, local pheromone update while walking, global update by the best-so-far ant.
+    Acs,
 }
 
 impl Algorithm {
+    /// Every algorithm, in the order the CLI and the window list them.
+    pub const ALL: [Algorithm; 4] = [Algorithm::Saco, Algorithm::Sacodm, Algorithm::Mmas, Algorithm::Acs];
+
     /// The lowercase name used by the CLI and in JSON.
     pub fn name(self) -> &'static str {
         match self {
             Algorithm::Saco => "saco",
             Algorithm::Sacodm => "sacodm",
+            Algorithm::Mmas => "mmas",
+            Algorithm::Acs => "acs",
         }
+    }
+
+    /// The name as the paper and the literature write it (for tables and legends).
+    pub fn label(self) -> &'static str {
+        match self {
+            Algorithm::Saco => "SACO",
+            Algorithm::Sacodm => "SACOdm",
+            Algorithm::Mmas => "MMAS",
+            Algorithm::Acs => "ACS",
+        }
+    }
+
+    /// One line on what the algorithm does (tool tips, `--help`).
+    pub fn describe(self) -> &'static str {
+        match self {
+            Algorithm::Saco => "Simple ACO: pheromone only (β = γ = 0)",
+            Algorithm::Sacodm => "SACO with distance influence β and memory γ",
+            Algorithm::Mmas => "MAX–MIN Ant System: best-only deposit, bounded pheromone, restarts",
+            Algorithm::Acs => "Ant Colony System: greedy choice with probability q0, local and global updates",
+        }
+    }
+}
+
+/// Parses the lowercase names of [`Algorithm::name`].
+impl std::str::FromStr for Algorithm {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Algorithm::ALL.into_iter().find(|a| a.name().eq_ignore_ascii_case(s.trim())).ok_or_else(|| {
+            let names: Vec<_> = Algorithm::ALL.iter().map(|a| a.name()).collect();
+            format!("unknown algorithm '{s}' (choose one of {})", names.join(", "))
+        })
+    }
+}
+
+impl std::fmt::Display for Algorithm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -30,7 +78,7 @@ impl Algorithm {
 /// Eq. (10) as printed puts ξ^β only in the denominator, so its probabilities do not sum to 1.
 /// Both forms below are normalised over the feasible candidates `j` of the current node `i`:
 /// `p_ij = τ_j^α · η_ij / Σ_l τ_l^α · η_il`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DistanceForm {
     /// The standard reading: `η_ij = ξ_j^−β`, `ξ_j` the Euclidean distance from candidate `j` to the
@@ -42,6 +90,29 @@ pub enum DistanceForm {
     /// strong enough at β = 1 to reproduce the paper's Experiment 2. See `docs/ENGINE.md`.
     #[default]
     Detour,
+}
+
+impl DistanceForm {
+    /// Both forms.
+    pub const ALL: [DistanceForm; 2] = [DistanceForm::Inverse, DistanceForm::Detour];
+    /// The lowercase name used by the CLI and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            DistanceForm::Inverse => "inverse",
+            DistanceForm::Detour => "detour",
+        }
+    }
+}
+
+/// Parses the lowercase names of [`DistanceForm::name`].
+impl std::str::FromStr for DistanceForm {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        DistanceForm::ALL
+            .into_iter()
+            .find(|a| a.name().eq_ignore_ascii_case(s.trim()))
+            .ok_or_else(|| format!("unknown distance form '{s}' (choose inverse or detour)"))
+    }
 }
 
 /// The detour unit σ of [`DistanceForm::Detour`], in cells.
@@ -110,7 +181,7 @@ impl Params {
     pub fn effective_beta(&self) -> f64 {
         match self.algorithm {
             Algorithm::Saco => 0.0,
-            Algorithm::Sacodm => self.beta,
+            Algorithm::Sacodm | Algorithm::Mmas | Algorithm::Acs => self.beta,
         }
     }
 
@@ -118,7 +189,7 @@ impl Params {
     pub fn effective_gamma(&self) -> usize {
         match self.algorithm {
             Algorithm::Saco => 0,
-            Algorithm::Sacodm => self.gamma,
+            Algorithm::Sacodm | Algorithm::Mmas | Algorithm::Acs => self.gamma,
         }
     }
 
@@ -163,7 +234,7 @@ impl Params {
 }
 
 /// The paper's experiment settings (§5, Table 3).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Preset {
     /// Experiment 1: SACO in free space; 3 ants, 10 epochs, τ0 0.5, ρ 0.2, α 2.
@@ -190,6 +261,17 @@ impl Preset {
             Preset::Exp3a => "exp3a",
             Preset::Exp3b => "exp3b",
             Preset::Exp3c => "exp3c",
+        }
+    }
+
+    /// What the paper ran with this preset (one line, for `--help`, menus and tool tips).
+    pub fn describe(self) -> &'static str {
+        match self {
+            Preset::Exp1 => "Experiment 1: SACO in free space; 3 ants, 10 epochs, τ0 0.5, ρ 0.2, α 2",
+            Preset::Exp2 => "Experiment 2: SACOdm in free space; as Exp. 1 with β 1, γ 0",
+            Preset::Exp3a => "Experiment 3(a): SACO; 3 ants, 20 epochs, ρ 0.2, α 2",
+            Preset::Exp3b => "Experiment 3(b): SACOdm; 3 ants, 15 epochs, ρ 0.2, α 2, β 1, γ 7",
+            Preset::Exp3c => "Experiment 3(c): SACOdm; 3 ants, 5 epochs, ρ 0.5, α 2, β 1, γ 1",
         }
     }
 
@@ -221,6 +303,17 @@ impl Preset {
             keep_routes: false,
             smooth: false,
         }
+    }
+}
+
+/// Parses the lowercase names of [`Preset::name`].
+impl std::str::FromStr for Preset {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Preset::ALL.into_iter().find(|p| p.name().eq_ignore_ascii_case(s.trim())).ok_or_else(|| {
+            let names: Vec<_> = Preset::ALL.iter().map(|p| p.name()).collect();
+            format!("unknown preset '{s}' (choose one of {})", names.join(", "))
+        })
     }
 }
 

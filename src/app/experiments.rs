@@ -166,10 +166,7 @@ impl ExperimentsPanel {
         egui::Grid::new("stats").striped(true).num_columns(results.len() + 1).show(ui, |ui| {
             ui.strong("Statistic");
             for (a, _) in results {
-                ui.strong(match a {
-                    Algorithm::Saco => "SACO",
-                    Algorithm::Sacodm => "SACOdm",
-                });
+                ui.strong(a.label());
             }
             ui.end_row();
             type Row = (&'static str, fn(&Experiment) -> String);

@@ -199,12 +199,11 @@ impl RunPanel {
             ui.add_enabled_ui(editable, |ui| {
                 ui.horizontal(|ui| {
                     ui.label("Algorithm");
-                    ui.radio_value(&mut params.algorithm, Algorithm::Saco, "SACO")
-                        .on_hover_text("Simple ACO: pheromone only (β = γ = 0)");
-                    ui.radio_value(&mut params.algorithm, Algorithm::Sacodm, "SACOdm")
-                        .on_hover_text("SACO with distance influence β and memory γ");
+                    for a in Algorithm::ALL {
+                        ui.radio_value(&mut params.algorithm, a, a.label()).on_hover_text(a.describe());
+                    }
                 });
-                let sacodm = params.algorithm == Algorithm::Sacodm;
+                let sacodm = params.algorithm != Algorithm::Saco;
                 egui::Grid::new("params").num_columns(2).spacing([8.0, 4.0]).show(ui, |ui| {
                     ui.label("Ants").on_hover_text("Ants per epoch");
                     ui.add(egui::DragValue::new(&mut params.ants).range(1..=10_000));

@@ -62,6 +62,10 @@ pub enum ScenAlgo {
     Saco,
     /// SACOdm.
     Sacodm,
+    /// MAX–MIN Ant System.
+    Mmas,
+    /// Ant Colony System.
+    Acs,
 }
 
 /// `acotc scen FILE.scen`.
@@ -240,6 +244,8 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
     params.algorithm = match a.method {
         ScenAlgo::Saco => Algorithm::Saco,
         ScenAlgo::Sacodm | ScenAlgo::Optimal => Algorithm::Sacodm,
+        ScenAlgo::Mmas => Algorithm::Mmas,
+        ScenAlgo::Acs => Algorithm::Acs,
     };
     params.keep_routes = false;
     if a.method != ScenAlgo::Optimal {

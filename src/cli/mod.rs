@@ -65,14 +65,25 @@ pub struct MapArgs {
     pub radius: Option<f64>,
 }
 
+/// A clap parser for a core enum named by its lowercase names (the core stays free of clap):
+/// `--help` lists the names, and a wrong one is rejected with them.
+pub fn choice<T>(names: impl IntoIterator<Item = &'static str>) -> impl clap::builder::TypedValueParser<Value = T>
+where
+    T: std::str::FromStr + Clone + Send + Sync + 'static,
+    T::Err: std::fmt::Debug,
+{
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(names).map(|s| s.parse::<T>().expect("clap checked the name"))
+}
+
 /// The colony's parameters; a preset first, then each option given overrides it.
 #[derive(Debug, Args)]
 pub struct AcoArgs {
-    /// Algorithm.
-    #[arg(long, value_enum)]
+    /// Algorithm: saco, sacodm, mmas or acs.
+    #[arg(long, value_parser = choice::<Algorithm>(Algorithm::ALL.map(Algorithm::name)))]
     pub algo: Option<Algorithm>,
-    /// The paper's settings: Experiments 1, 2, 3(a–c).
-    #[arg(long, value_enum)]
+    /// The paper's settings: Experiments 1, 2, 3(a–c) (exp1, exp2, exp3a, exp3b, exp3c).
+    #[arg(long, value_parser = choice::<Preset>(Preset::ALL.map(Preset::name)))]
     pub preset: Option<Preset>,
     /// Ants per epoch.
     #[arg(long)]
@@ -101,8 +112,8 @@ pub struct AcoArgs {
     /// Deposit constant Q.
     #[arg(long)]
     pub deposit: Option<f64>,
-    /// Form of the distance influence in eq. (10).
-    #[arg(long, value_enum)]
+    /// Form of the distance influence in eq. (10): inverse or detour.
+    #[arg(long, value_parser = choice::<DistanceForm>(DistanceForm::ALL.map(DistanceForm::name)))]
     pub distance: Option<DistanceForm>,
     /// Stop as soon as a route costs less than this (criterion b).
     #[arg(long)]
