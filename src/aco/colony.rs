@@ -1,11 +1,15 @@
-//! The colony: pheromone field, ant walks, evaporation and deposit, stop criteria, replanning.
+//! The colony: pheromone field, the epoch loop, stop criteria, replanning.
+//!
+//! The ants' walk is in `walk.rs`, the route shortcut and the corridor local search in
+//! `local.rs`, the pheromone update of each algorithm (SACO/SACOdm, MMAS, ACS) in `update.rs`.
 
-use rand::{Rng, RngExt};
+use rand::Rng;
 
-use super::params::{DETOUR_SIGMA, DistanceForm};
+use super::params::{CONVERGED_SHARE, Convergence};
 use super::{AntRecord, Control, EpochRecord, Observer, Params, PlanError, RunResult, StopReason};
+use crate::aco::Algorithm;
 use crate::fuzzy::{CostParts, PathCost};
-use crate::map::{CSpace, Cell, DIRS, GridMap, step_len};
+use crate::map::{CSpace, Cell, DIRS, GridMap};
 
 /// Lowest pheromone a node keeps, so that `τ^α` never underflows to zero on long runs.
 pub const TAU_FLOOR: f64 = 1e-12;
@@ -13,30 +17,34 @@ pub const TAU_FLOOR: f64 = 1e-12;
 /// How far ahead (in route nodes) the route shortcut looks.
 pub const SHORTCUT_WINDOW: usize = 48;
 
-/// How often (in ant steps) a walk asks the observer whether to cancel.
-const CANCEL_POLL: usize = 4096;
-
 /// A colony on one map: the configuration space, the pheromone field and the walk buffers.
 ///
 /// The pheromone field survives between [`Colony::run`] calls, so a replan after
 /// [`Colony::add_obstacles`] starts warm from what earlier epochs learned (§4.4).
 #[derive(Clone, Debug)]
 pub struct Colony {
-    map: GridMap,
-    cs: CSpace,
-    params: Params,
+    pub(super) map: GridMap,
+    pub(super) cs: CSpace,
+    pub(super) params: Params,
     cost: PathCost,
-    tau: Vec<f64>,
-    tau_alpha: Vec<f64>,
-    /// Distance influence per (cell, move): `heur[8 i + d]`.
-    heur: Vec<f64>,
-    heur_target: Option<Cell>,
-    offsets: [isize; 8],
+    pub(super) tau: Vec<f64>,
+    pub(super) tau_alpha: Vec<f64>,
+    /// Distance influence per (cell, move): `heur[8 i + d]`, valid where `heur_version[i]` is
+    /// the current `version` (filled lazily; a new β or target bumps the version).
+    pub(super) heur: Vec<f64>,
+    pub(super) heur_version: Vec<u32>,
+    pub(super) version: u32,
+    pub(super) heur_target: Option<Cell>,
+    /// β of the current epoch (see [`Params::beta_decay`]).
+    pub(super) beta_now: f64,
+    pub(super) offsets: [isize; 8],
     // Walk buffers, reused by every ant.
-    in_path: Vec<u32>,
-    mark: Vec<u32>,
-    stamp: u32,
-    paths: Vec<Vec<u32>>,
+    pub(super) in_path: Vec<u32>,
+    pub(super) mark: Vec<u32>,
+    pub(super) stamp: u32,
+    pub(super) paths: Vec<Vec<u32>>,
+    // Local-search buffers.
+    pub(super) scratch: super::local::Scratch,
     /// Connected-component label per cell (0 = blocked), computed on first use.
     components: Option<Vec<u32>>,
 }
@@ -60,12 +68,16 @@ impl Colony {
             tau: vec![params.tau0; n],
             tau_alpha: Vec::new(),
             heur: Vec::new(),
+            heur_version: Vec::new(),
+            version: 0,
             heur_target: None,
+            beta_now: params.effective_beta(),
             offsets,
             in_path: vec![0; n],
             mark: vec![0; n],
             stamp: 0,
             paths: Vec::new(),
+            scratch: super::local::Scratch::default(),
             components: None,
         };
         colony.refresh_tau_alpha();
@@ -129,29 +141,30 @@ impl Colony {
         newly
     }
 
-    fn refresh_tau_alpha(&mut self) {
+    pub(super) fn refresh_tau_alpha(&mut self) {
         let a = self.params.alpha;
         self.tau_alpha.clear();
-        self.tau_alpha.extend(self.tau.iter().map(|&t| {
-            if a == 2.0 {
-                t * t
-            } else if a == 1.0 {
-                t
-            } else {
-                t.powf(a)
-            }
-        }));
+        self.tau_alpha.extend(self.tau.iter().map(|&t| tau_pow(t, a)));
     }
 
-    /// Prepares the distance influence for `target`: filled in lazily, cell by cell, the first
-    /// time an ant stands on a cell, so a short run pays only for the cells it visits.
-    fn refresh_heuristic(&mut self, target: Cell) {
-        if self.heur_target == Some(target) && self.heur.len() == 8 * self.map.len() {
-            return;
+    /// Prepares the distance influence for `target` and the epoch's β: filled in lazily, cell by
+    /// cell, the first time an ant stands on a cell, so a short run pays only for the cells it visits.
+    fn refresh_heuristic(&mut self, target: Cell, beta: f64) {
+        let n = self.map.len();
+        if self.heur.len() != 8 * n {
+            self.heur = vec![f64::NAN; 8 * n];
+            self.heur_version = vec![0; n];
+            self.version = 0;
         }
-        self.heur.clear();
-        self.heur.resize(8 * self.map.len(), f64::NAN);
-        self.heur_target = Some(target);
+        if self.heur_target != Some(target) || self.beta_now != beta || self.version == 0 {
+            self.version = self.version.wrapping_add(1);
+            if self.version == 0 {
+                self.heur_version.fill(0);
+                self.version = 1;
+            }
+            self.heur_target = Some(target);
+            self.beta_now = beta;
+        }
     }
 
     /// Checks that both ends are usable and connected.
@@ -191,12 +204,12 @@ impl Colony {
     ) -> Result<RunResult, PlanError> {
         let target = self.map.target();
         self.check_endpoints(start, target)?;
-        self.refresh_heuristic(target);
         let p = self.params.clone();
         let gamma = p.effective_gamma();
         let free_cells = self.cs.free_mask().iter().filter(|&&f| f).count();
         let budget = if p.max_steps > 0 { p.max_steps } else { (100 * free_cells).max(10_000) };
         let d0 = {
+            // Kept as sqrt(dx² + dy²) (exact for cells), so the paper presets' runs do not move.
             let (dx, dy) = (f64::from(start.0 - target.0), f64::from(start.1 - target.1));
             (dx * dx + dy * dy).sqrt()
         };
@@ -204,16 +217,20 @@ impl Colony {
         self.paths.resize_with(p.ants, Vec::new);
 
         let mut best: Option<(Vec<u32>, CostParts, usize)> = None;
-        let mut history = Vec::with_capacity(p.epochs);
+        let mut history = Vec::with_capacity(p.epochs.min(4096));
         let mut total_steps = 0u64;
         let mut escapes = 0usize;
+        let mut restarts = 0usize;
         let mut stop = StopReason::MaxEpochs;
         let mut cells: Vec<Cell> = Vec::new();
         let mut costs: Vec<Option<CostParts>> = vec![None; p.ants];
         let mut cancelled = false;
+        let mut mmas = super::update::MmasState::default();
 
         #[allow(clippy::needless_range_loop)] // `k` also names the ant's walk buffer
         for epoch in 0..p.epochs {
+            let beta = p.effective_beta() * (1.0 - p.beta_decay).powi(epoch.min(i32::MAX as usize) as i32);
+            self.refresh_heuristic(target, beta);
             let mut ants = Vec::with_capacity(p.ants);
             for k in 0..p.ants {
                 let walk = self.walk(k, s, t, gamma, budget, rng, observer);
@@ -225,6 +242,9 @@ impl Colony {
                 }
                 if walk.reached && p.smooth {
                     self.shortcut(k);
+                }
+                if walk.reached && p.local_search > 0 {
+                    self.corridor_search(k, p.local_search);
                 }
                 costs[k] = if walk.reached {
                     cells.clear();
@@ -251,20 +271,12 @@ impl Colony {
                 stop = StopReason::Cancelled;
                 break;
             }
-            // Evaporation (eq. 8), then deposit (eq. 9) by every ant that reached the target.
-            let keep = 1.0 - p.rho;
-            for tau in &mut self.tau {
-                *tau = (*tau * keep).max(TAU_FLOOR);
+            let best_ref = best.as_ref().map(|(path, c, e)| (path.as_slice(), c.cost, *e));
+            match p.algorithm {
+                Algorithm::Saco | Algorithm::Sacodm => self.update_ant_system(&costs, d0),
+                Algorithm::Mmas => self.update_mmas(&costs, best_ref, d0, epoch, &mut mmas),
+                Algorithm::Acs => self.update_acs(best_ref, d0),
             }
-            for (k, c) in costs.iter().enumerate() {
-                if let Some(c) = c {
-                    let delta = p.deposit * d0.max(1.0) / c.cost;
-                    for &i in &self.paths[k] {
-                        self.tau[i as usize] += delta;
-                    }
-                }
-            }
-            self.refresh_tau_alpha();
             observer.pheromone(epoch, &self.tau);
 
             let done: Vec<f64> = costs.iter().flatten().map(|c| c.cost).collect();
@@ -288,11 +300,33 @@ impl Colony {
                 stop = StopReason::Acceptable;
                 break;
             }
-            if p.stop_when_converged
+            let same_route = p.stop_when_converged
                 && p.ants >= 2
                 && done.len() == p.ants
-                && self.paths[1..].iter().all(|q| *q == self.paths[0])
-            {
+                && self.paths[1..].iter().all(|q| *q == self.paths[0]);
+            let converged = same_route
+                && match p.convergence {
+                    Convergence::SameRoute => true,
+                    Convergence::Pheromone => {
+                        best.as_ref().is_some_and(|(b, _, _)| *b == self.paths[0])
+                            && self.repeat_probability(&self.paths[0].clone(), gamma) >= CONVERGED_SHARE
+                    }
+                };
+            let stagnant = p.algorithm == Algorithm::Mmas
+                && p.restart_after > 0
+                && best.as_ref().is_some_and(|(_, _, e)| epoch >= e + p.restart_after)
+                && epoch >= mmas.restarted_at + p.restart_after;
+            if p.algorithm == Algorithm::Mmas && (converged || stagnant) {
+                // MMAS: re-initialise instead of stopping, unless the last restart found nothing better.
+                let improved = best.as_ref().is_some_and(|(_, _, e)| *e > mmas.restarted_at || restarts == 0);
+                if converged && !improved {
+                    stop = StopReason::Converged;
+                    break;
+                }
+                self.restart_mmas(&mmas);
+                mmas.restarted_at = epoch;
+                restarts += 1;
+            } else if converged {
                 stop = StopReason::Converged;
                 break;
             }
@@ -309,261 +343,23 @@ impl Colony {
                 stop,
                 total_steps,
                 escapes,
+                restarts,
                 history,
             }),
             None if cancelled => Err(PlanError::Cancelled),
             None => Err(PlanError::BudgetExhausted { ants: p.ants * epochs_run, steps: budget }),
         }
     }
+}
 
-    /// One ant's walk from `s` to `t`, leaving its loop-free route in `self.paths[k]`.
-    #[allow(clippy::too_many_arguments)]
-    fn walk<R: Rng + ?Sized, O: Observer + ?Sized>(
-        &mut self,
-        k: usize,
-        s: usize,
-        t: usize,
-        gamma: usize,
-        budget: usize,
-        rng: &mut R,
-        observer: &mut O,
-    ) -> Walk {
-        let mut path = std::mem::take(&mut self.paths[k]);
-        path.clear();
-        path.push(s as u32);
-        self.in_path[s] = 1;
-        // A fresh memory: marks from earlier ants carry an older stamp.
-        self.next_stamp();
-        let mut marks = 0usize;
-        let mut cur = s;
-        let mut steps = 0usize;
-        let mut weights = [0.0f64; 8];
-        let mut result = Walk { reached: false, cancelled: false, escaped: false, steps: 0 };
-        let escape_at = match self.params.escape_after {
-            0 if self.params.effective_beta() > 0.0 => (20 * (self.map.width() + self.map.height())).min(budget / 2),
-            0 => budget / 2,
-            n => n.min(budget),
-        };
-        while cur != t {
-            if steps >= budget {
-                break;
-            }
-            if steps == escape_at && !result.escaped {
-                // Stagnation escape: half the budget is gone, so the rest of the walk is a
-                // depth-first search with the same weights. Every node of the route so far, and
-                // each node entered from now on, stays marked; a dead end steps back along the
-                // route. That reaches the target within 2 × (free cells) further steps.
-                result.escaped = true;
-                self.next_stamp();
-                for &i in &path {
-                    self.mark[i as usize] = self.stamp;
-                }
-            }
-            if steps % CANCEL_POLL == CANCEL_POLL - 1 && observer.cancelled() {
-                result.cancelled = true;
-                break;
-            }
-            steps += 1;
-            let m = self.cs.moves(cur);
-            if self.heur[8 * cur].is_nan() {
-                self.fill_heuristic(cur);
-            }
-            let mut total = 0.0;
-            let mut count = 0;
-            for (d, wd) in weights.iter_mut().enumerate() {
-                *wd = 0.0;
-                if m & (1 << d) == 0 {
-                    continue;
-                }
-                let j = (cur as isize + self.offsets[d]) as usize;
-                if (gamma > 0 || result.escaped) && self.mark[j] == self.stamp {
-                    continue;
-                }
-                let w = self.heur[8 * cur + d] * self.tau_alpha[j];
-                *wd = if w > 0.0 && w.is_finite() { w } else { f64::MIN_POSITIVE };
-                total += *wd;
-                count += 1;
-            }
-            let next = if count == 0 {
-                if path.len() >= 2 {
-                    // Dead end (§3 step 4): step back to the predecessor.
-                    path[path.len() - 2] as usize
-                } else if result.escaped {
-                    // The search has exhausted everything reachable: cannot happen when the
-                    // target is reachable, which `check_endpoints` made sure of.
-                    break;
-                } else {
-                    // Boxed in at the start by its own memory: release the marks and retry.
-                    self.next_stamp();
-                    marks = 0;
-                    continue;
-                }
-            } else {
-                let mut u = rng.random::<f64>() * total;
-                let mut pick = None;
-                for (d, &wd) in weights.iter().enumerate() {
-                    if wd > 0.0 {
-                        pick = Some(d);
-                        if u < wd {
-                            break;
-                        }
-                        u -= wd;
-                    }
-                }
-                let d = pick.expect("count > 0 means some weight is positive");
-                (cur as isize + self.offsets[d]) as usize
-            };
-            // Memory (§4): the node just left is marked as an obstacle; once γ nodes are marked,
-            // the marks are released before a new one is made.
-            if result.escaped {
-                self.mark[next] = self.stamp;
-            } else if gamma > 0 {
-                if marks >= gamma {
-                    self.next_stamp();
-                    marks = 0;
-                }
-                self.mark[cur] = self.stamp;
-                marks += 1;
-            }
-            // Cycle removal: coming back to a node of the route erases the loop.
-            let pos = self.in_path[next];
-            if pos != 0 {
-                for &i in &path[pos as usize..] {
-                    self.in_path[i as usize] = 0;
-                }
-                path.truncate(pos as usize);
-            } else {
-                path.push(next as u32);
-                self.in_path[next] = path.len() as u32;
-            }
-            cur = next;
-        }
-        result.reached = cur == t && !result.cancelled;
-        result.steps = steps;
-        for &i in &path {
-            self.in_path[i as usize] = 0;
-        }
-        self.paths[k] = path;
-        result
-    }
-
-    /// Shortens ant `k`'s route: from each node, the farthest node within [`SHORTCUT_WINDOW`]
-    /// steps ahead that a free octile stretch (diagonal then straight, or straight then diagonal)
-    /// reaches more briefly than the route does replaces the stretch between them.
-    fn shortcut(&mut self, k: usize) {
-        let path = std::mem::take(&mut self.paths[k]);
-        let n = path.len();
-        if n < 3 {
-            self.paths[k] = path;
-            return;
-        }
-        let w = self.map.width();
-        let cell = |i: u32| ((i as usize % w) as i32, (i as usize / w) as i32);
-        let mut cum = Vec::with_capacity(n);
-        cum.push(0.0);
-        for pair in path.windows(2) {
-            let (a, b) = (cell(pair[0]), cell(pair[1]));
-            let diag = a.0 != b.0 && a.1 != b.1;
-            cum.push(cum.last().copied().unwrap_or(0.0) + if diag { crate::map::SQRT2 } else { 1.0 });
-        }
-        let mut out: Vec<u32> = Vec::with_capacity(n);
-        let mut line: Vec<u32> = Vec::new();
-        out.push(path[0]);
-        let mut i = 0;
-        while i + 1 < n {
-            let mut jumped = false;
-            for j in (i + 2..=(i + SHORTCUT_WINDOW).min(n - 1)).rev() {
-                let (a, b) = (cell(path[i]), cell(path[j]));
-                if crate::baseline::octile(a, b) + 1e-9 >= cum[j] - cum[i] {
-                    continue;
-                }
-                if self.octile_stretch(a, b, true, &mut line) || self.octile_stretch(a, b, false, &mut line) {
-                    out.extend_from_slice(&line);
-                    i = j;
-                    jumped = true;
-                    break;
-                }
-            }
-            if !jumped {
-                out.push(path[i + 1]);
-                i += 1;
-            }
-        }
-        // A stretch may cross the rest of the route: erase the loops it makes.
-        let mut clean: Vec<u32> = Vec::with_capacity(out.len());
-        for &c in &out {
-            let pos = self.in_path[c as usize];
-            if pos != 0 {
-                for &r in &clean[pos as usize..] {
-                    self.in_path[r as usize] = 0;
-                }
-                clean.truncate(pos as usize);
-            } else {
-                clean.push(c);
-                self.in_path[c as usize] = clean.len() as u32;
-            }
-        }
-        for &c in &clean {
-            self.in_path[c as usize] = 0;
-        }
-        self.paths[k] = clean;
-    }
-
-    /// The octile stretch from `a` to `b` (excluding `a`) into `line`, diagonal steps first when
-    /// `diagonal_first`; `false` when a step of it is not a feasible move.
-    fn octile_stretch(&self, a: Cell, b: Cell, diagonal_first: bool, line: &mut Vec<u32>) -> bool {
-        line.clear();
-        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-        let diag = dx.abs().min(dy.abs());
-        let straight = dx.abs().max(dy.abs()) - diag;
-        let ds = (dx.signum(), dy.signum());
-        let ss = if dx.abs() > dy.abs() { (dx.signum(), 0) } else { (0, dy.signum()) };
-        let (first, n1, second, n2) = if diagonal_first { (ds, diag, ss, straight) } else { (ss, straight, ds, diag) };
-        let w = self.map.width();
-        let mut c = a;
-        for (step, count) in [(first, n1), (second, n2)] {
-            for _ in 0..count {
-                let next = (c.0 + step.0, c.1 + step.1);
-                if !self.cs.step_ok(c, next) {
-                    return false;
-                }
-                c = next;
-                line.push((c.1 as usize * w + c.0 as usize) as u32);
-            }
-        }
-        true
-    }
-
-    /// Computes `η` for the eight moves out of cell `i` (see [`DistanceForm`]).
-    fn fill_heuristic(&mut self, i: usize) {
-        let target = self.heur_target.unwrap_or(self.map.target());
-        let w = self.map.width();
-        let beta = self.params.effective_beta();
-        let xi = |x: i32, y: i32| f64::from(x - target.0).hypot(f64::from(y - target.1));
-        let (x, y) = ((i % w) as i32, (i / w) as i32);
-        let xi_i = xi(x, y);
-        for (d, &(dx, dy)) in DIRS.iter().enumerate() {
-            self.heur[8 * i + d] = if beta == 0.0 {
-                1.0
-            } else {
-                let xi_j = xi(x + dx, y + dy);
-                match self.params.distance {
-                    DistanceForm::Inverse => xi_j.max(0.5).powf(-beta),
-                    DistanceForm::Detour => {
-                        let detour = (step_len(d) + xi_j - xi_i).max(0.0);
-                        (-beta * detour / DETOUR_SIGMA).exp()
-                    }
-                }
-            };
-        }
-    }
-
-    fn next_stamp(&mut self) {
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 {
-            self.mark.fill(0);
-            self.stamp = 1;
-        }
+/// `t^a`, with the common exponents exact and fast.
+pub(super) fn tau_pow(t: f64, a: f64) -> f64 {
+    if a == 2.0 {
+        t * t
+    } else if a == 1.0 {
+        t
+    } else {
+        t.powf(a)
     }
 }
 
@@ -596,11 +392,4 @@ fn component_labels(cs: &CSpace) -> Vec<u32> {
         }
     }
     label
-}
-
-struct Walk {
-    reached: bool,
-    escaped: bool,
-    cancelled: bool,
-    steps: usize,
 }

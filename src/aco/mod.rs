@@ -20,10 +20,15 @@
 //! ```
 
 mod colony;
+mod local;
 mod params;
+mod update;
+mod walk;
 
 pub use colony::{Colony, TAU_FLOOR};
-pub use params::{Algorithm, DETOUR_SIGMA, DistanceForm, Params, Preset};
+pub use params::{
+    Algorithm, CONVERGED_SHARE, Convergence, DETOUR_SIGMA, DistanceForm, MAX_LOCAL_SEARCH, Params, Preset,
+};
 
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -171,6 +176,9 @@ pub struct RunResult {
     pub total_steps: u64,
     /// Ant walks that finished by the stagnation escape (see [`Params::max_steps`]).
     pub escapes: usize,
+    /// MMAS pheromone re-initialisations (0 for the other algorithms).
+    #[serde(default)]
+    pub restarts: usize,
     /// Every epoch.
     pub history: Vec<EpochRecord>,
 }

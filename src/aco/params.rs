@@ -118,6 +118,37 @@ impl std::str::FromStr for DistanceForm {
 /// The detour unit σ of [`DistanceForm::Detour`], in cells.
 pub const DETOUR_SIGMA: f64 = 0.05;
 
+/// When "all ants followed the same route" (§3 step 7, criterion c) may end a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Convergence {
+    /// The paper's literal criterion: all ants of one epoch followed the same route. With a sharp
+    /// distance influence that can hold after the first epoch, before any pheromone was laid.
+    SameRoute,
+    /// The pheromone has converged: all ants of the epoch followed the best route so far *and*
+    /// a fresh ant would follow it again with probability ≥ [`CONVERGED_SHARE`] under the current
+    /// pheromone and distance influence (the product of its step probabilities). MMAS restarts
+    /// the pheromone the first time this holds and stops only when a restart found nothing better.
+    #[default]
+    Pheromone,
+}
+
+/// Parses `same-route` / `pheromone` (underscores accepted).
+impl std::str::FromStr for Convergence {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().replace('_', "-").to_ascii_lowercase().as_str() {
+            "same-route" => Ok(Convergence::SameRoute),
+            "pheromone" => Ok(Convergence::Pheromone),
+            _ => Err(format!("unknown convergence rule '{s}' (choose same-route or pheromone)")),
+        }
+    }
+}
+
+/// The probability with which a fresh ant must repeat the best route for
+/// [`Convergence::Pheromone`] to hold.
+pub const CONVERGED_SHARE: f64 = 0.5;
+
 /// Every parameter of a colony run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -160,23 +191,68 @@ pub struct Params {
     pub escape_after: usize,
     /// Keep every ant's route in the per-epoch history (for replay and animation).
     pub keep_routes: bool,
+    /// The paper's proposal (§6): the distance influence shrinks over the epochs,
+    /// `β_e = β · (1 − beta_decay)^e` for epoch `e` (0-based), so the first epochs are fast and
+    /// goal-directed and later ones follow the pheromone. In [0, 1); 0 keeps β constant.
+    pub beta_decay: f64,
+    /// ACS only: probability q0 of the greedy choice (the best `τ^α · η` move) at each step, in [0, 1].
+    pub q0: f64,
+    /// ACS only: local evaporation ξ while walking, `τ_j ← (1 − ξ) τ_j + ξ τ0`, in [0, 1].
+    pub local_rho: f64,
+    /// MMAS only: the probability p_best that an ant at τ_max everywhere on the best route
+    /// rebuilds it; sets τ_min (Stützle & Hoos 2000, eq. 11). In (0, 1).
+    pub p_best: f64,
+    /// MMAS only: re-initialise the pheromone to τ_max after this many epochs without a better
+    /// route (0 = only when the pheromone converged).
+    pub restart_after: usize,
+    /// Local search on every route that reached the target (not in the paper): the shortest
+    /// route inside a corridor of this radius (Chebyshev, in cells) around it replaces it, repeated
+    /// while it improves. The colony still chooses which way round each obstacle the route goes;
+    /// the local search only straightens it. 0 = off (the paper's presets).
+    pub local_search: usize,
+    /// When criterion c may end a run (see [`Convergence`]).
+    pub convergence: Convergence,
     /// Shorten every ant's route before it is judged (not in the paper): a stretch of the route
     /// is replaced by a straight-and-diagonal one between the same two nodes when that is free
     /// and shorter. Off in the paper's presets.
     pub smooth: bool,
 }
 
-/// The recommended settings when no preset is chosen: Experiment 3(b)'s colony (3 ants, 15
-/// epochs, ρ 0.2, α 2, β 1, γ 7) with the route shortcut on. On the 32 × 32 Moving AI maps and the
-/// Dragon Age maps `arena` and `den312d` these answer every query within 1 s at a mean length
-/// within a few percent of the optimum (docs/BENCHMARKS.md).
+/// The recommended settings when no preset is chosen: [`Params::recommended`] for MMAS.
 impl Default for Params {
     fn default() -> Self {
-        Params { smooth: true, ..Preset::Exp3b.params() }
+        Params::recommended(Algorithm::Mmas)
     }
 }
 
 impl Params {
+    /// The recommended settings of each algorithm (what the window's Run and the CLI without a
+    /// preset use; `compare` runs each algorithm with its own). All share the colony size of the
+    /// paper's Experiment 3 (3 ants, 15 epochs, α 2, γ 7), the route shortcut, the corridor local
+    /// search (radius 2) and the pheromone convergence rule, so that a comparison is about the
+    /// colonies; they differ where the literature does:
+    /// - SACO: β = 0 (pheromone only), ρ 0.2, every ant deposits (the paper's eq. 9).
+    /// - SACOdm: a soft distance influence, β 0.2 (detour form), ρ 0.2, every ant deposits.
+    /// - MMAS: as SACOdm, but best-only deposit, τ ∈ [τmin, τmax] with p_best 0.05, restarts.
+    /// - ACS: as SACOdm with q0 0.9, local ξ 0.1 and global ρ 0.1 on the best-so-far route.
+    ///
+    /// Measured in docs/BENCHMARKS.md ("The colony learns").
+    pub fn recommended(algorithm: Algorithm) -> Params {
+        let base = Params {
+            algorithm,
+            beta: 0.2,
+            smooth: true,
+            local_search: 2,
+            convergence: Convergence::Pheromone,
+            ..Preset::Exp3b.params()
+        };
+        match algorithm {
+            Algorithm::Saco => Params { beta: 0.0, ..base },
+            Algorithm::Sacodm | Algorithm::Mmas => base,
+            Algorithm::Acs => Params { rho: 0.1, q0: 0.9, local_rho: 0.1, ..base },
+        }
+    }
+
     /// β as used: 0 for SACO.
     pub fn effective_beta(&self) -> f64 {
         match self.algorithm {
@@ -229,9 +305,27 @@ impl Params {
         {
             return bad("acceptable_cost", e.to_string(), "must be a number");
         }
+        if !(0.0..1.0).contains(&self.beta_decay) {
+            return bad("beta_decay", self.beta_decay.to_string(), "must lie in [0, 1)");
+        }
+        if !(0.0..=1.0).contains(&self.q0) {
+            return bad("q0", self.q0.to_string(), "must lie in [0, 1]");
+        }
+        if !(0.0..=1.0).contains(&self.local_rho) {
+            return bad("local_rho", self.local_rho.to_string(), "must lie in [0, 1]");
+        }
+        if !(self.p_best > 0.0 && self.p_best < 1.0) {
+            return bad("p_best", self.p_best.to_string(), "must lie in (0, 1)");
+        }
+        if self.local_search > MAX_LOCAL_SEARCH {
+            return bad("local_search", self.local_search.to_string(), &format!("must lie in [0, {MAX_LOCAL_SEARCH}]"));
+        }
         Ok(())
     }
 }
+
+/// The widest corridor [`Params::local_search`] accepts.
+pub const MAX_LOCAL_SEARCH: usize = 16;
 
 /// The paper's experiment settings (§5, Table 3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -302,6 +396,13 @@ impl Preset {
             escape_after: 0,
             keep_routes: false,
             smooth: false,
+            beta_decay: 0.0,
+            q0: 0.9,
+            local_rho: 0.1,
+            p_best: 0.05,
+            restart_after: 0,
+            local_search: 0,
+            convergence: Convergence::SameRoute,
         }
     }
 }

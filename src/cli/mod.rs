@@ -14,7 +14,7 @@ use anyhow::anyhow;
 use clap::{Args, Parser, Subcommand};
 use serde_json::json;
 
-use crate::aco::{self, Algorithm, DistanceForm, Params, PlanError, Preset};
+use crate::aco::{self, Algorithm, Convergence, DistanceForm, Params, PlanError, Preset};
 use crate::baseline;
 use crate::experiment::{self, Progress, RunSummary};
 use crate::map::{self, CSpace, Cell, GridMap};
@@ -130,6 +130,28 @@ pub struct AcoArgs {
     /// Shorten each ant's route by free straight-and-diagonal shortcuts (not in the paper).
     #[arg(long)]
     pub smooth: bool,
+    /// β shrinks by this fraction each epoch, β_e = β (1 − d)^e (the paper's §6 proposal); [0, 1).
+    #[arg(long)]
+    pub beta_decay: Option<f64>,
+    /// ACS: probability q0 of the greedy move, [0, 1].
+    #[arg(long)]
+    pub q0: Option<f64>,
+    /// ACS: local evaporation ξ while walking, [0, 1].
+    #[arg(long)]
+    pub local_rho: Option<f64>,
+    /// MMAS: p_best, which sets τmin, (0, 1).
+    #[arg(long)]
+    pub p_best: Option<f64>,
+    /// MMAS: re-initialise the pheromone after this many epochs without a better route (0 = on convergence only).
+    #[arg(long)]
+    pub restart_after: Option<usize>,
+    /// Corridor local search radius in cells (0 = off, at most 16): each route is replaced by the
+    /// shortest one within this distance of it (not in the paper).
+    #[arg(long)]
+    pub local_search: Option<usize>,
+    /// When "all ants on one route" ends a run: same-route (the paper) or pheromone (converged field).
+    #[arg(long, value_parser = choice::<Convergence>(["same-route", "pheromone"]))]
+    pub convergence: Option<Convergence>,
     /// Random seed.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -264,7 +286,9 @@ impl AcoArgs {
         }
         set!(ants => ants, epochs => epochs, tau0 => tau0, rho => rho, alpha => alpha, beta => beta,
              gamma => gamma, k => k, deposit => deposit, distance => distance, max_steps => max_steps,
-             escape_after => escape_after);
+             escape_after => escape_after, beta_decay => beta_decay, q0 => q0, local_rho => local_rho,
+             p_best => p_best, restart_after => restart_after, local_search => local_search,
+             convergence => convergence);
         if self.epsilon.is_some() {
             p.acceptable_cost = self.epsilon;
         }

@@ -1,0 +1,247 @@
+//! Route improvement: the octile shortcut (`--smooth`) and the corridor local search
+//! (`--local-search R`): the shortest route inside a band of radius R around an ant's route.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::colony::{Colony, SHORTCUT_WINDOW};
+use crate::map::{Cell, step_len};
+
+/// Buffers of the corridor search, reused between routes.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Scratch {
+    /// `tube[i] == stamp` when cell `i` lies in the current corridor.
+    tube: Vec<u32>,
+    /// `seen[i] == stamp` when `dist[i]`, `prev[i]` belong to the current search.
+    seen: Vec<u32>,
+    stamp: u32,
+    dist: Vec<f64>,
+    prev: Vec<u32>,
+    closed: Vec<u32>,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+}
+
+impl Scratch {
+    fn next_stamp(&mut self, n: usize) -> u32 {
+        if self.tube.len() != n {
+            *self = Scratch {
+                tube: vec![0; n],
+                seen: vec![0; n],
+                stamp: 0,
+                dist: vec![0.0; n],
+                prev: vec![0; n],
+                closed: vec![0; n],
+                heap: BinaryHeap::new(),
+            };
+        }
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.tube.fill(0);
+            self.seen.fill(0);
+            self.closed.fill(0);
+            self.stamp = 1;
+        }
+        self.stamp
+    }
+}
+
+/// How often the corridor search re-centres the corridor on its own result at most.
+const CORRIDOR_ROUNDS: usize = 4;
+
+/// How far ahead the equal-length straightening after a corridor search looks.
+const STRAIGHTEN_WINDOW: usize = 12;
+
+impl Colony {
+    /// Corridor local search on ant `k`'s route: the shortest route (A*, the same moves and
+    /// C-space) among the cells within Chebyshev distance `radius` of the route replaces it when
+    /// it is shorter; the corridor is re-centred on the result until nothing improves. Ends with
+    /// an equal-length straightening pass, so the route has as few turns as its stretches allow.
+    pub(super) fn corridor_search(&mut self, k: usize, radius: usize) {
+        let r = radius as i32;
+        for _ in 0..CORRIDOR_ROUNDS {
+            let route = std::mem::take(&mut self.paths[k]);
+            let old = self.route_len(&route);
+            let better = self.shortest_in_corridor(&route, r).filter(|(_, len)| *len + 1e-9 < old);
+            match better {
+                Some((path, _)) => self.paths[k] = path,
+                None => {
+                    self.paths[k] = route;
+                    break;
+                }
+            }
+        }
+        self.octile_pass(k, true, STRAIGHTEN_WINDOW);
+    }
+
+    fn route_len(&self, route: &[u32]) -> f64 {
+        let w = self.map.width();
+        route
+            .windows(2)
+            .map(|p| {
+                let (a, b) = (p[0] as usize, p[1] as usize);
+                if a % w != b % w && a / w != b / w { crate::map::SQRT2 } else { 1.0 }
+            })
+            .sum()
+    }
+
+    /// A* from the route's first to its last node inside the corridor around it.
+    fn shortest_in_corridor(&mut self, route: &[u32], r: i32) -> Option<(Vec<u32>, f64)> {
+        let (&s, &t) = (route.first()?, route.last()?);
+        let n = self.map.len();
+        let stamp = self.scratch.next_stamp(n);
+        let (w, h) = (self.map.width() as i32, self.map.height() as i32);
+        for &i in route {
+            let (x, y) = ((i as usize % w as usize) as i32, (i as usize / w as usize) as i32);
+            for yy in (y - r).max(0)..=(y + r).min(h - 1) {
+                let row = yy as usize * w as usize;
+                for xx in (x - r).max(0)..=(x + r).min(w - 1) {
+                    self.scratch.tube[row + xx as usize] = stamp;
+                }
+            }
+        }
+        let cell = |i: u32| -> Cell { ((i as usize % w as usize) as i32, (i as usize / w as usize) as i32) };
+        let goal = cell(t);
+        let hcost = |i: u32| crate::baseline::octile(cell(i), goal);
+        let sc = &mut self.scratch;
+        sc.heap.clear();
+        sc.seen[s as usize] = stamp;
+        sc.dist[s as usize] = 0.0;
+        sc.prev[s as usize] = s;
+        sc.heap.push(Reverse((hcost(s).to_bits(), s)));
+        while let Some(Reverse((_, i))) = sc.heap.pop() {
+            let iu = i as usize;
+            if sc.closed[iu] == stamp {
+                continue;
+            }
+            sc.closed[iu] = stamp;
+            if i == t {
+                break;
+            }
+            let m = self.cs.moves(iu);
+            let g = sc.dist[iu];
+            for d in 0..8 {
+                if m & (1 << d) == 0 {
+                    continue;
+                }
+                let j = (iu as isize + self.offsets[d]) as usize;
+                if sc.tube[j] != stamp || sc.closed[j] == stamp {
+                    continue;
+                }
+                let nd = g + step_len(d);
+                if sc.seen[j] != stamp || nd + 1e-12 < sc.dist[j] {
+                    sc.seen[j] = stamp;
+                    sc.dist[j] = nd;
+                    sc.prev[j] = i;
+                    // Non-negative floats order like their bit patterns.
+                    sc.heap.push(Reverse(((nd + hcost(j as u32)).to_bits(), j as u32)));
+                }
+            }
+        }
+        if sc.closed[t as usize] != stamp {
+            return None;
+        }
+        let len = sc.dist[t as usize];
+        let mut path = vec![t];
+        let mut c = t;
+        while c != s {
+            c = sc.prev[c as usize];
+            path.push(c);
+        }
+        path.reverse();
+        Some((path, len))
+    }
+
+    /// Shortens ant `k`'s route: from each node, the farthest node within [`SHORTCUT_WINDOW`]
+    /// steps ahead that a free octile stretch (diagonal then straight, or straight then diagonal)
+    /// reaches more briefly than the route does replaces the stretch between them.
+    pub(super) fn shortcut(&mut self, k: usize) {
+        self.octile_pass(k, false, SHORTCUT_WINDOW);
+    }
+
+    /// [`Colony::shortcut`]; with `equal`, a stretch as long as the route's is taken too (fewer
+    /// turns at the same length: the farthest such node wins); `window` nodes ahead at most.
+    fn octile_pass(&mut self, k: usize, equal: bool, window: usize) {
+        let path = std::mem::take(&mut self.paths[k]);
+        let n = path.len();
+        if n < 3 {
+            self.paths[k] = path;
+            return;
+        }
+        let w = self.map.width();
+        let cell = |i: u32| ((i as usize % w) as i32, (i as usize / w) as i32);
+        let mut cum = Vec::with_capacity(n);
+        cum.push(0.0);
+        for pair in path.windows(2) {
+            let (a, b) = (cell(pair[0]), cell(pair[1]));
+            let diag = a.0 != b.0 && a.1 != b.1;
+            cum.push(cum.last().copied().unwrap_or(0.0) + if diag { crate::map::SQRT2 } else { 1.0 });
+        }
+        let mut out: Vec<u32> = Vec::with_capacity(n);
+        let mut line: Vec<u32> = Vec::new();
+        out.push(path[0]);
+        let mut i = 0;
+        while i + 1 < n {
+            let mut jumped = false;
+            for j in (i + 2..=(i + window).min(n - 1)).rev() {
+                let (a, b) = (cell(path[i]), cell(path[j]));
+                let (direct, along) = (crate::baseline::octile(a, b), cum[j] - cum[i]);
+                if if equal { direct > along + 1e-9 } else { direct + 1e-9 >= along } {
+                    continue;
+                }
+                if self.octile_stretch(a, b, true, &mut line) || self.octile_stretch(a, b, false, &mut line) {
+                    out.extend_from_slice(&line);
+                    i = j;
+                    jumped = true;
+                    break;
+                }
+            }
+            if !jumped {
+                out.push(path[i + 1]);
+                i += 1;
+            }
+        }
+        // A stretch may cross the rest of the route: erase the loops it makes.
+        let mut clean: Vec<u32> = Vec::with_capacity(out.len());
+        for &c in &out {
+            let pos = self.in_path[c as usize];
+            if pos != 0 {
+                for &r in &clean[pos as usize..] {
+                    self.in_path[r as usize] = 0;
+                }
+                clean.truncate(pos as usize);
+            } else {
+                clean.push(c);
+                self.in_path[c as usize] = clean.len() as u32;
+            }
+        }
+        for &c in &clean {
+            self.in_path[c as usize] = 0;
+        }
+        self.paths[k] = clean;
+    }
+
+    /// The octile stretch from `a` to `b` (excluding `a`) into `line`, diagonal steps first when
+    /// `diagonal_first`; `false` when a step of it is not a feasible move.
+    pub(super) fn octile_stretch(&self, a: Cell, b: Cell, diagonal_first: bool, line: &mut Vec<u32>) -> bool {
+        line.clear();
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let diag = dx.abs().min(dy.abs());
+        let straight = dx.abs().max(dy.abs()) - diag;
+        let ds = (dx.signum(), dy.signum());
+        let ss = if dx.abs() > dy.abs() { (dx.signum(), 0) } else { (0, dy.signum()) };
+        let (first, n1, second, n2) = if diagonal_first { (ds, diag, ss, straight) } else { (ss, straight, ds, diag) };
+        let w = self.map.width();
+        let mut c = a;
+        for (step, count) in [(first, n1), (second, n2)] {
+            for _ in 0..count {
+                let next = (c.0 + step.0, c.1 + step.1);
+                if !self.cs.step_ok(c, next) {
+                    return false;
+                }
+                c = next;
+                line.push((c.1 as usize * w + c.0 as usize) as u32);
+            }
+        }
+        true
+    }
+}
