@@ -43,10 +43,9 @@ fn successors(cs: &CSpace, c: Cell) -> impl Iterator<Item = (Cell, u64)> + '_ {
         .map(move |(d, &(dx, dy))| ((c.0 + dx, c.1 + dy), if d % 2 == 1 { DIAGONAL } else { STRAIGHT }))
 }
 
-/// The length of a route of 8-neighbour steps (not checked for feasibility).
-pub fn path_length(path: &[Cell]) -> f64 {
-    path.windows(2).map(|w| if w[0].0 != w[1].0 && w[0].1 != w[1].1 { SQRT2 } else { 1.0 }).sum()
-}
+/// The length of a route of 8-neighbour steps (not checked for feasibility): the one
+/// definition, [`crate::map::route_length`].
+pub use crate::map::route_length as path_length;
 
 /// The optimal route from `start` to `target` in the configuration space, or `None` when the
 /// target cannot be reached (or either end is blocked).

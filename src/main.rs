@@ -1,4 +1,6 @@
 //! `acotc`: without a subcommand the window opens; otherwise the headless CLI.
+//!
+//! Exit codes: see [`acotc::cli::exit_code`] and README.md.
 
 use std::process::ExitCode;
 
@@ -11,7 +13,7 @@ fn main() -> ExitCode {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("acotc: cannot open a window: {e}");
-                ExitCode::from(2)
+                ExitCode::from(acotc::cli::EXIT_NO_WINDOW)
             }
         };
     };
@@ -20,7 +22,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
             eprintln!("acotc: {:#}", f.error);
-            ExitCode::from(f.code)
+            ExitCode::from(f.code())
         }
     }
 }

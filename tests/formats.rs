@@ -252,7 +252,7 @@ fn arb_map() -> impl Strategy<Value = GridMap> {
             .prop_map(move |(mask, cm, r, sx, sy)| {
                 let mut m = GridMap::from_obstacles(w, h, mask).expect("size");
                 m.set_cell_size_cm(cm).expect("cell");
-                m.set_robot_radius(r).expect("radius");
+                m.set_robot_radius(r.min(m.max_robot_radius())).expect("radius");
                 m.set_start((sx, sy));
                 m.set_target((w as i32 - 1 - sx, h as i32 - 1 - sy));
                 m.set_name("m");

@@ -14,7 +14,7 @@ use anyhow::anyhow;
 use clap::{Args, ValueEnum};
 use serde_json::json;
 
-use super::{AcoArgs, Failure, bad, io};
+use super::{AcoArgs, Failure, bad, io, limits};
 use crate::aco::{self, Algorithm};
 use crate::baseline;
 use crate::map::formats::{self, Format, LoadOptions, ros, scen::Scenario};
@@ -37,16 +37,16 @@ pub struct ConvertArgs {
     /// Output map: `.json`, `.map`, `.yaml` (writes the `.pgm` beside it), `.pgm`, `.png`.
     pub output: PathBuf,
     /// Robot radius in cm; stored as radius in cells (radius / cell size) in `.json` and `.yaml` output.
-    #[arg(long)]
+    #[arg(long, value_parser = limits::radius_cm, help = limits::RADIUS_CM.help("Robot radius in cm, at most half the map's diagonal; stored as radius in cells (radius / cell size) in `.json` and `.yaml` output."))]
     pub radius_cm: Option<f64>,
     /// Downscale to cells of about this size in cm (blocks of whole cells; any obstacle blocks a cell).
-    #[arg(long)]
+    #[arg(long, value_parser = limits::cell_cm, help = limits::CELL_CM.help("Downscale to cells of about this size in cm (blocks of whole cells; any obstacle blocks a cell)."))]
     pub cell_cm: Option<f64>,
     /// Pictures: pixels darker than this fraction of white are obstacles.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = 0.5, value_parser = limits::threshold, help = limits::THRESHOLD.help("Pictures: pixels darker than this fraction of white are obstacles."))]
     pub threshold: f64,
     /// Pictures and bare `.pgm`: the size of one pixel in cm.
-    #[arg(long, default_value_t = crate::map::DEFAULT_CELL_CM)]
+    #[arg(long, default_value_t = crate::map::DEFAULT_CELL_CM, value_parser = limits::cell_cm, help = limits::CELL_CM.help("Pictures and bare `.pgm`: the size of one pixel in cm."))]
     pub pixel_cm: f64,
     /// ROS maps: what unknown cells become.
     #[arg(long, value_enum, default_value_t = Unknown::Obstacle)]
@@ -90,7 +90,7 @@ pub struct ScenArgs {
     #[arg(long, conflicts_with = "limit")]
     pub sample: Option<usize>,
     /// ACO: stop a query's colony after the first epoch that ends past this many milliseconds.
-    #[arg(long)]
+    #[arg(long, value_parser = limits::query_ms, help = limits::QUERY_MS.help("ACO: stop a query's colony after the first epoch that ends past this many milliseconds."))]
     pub query_ms: Option<f64>,
     /// Print one JSON object instead of text.
     #[arg(long)]
@@ -112,12 +112,6 @@ pub fn convert(a: ConvertArgs, out: &mut dyn Write) -> Result<(), Failure> {
     options.image.threshold = a.threshold;
     options.image.pixel_cm = a.pixel_cm;
     options.cell_cm = a.cell_cm;
-    if !(0.0..=1.0).contains(&a.threshold) {
-        return Err(bad(anyhow!("--threshold {}: must be within 0..=1", a.threshold)));
-    }
-    if !(a.pixel_cm.is_finite() && a.pixel_cm > 0.0) {
-        return Err(bad(anyhow!("--pixel-cm {}: must be a positive number", a.pixel_cm)));
-    }
     // A ROS input keeps its metadata (origin, thresholds) for a ROS output.
     let (mut map, meta) = if in_format == Format::Ros {
         let r = ros::load_with(&a.input, &options.ros).map_err(bad)?;
@@ -130,10 +124,7 @@ pub fn convert(a: ConvertArgs, out: &mut dyn Write) -> Result<(), Failure> {
         (formats::load_with(&a.input, &options).map_err(bad)?, None)
     };
     if let Some(cm) = a.radius_cm {
-        if !(cm.is_finite() && cm >= 0.0) {
-            return Err(bad(anyhow!("--radius-cm {cm}: must be a number ≥ 0")));
-        }
-        map.set_robot_radius(cm / map.cell_size_cm()).map_err(bad)?;
+        map.set_robot_radius(cm / map.cell_size_cm()).map_err(|e| bad(anyhow!("--radius-cm {cm}: {e}")))?;
     }
     match (out_format, meta) {
         (Format::Ros, Some(meta)) => ros::save_with(&map, &a.output, &meta).map_err(bad)?,
@@ -392,7 +383,7 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
         }
     }
     if a.method == ScenAlgo::Optimal && mismatches > 0 {
-        return Err(Failure { code: 1, error: anyhow!("{mismatches} of {n} optimal lengths do not match the file") });
+        return Err(super::no_route(anyhow!("{mismatches} of {n} optimal lengths do not match the file")));
     }
     Ok(())
 }

@@ -1,9 +1,11 @@
 //! The command-line interface: a thin shell over the library.
 //!
-//! Exit codes: 0 a route was found, 1 no route exists, 2 bad input (the message names the file,
-//! the line and the problem), 3 a robot link failure.
+//! Exit codes (see [`exit_code`]): 0 a route was found (or the robot arrived), 1 no route exists,
+//! 2 bad input (the message names the file, the line, the option and its accepted range), 3 a
+//! robot link failure, 4 the window cannot open, 130 cancelled.
 
 pub mod interop;
+pub mod limits;
 pub mod navigate;
 
 use std::io::Write;
@@ -14,8 +16,9 @@ use anyhow::anyhow;
 use clap::{Args, Parser, Subcommand};
 use serde_json::json;
 
-use crate::aco::{self, Algorithm, DistanceForm, Params, PlanError, Preset};
+use crate::aco::{self, Algorithm, DistanceForm, Params, PlanError, Preset, StopReason};
 use crate::baseline;
+use crate::error::{ErrorKind, Kind};
 use crate::experiment::{self, Progress, RunSummary};
 use crate::map::{self, CSpace, Cell, GridMap};
 
@@ -60,8 +63,8 @@ pub struct MapArgs {
     /// Target cell `X,Y`.
     #[arg(long, value_parser = parse_cell)]
     pub target: Option<Cell>,
-    /// Robot radius in cells (0 = point robot).
-    #[arg(long)]
+    /// Robot radius in cells (0 = point robot); at most half the map's diagonal.
+    #[arg(long, value_parser = limits::radius, help = limits::RADIUS.help("Robot radius in cells (0 = point robot); at most half the map's diagonal."))]
     pub radius: Option<f64>,
 }
 
@@ -86,46 +89,46 @@ pub struct AcoArgs {
     #[arg(long, value_parser = choice::<Preset>(Preset::ALL.map(Preset::name)))]
     pub preset: Option<Preset>,
     /// Ants per epoch.
-    #[arg(long)]
+    #[arg(long, value_parser = limits::ants, help = limits::ANTS.help("Ants per epoch."))]
     pub ants: Option<usize>,
     /// Maximum epochs.
-    #[arg(long)]
+    #[arg(long, value_parser = limits::epochs, help = limits::EPOCHS.help("Maximum epochs."))]
     pub epochs: Option<usize>,
     /// Initial pheromone τ0.
-    #[arg(long)]
+    #[arg(long, value_parser = limits::tau0, help = limits::TAU0.help("Initial pheromone τ0."))]
     pub tau0: Option<f64>,
-    /// Evaporation rate ρ in [0, 1].
-    #[arg(long)]
+    /// Evaporation rate ρ.
+    #[arg(long, value_parser = limits::rho, help = limits::RHO.help("Evaporation rate ρ."))]
     pub rho: Option<f64>,
     /// Pheromone gain α.
-    #[arg(long)]
+    #[arg(long, value_parser = limits::alpha, help = limits::ALPHA.help("Pheromone gain α."))]
     pub alpha: Option<f64>,
     /// Distance influence β.
-    #[arg(long)]
+    #[arg(long, value_parser = limits::beta, help = limits::BETA.help("Distance influence β."))]
     pub beta: Option<f64>,
     /// Memory γ (nodes).
-    #[arg(long)]
+    #[arg(long, value_parser = limits::gamma, help = limits::GAMMA.help("Memory γ (nodes)."))]
     pub gamma: Option<usize>,
-    /// STA tuning factor k in [0, 1].
-    #[arg(long)]
+    /// STA tuning factor k.
+    #[arg(long, value_parser = limits::k, help = limits::K.help("STA tuning factor k."))]
     pub k: Option<f64>,
     /// Deposit constant Q.
-    #[arg(long)]
+    #[arg(long, value_parser = limits::deposit, help = limits::DEPOSIT.help("Deposit constant Q."))]
     pub deposit: Option<f64>,
     /// Form of the distance influence in eq. (10): inverse or detour.
     #[arg(long, value_parser = choice::<DistanceForm>(DistanceForm::ALL.map(DistanceForm::name)))]
     pub distance: Option<DistanceForm>,
     /// Stop as soon as a route costs less than this (criterion b).
-    #[arg(long)]
+    #[arg(long, value_parser = limits::epsilon, help = limits::EPSILON.help("Stop as soon as a route costs less than this (criterion b)."))]
     pub epsilon: Option<f64>,
     /// Do not stop when all ants follow the same route (criterion c).
     #[arg(long)]
     pub no_converge_stop: bool,
     /// Step budget per ant (0 = automatic).
-    #[arg(long)]
+    #[arg(long, value_parser = limits::max_steps, help = limits::MAX_STEPS.help("Step budget per ant (0 = automatic)."))]
     pub max_steps: Option<usize>,
     /// Steps after which a stuck ant finishes as a depth-first search (0 = automatic).
-    #[arg(long)]
+    #[arg(long, value_parser = limits::escape_after, help = limits::ESCAPE_AFTER.help("Steps after which a stuck ant finishes as a depth-first search (0 = automatic)."))]
     pub escape_after: Option<usize>,
     /// Shorten each ant's route by free straight-and-diagonal shortcuts (not in the paper).
     #[arg(long)]
@@ -158,7 +161,7 @@ pub struct ExperimentArgs {
     #[command(flatten)]
     aco: AcoArgs,
     /// Number of seeded runs (seeds seed..seed+N−1).
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = limits::runs, help = limits::RUNS.help("Number of seeded runs (seeds seed..seed+N−1)."))]
     runs: usize,
     /// Print one JSON object instead of text.
     #[arg(long)]
@@ -182,43 +185,90 @@ pub struct BenchArgs {
     #[arg(long, default_value = "maps")]
     maps: PathBuf,
     /// Seeded runs per experiment.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = limits::runs, help = limits::RUNS.help("Seeded runs per experiment."))]
     runs: usize,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
 }
 
-/// An error with the exit code it maps to.
+/// Exit code of a run that found a route (or a robot that arrived).
+pub const EXIT_OK: u8 = 0;
+/// Exit code when no route exists (or is left): the message says why.
+pub const EXIT_NO_ROUTE: u8 = 1;
+/// Exit code for bad input: a file, an option, a value out of its range.
+pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit code when the robot link fails.
+pub const EXIT_LINK_FAILURE: u8 = 3;
+/// Exit code when the window cannot open (no display).
+pub const EXIT_NO_WINDOW: u8 = 4;
+/// Exit code when the user cancelled (128 + SIGINT, what shells expect after Ctrl-C).
+pub const EXIT_CANCELLED: u8 = 130;
+
+/// The exit code of a failure kind.
+pub fn exit_code(kind: ErrorKind) -> u8 {
+    match kind {
+        ErrorKind::NoRoute => EXIT_NO_ROUTE,
+        ErrorKind::BadInput => EXIT_BAD_INPUT,
+        ErrorKind::LinkFailure => EXIT_LINK_FAILURE,
+        ErrorKind::Cancelled => EXIT_CANCELLED,
+    }
+}
+
+/// An error with its kind, which gives the exit code.
 #[derive(Debug)]
 pub struct Failure {
-    /// 1 = no route, 2 = bad input, 3 = robot link failure.
-    pub code: u8,
+    /// What kind of failure.
+    pub kind: ErrorKind,
     /// What went wrong.
     pub error: anyhow::Error,
 }
 
+impl Failure {
+    /// A failure of this kind.
+    pub fn new(kind: ErrorKind, error: impl Into<anyhow::Error>) -> Self {
+        Self { kind, error: error.into() }
+    }
+    /// The exit code ([`exit_code`] of the kind).
+    pub fn code(&self) -> u8 {
+        exit_code(self.kind)
+    }
+}
+
 /// A bad-input failure (exit code 2).
 pub fn bad(error: impl Into<anyhow::Error>) -> Failure {
-    Failure { code: 2, error: error.into() }
+    Failure::new(ErrorKind::BadInput, error)
+}
+
+/// A no-route failure (exit code 1).
+pub fn no_route(error: impl Into<anyhow::Error>) -> Failure {
+    Failure::new(ErrorKind::NoRoute, error)
+}
+
+/// A link failure (exit code 3).
+pub fn link_failure(error: impl Into<anyhow::Error>) -> Failure {
+    Failure::new(ErrorKind::LinkFailure, error)
 }
 
 impl From<PlanError> for Failure {
     fn from(e: PlanError) -> Self {
-        let code = match &e {
-            PlanError::BadParams(_) => 2,
-            PlanError::StartBlocked { why, .. } | PlanError::TargetBlocked { why, .. }
-                if why.contains("off the map") =>
-            {
-                2
-            }
-            _ => 1,
-        };
-        let error = match code {
-            1 => anyhow!("no route: {e}"),
+        let kind = e.kind();
+        let error = match kind {
+            ErrorKind::NoRoute => anyhow!("no route: {e}"),
             _ => anyhow!("{e}"),
         };
-        Failure { code, error }
+        Failure { kind, error }
+    }
+}
+
+/// Why a run ended, in words.
+pub fn stop_words(stop: StopReason) -> &'static str {
+    match stop {
+        StopReason::MaxEpochs => "the last epoch ran",
+        StopReason::Acceptable => "a route cost less than ε",
+        StopReason::Converged => "all ants followed the same route",
+        StopReason::Observer => "stopped by the caller",
+        StopReason::Cancelled => "cancelled",
     }
 }
 
@@ -239,14 +289,17 @@ impl MapArgs {
     /// A bad-input [`Failure`] naming the file and the problem.
     pub fn load(&self) -> Result<GridMap, Failure> {
         let mut m = map::formats::load(&self.map).map_err(bad)?;
+        let file = self.map.display();
         if let Some(s) = self.start {
+            m.check_on_map("--start", s).map_err(|e| bad(anyhow!("{e} ({file})")))?;
             m.set_start(s);
         }
         if let Some(t) = self.target {
+            m.check_on_map("--target", t).map_err(|e| bad(anyhow!("{e} ({file})")))?;
             m.set_target(t);
         }
         if let Some(r) = self.radius {
-            m.set_robot_radius(r).map_err(|e| bad(anyhow!("--radius: {e}")))?;
+            m.set_robot_radius(r).map_err(|e| bad(anyhow!("--radius {r}: {e} ({file})")))?;
         }
         Ok(m)
     }
@@ -297,7 +350,7 @@ pub fn execute(command: Command, out: &mut dyn Write) -> Result<(), Failure> {
 
 /// A failure to write the output (exit code 2).
 pub fn io(e: std::io::Error) -> Failure {
-    Failure { code: 2, error: anyhow::Error::from(e).context("writing the output") }
+    bad(anyhow::Error::from(e).context("writing the output"))
 }
 
 fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
@@ -384,10 +437,10 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
         .map_err(io)?;
         writeln!(
             out,
-            "  epochs {} (best in epoch {}, stopped: {:?}), {:.2} ms",
+            "  epochs {} (best in epoch {}, stopped: {}), {:.2} ms",
             result.epochs_run,
             result.best_epoch + 1,
-            result.stop,
+            stop_words(result.stop),
             elapsed_ms
         )
         .map_err(io)?;
@@ -419,13 +472,13 @@ impl Progress for StderrProgress {
 fn cmd_experiment(a: ExperimentArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let map = a.map.load()?;
     let params = a.aco.params();
-    if a.runs == 0 {
-        return Err(bad(anyhow!("--runs 0: need at least one run")));
+    if a.aco.seed.checked_add(a.runs as u64 - 1).is_none() {
+        return Err(bad(anyhow!("--seed {} with --runs {}: the seeds would pass {}", a.aco.seed, a.runs, u64::MAX)));
     }
     let e = experiment::run_experiment(&map, &params, a.aco.seed, a.runs, &mut StderrProgress(!a.json))?;
     if e.runs.is_empty() {
         let why = e.failures.first().map_or("no run finished", |f| f.1.as_str());
-        return Err(Failure { code: 1, error: anyhow!("no route in any of {} runs: {why}", a.runs) });
+        return Err(no_route(anyhow!("no route in any of {} runs: {why}", a.runs)));
     }
     if a.json {
         let v = json!({
@@ -468,14 +521,13 @@ fn cmd_optimal(a: OptimalArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let cs = CSpace::new(&map);
     for (what, c) in [("start", map.start()), ("target", map.target())] {
         if let Some(why) = cs.why_blocked(&map, c) {
-            let code = if matches!(why, map::Blocked::OffMap) { 2 } else { 1 };
-            return Err(Failure { code, error: anyhow!("no route: {what} ({},{}) is blocked: {why}", c.0, c.1) });
+            let e = anyhow!("{what} ({},{}) is blocked: {why}", c.0, c.1);
+            return Err(if matches!(why, map::Blocked::OffMap) { bad(e) } else { no_route(e.context("no route")) });
         }
     }
     let t0 = Instant::now();
-    let o = baseline::optimal(&cs, map.start(), map.target()).ok_or_else(|| Failure {
-        code: 1,
-        error: anyhow!("no route exists from {:?} to {:?} for this robot size", map.start(), map.target()),
+    let o = baseline::optimal(&cs, map.start(), map.target()).ok_or_else(|| {
+        no_route(anyhow!("no route exists from {:?} to {:?} for this robot size", map.start(), map.target()))
     })?;
     let ms = t0.elapsed().as_secs_f64() * 1e3;
     if a.json {
@@ -489,9 +541,6 @@ fn cmd_optimal(a: OptimalArgs, out: &mut dyn Write) -> Result<(), Failure> {
 }
 
 fn cmd_bench(a: BenchArgs, out: &mut dyn Write) -> Result<(), Failure> {
-    if a.runs == 0 {
-        return Err(bad(anyhow!("--runs 0: need at least one run")));
-    }
     let rows = crate::bench::paper_benchmarks(&a.maps, a.runs, &mut |msg: &str| eprintln!("{msg}")).map_err(bad)?;
     if a.json {
         writeln!(out, "{}", serde_json::to_string(&rows).map_err(|e| bad(anyhow!(e)))?).map_err(io)?;

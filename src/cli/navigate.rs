@@ -7,10 +7,12 @@ use std::time::Duration;
 
 use anyhow::anyhow;
 use clap::Args;
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use serde_json::json;
 use serialport::SerialPort as _;
 
-use super::{AcoArgs, Failure, MapArgs, bad, io, parse_cell};
+use super::{AcoArgs, Failure, MapArgs, bad, io, limits, link_failure, parse_cell};
+use crate::error::Kind;
 use crate::map::{Cell, GridMap};
 use crate::robot::link::{Framed, RobotLink, mem_pair};
 use crate::robot::navigator::{NavConfig, NavEvent, Navigator, Outcome};
@@ -20,53 +22,49 @@ use crate::robot::{ble, serial};
 /// Options of the simulated robot, shared by `navigate --robot sim` and `sim-robot`.
 #[derive(Debug, Args)]
 pub struct SimOptions {
-    /// Simulated seconds per real second.
-    #[arg(long)]
+    /// Simulated seconds per real second (default: 20 for `navigate`, 1 for `sim-robot`).
+    #[arg(long, value_parser = limits::time_scale, help = limits::TIME_SCALE.help("Simulated seconds per real second (default: 20 for `navigate`, 1 for `sim-robot`)."))]
     pub time_scale: Option<f64>,
     /// IR sensor range of the simulated robot, cm.
-    #[arg(long, default_value_t = sim::DEFAULT_SENSOR_RANGE_CM)]
+    #[arg(long, default_value_t = sim::DEFAULT_SENSOR_RANGE_CM, value_parser = limits::sensor_range, help = limits::SENSOR_RANGE.help("IR sensor range of the simulated robot, cm."))]
     pub sensor_range: f64,
     /// Odometry noise of the simulated robot (relative wheel speed standard deviation).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = limits::noise, help = limits::NOISE.help("Odometry noise of the simulated robot (relative wheel speed standard deviation)."))]
     pub noise: f64,
     /// A fault the simulated robot injects.
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = fault_parser())]
     pub fault: Option<FaultKind>,
     /// Probability per line (corrupt, drop) or per 20 ms tick (garbage).
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = 0.1, value_parser = limits::fault_rate, help = limits::FAULT_RATE.help("Probability per line (corrupt, drop) or per 20 ms tick (garbage)."))]
     pub fault_rate: f64,
     /// Waypoints reached before a disconnect or reset.
     #[arg(long, default_value_t = 2)]
     pub fault_after: u16,
     /// Seconds the radio stays silent on a disconnect (0 = for good).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = limits::fault_duration, help = limits::FAULT_DURATION.help("Seconds the radio stays silent on a disconnect (0 = for good)."))]
     pub fault_duration: f64,
+}
+
+fn fault_parser() -> impl TypedValueParser<Value = FaultKind> {
+    let values = FaultKind::ALL.map(|k| {
+        PossibleValue::new(k.name()).help(match k {
+            FaultKind::Corrupt => "flips a byte in lines, both directions, with probability --fault-rate per line",
+            FaultKind::Drop => "loses lines, both directions, with probability --fault-rate per line",
+            FaultKind::Disconnect => "the radio goes silent after --fault-after waypoints, for --fault-duration",
+            FaultKind::Reset => "the robot resets after --fault-after waypoints: forgets its route and pose",
+            FaultKind::Garbage => "bursts of random bytes with probability --fault-rate per 20 ms tick",
+        })
+    });
+    PossibleValuesParser::new(values).try_map(|s| s.parse::<FaultKind>())
 }
 
 impl SimOptions {
     fn config(&self, world: GridMap, start: Cell, seed: u64, default_scale: f64) -> Result<SimConfig, Failure> {
-        let scale = self.time_scale.unwrap_or(default_scale);
-        if !(scale.is_finite() && scale > 0.0) {
-            return Err(bad(anyhow!("--time-scale {scale}: must be a positive number")));
-        }
-        if !(0.0..=1.0).contains(&self.fault_rate) {
-            return Err(bad(anyhow!("--fault-rate {}: must lie in [0, 1]", self.fault_rate)));
-        }
-        if !(self.sensor_range.is_finite() && self.sensor_range > 0.0) {
-            return Err(bad(anyhow!("--sensor-range {}: must be a positive number of cm", self.sensor_range)));
-        }
-        if !world.contains(start) || world.is_obstacle(start) {
-            return Err(bad(anyhow!(
-                "the robot's start ({},{}) is off the world map or on an obstacle",
-                start.0,
-                start.1
-            )));
-        }
         let mut cfg = SimConfig::new(world);
         cfg.start = start;
-        cfg.time_scale = scale;
+        cfg.time_scale = self.time_scale.unwrap_or(default_scale);
         cfg.sensor_range_cm = self.sensor_range;
-        cfg.noise = self.noise.max(0.0);
+        cfg.noise = self.noise;
         cfg.seed = seed;
         cfg.faults = FaultPlan {
             kind: self.fault,
@@ -74,6 +72,8 @@ impl SimOptions {
             after: self.fault_after,
             duration_s: self.fault_duration,
         };
+        // The options were checked by their parsers; this also checks the start on the world.
+        cfg.validate().map_err(|e| bad(anyhow!("simulated robot: {e}")))?;
         Ok(cfg)
     }
 }
@@ -95,10 +95,10 @@ pub struct NavigateArgs {
     #[arg(long)]
     json: bool,
     /// Seconds without a valid line before the link counts as lost.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, value_parser = limits::link_timeout, help = limits::LINK_TIMEOUT.help("Seconds without a valid line before the link counts as lost."))]
     link_timeout: f64,
     /// Give up after this many seconds.
-    #[arg(long, default_value_t = 600.0)]
+    #[arg(long, default_value_t = 600.0, value_parser = limits::timeout, help = limits::TIMEOUT.help("Give up after this many seconds."))]
     timeout: f64,
     #[command(flatten)]
     sim: SimOptions,
@@ -121,16 +121,15 @@ pub struct SimRobotArgs {
 }
 
 fn open_link(spec: &str) -> Result<Box<dyn RobotLink>, Failure> {
-    let link_failure = |e: crate::robot::link::LinkError| Failure { code: 3, error: anyhow!("{e}") };
     if let Some(rest) = spec.strip_prefix("serial:") {
         let (path, baud) = serial::parse_spec(rest).map_err(|e| bad(anyhow!("--robot {spec}: {e}")))?;
-        let t = serial::SerialTransport::open(&path, baud).map_err(link_failure)?;
+        let t = serial::SerialTransport::open(&path, baud).map_err(|e| Failure::new(e.kind(), e))?;
         Ok(Box::new(Framed::new(Box::new(t))))
     } else if let Some(name) = spec.strip_prefix("ble:") {
         if name.is_empty() {
             return Err(bad(anyhow!("--robot {spec}: no device name after 'ble:'")));
         }
-        let t = ble::BleTransport::connect(name).map_err(link_failure)?;
+        let t = ble::BleTransport::connect(name).map_err(|e| Failure::new(e.kind(), e))?;
         Ok(Box::new(Framed::new(Box::new(t))))
     } else {
         Err(bad(anyhow!("--robot '{spec}': expected sim, serial:PATH[@BAUD] or ble:NAME")))
@@ -144,18 +143,18 @@ fn open_link(spec: &str) -> Result<Box<dyn RobotLink>, Failure> {
 pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let map = a.map.load()?;
     let params = a.aco.params();
-    params.validate().map_err(bad)?;
-    for (what, v) in [("--link-timeout", a.link_timeout), ("--timeout", a.timeout)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(bad(anyhow!("{what} {v}: must be a positive number of seconds")));
-        }
-    }
+    params.validate().map_err(Failure::from)?;
+    // The parsers bound both (at most a day), so the conversions cannot fail; a bad value is still
+    // an error, never a panic.
+    let seconds = |what: &str, v: f64| {
+        Duration::try_from_secs_f64(v).map_err(|e| bad(anyhow!("{what} {v}: {e}; accepted: (0, 86400] s")))
+    };
     let cfg = NavConfig {
-        link_timeout: Duration::from_secs_f64(a.link_timeout),
-        deadline: Duration::from_secs_f64(a.timeout),
+        link_timeout: seconds("--link-timeout", a.link_timeout)?,
+        deadline: seconds("--timeout", a.timeout)?,
         ..NavConfig::default()
     };
-    let navigator = Navigator::new(&map, &params, a.aco.seed, cfg).map_err(bad)?;
+    let navigator = Navigator::new(&map, &params, a.aco.seed, cfg).map_err(|e| Failure::new(e.kind(), e))?;
     let mut sim_thread = None;
     let mut link: Box<dyn RobotLink> = if a.robot == "sim" {
         let world = match &a.world {
@@ -229,14 +228,13 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
         )
         .map_err(io)?;
     }
-    match report.outcome {
-        Outcome::Reached => Ok(()),
-        Outcome::NoRoute(why) => {
-            Err(Failure { code: 1, error: anyhow!("no route left: {why}; the robot was told to stop") })
-        }
-        Outcome::LinkFailure(why) => Err(Failure { code: 3, error: anyhow!("link failure: {why}") }),
-        Outcome::Cancelled => Err(Failure { code: 3, error: anyhow!("cancelled; the robot was told to stop") }),
-    }
+    let Some(kind) = report.outcome.failure_kind() else { return Ok(()) };
+    let error = match &report.outcome {
+        Outcome::NoRoute(why) => anyhow!("no route left: {why}; the robot was told to stop"),
+        Outcome::LinkFailure(why) => anyhow!("link failure: {why}"),
+        _ => anyhow!("cancelled; the robot was told to stop"),
+    };
+    Err(Failure::new(kind, error))
 }
 
 /// Runs `acotc sim-robot`: opens a pseudo-terminal, prints its path on the first stdout line,
@@ -252,7 +250,7 @@ pub fn sim_robot(a: SimRobotArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let start = a.start.unwrap_or_else(|| world.start());
     let cfg = a.sim.config(world, start, a.seed, 1.0)?;
     let (master, slave) = pty_pair()?;
-    let path = slave.name().ok_or_else(|| Failure { code: 3, error: anyhow!("the pseudo-terminal has no path") })?;
+    let path = slave.name().ok_or_else(|| link_failure(anyhow!("the pseudo-terminal has no path")))?;
     writeln!(out, "{path}").map_err(io)?;
     out.flush().map_err(io)?;
     eprintln!(
@@ -268,5 +266,5 @@ pub fn sim_robot(a: SimRobotArgs, out: &mut dyn Write) -> Result<(), Failure> {
 }
 
 fn pty_pair() -> Result<(serialport::TTYPort, serialport::TTYPort), Failure> {
-    serialport::TTYPort::pair().map_err(|e| Failure { code: 3, error: anyhow!("cannot open a pseudo-terminal: {e}") })
+    serialport::TTYPort::pair().map_err(|e| link_failure(anyhow!("cannot open a pseudo-terminal: {e}")))
 }

@@ -107,13 +107,9 @@ fn step(from: (i32, i32), to: (i32, i32)) -> Option<(f64, f64)> {
     Some(unit)
 }
 
-/// Euclidean length of a route: the sum of its step lengths (1 straight, √2 diagonal).
-///
-/// Routes with fewer than two cells have length 0.
-#[must_use]
-pub fn route_length(route: &[(i32, i32)]) -> f64 {
-    route.windows(2).filter_map(|w| step(w[0], w[1])).map(|(len, _)| len).sum()
-}
+/// Euclidean length of a route (1 straight, √2 diagonal; 0 for fewer than two cells): the one
+/// definition, [`crate::map::route_length`].
+pub use crate::map::route_length;
 
 /// Effort of one turn of `turn_deg` degrees made after a straight run of `run` cells:
 /// `(|turn| / 45°) · (1 + min(run, S) / S)` with `S =` [`RUN_SATURATION`].
@@ -153,13 +149,8 @@ pub fn effort(route: &[(i32, i32)]) -> f64 {
     total
 }
 
-/// Euclidean distance between two cells.
-#[must_use]
-pub fn straight_line(a: (i32, i32), b: (i32, i32)) -> f64 {
-    let dx = (i64::from(b.0) - i64::from(a.0)) as f64;
-    let dy = (i64::from(b.1) - i64::from(a.1)) as f64;
-    dx.hypot(dy)
-}
+/// Euclidean distance between two cells: the one definition, [`crate::map::distance`].
+pub use crate::map::distance as straight_line;
 
 /// The parts of one route's cost.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -39,6 +39,13 @@ impl std::fmt::Display for Blocked {
     }
 }
 
+/// True when a cell off the map lies within `radius` of cell `(x, y)`: the nearest off-map cells
+/// are the ones just past each edge.
+fn near_border(x: usize, y: usize, w: usize, h: usize, radius: f64) -> bool {
+    let nearest = (x + 1).min(y + 1).min(w - x).min(h - y);
+    nearest as f64 <= radius.floor()
+}
+
 /// The configuration space: the cells where the robot centre may stand, and the feasible moves.
 ///
 /// A cell is free when no obstacle cell and no cell outside the map lies within Euclidean distance
@@ -53,19 +60,67 @@ pub struct CSpace {
     moves: Vec<u8>,
 }
 
-/// The integer offsets within Euclidean distance ≤ `radius`, the centre included.
-pub fn disc_offsets(radius: f64) -> Vec<(i32, i32)> {
-    let k = radius.floor() as i32;
-    let r2 = radius * radius + 1e-9;
-    let mut v = Vec::new();
-    for dy in -k..=k {
-        for dx in -k..=k {
-            if f64::from(dx * dx + dy * dy) <= r2 {
-                v.push((dx, dy));
+/// The squared Euclidean distance from every cell to the nearest obstacle cell (`f64::INFINITY`
+/// on a map without obstacles), row-major: the exact distance transform of Felzenszwalb and
+/// Huttenlocher, two passes of lower parabola envelopes, O(cells) for any radius.
+fn squared_distance_to_obstacles(obstacles: &[bool], w: usize, h: usize) -> Vec<f64> {
+    let mut d: Vec<f64> = obstacles.iter().map(|&b| if b { 0.0 } else { f64::INFINITY }).collect();
+    let n = w.max(h);
+    let (mut f, mut out) = (vec![0.0; n], vec![0.0; n]);
+    let (mut v, mut z) = (vec![0usize; n], vec![0.0f64; n + 1]);
+    let mut pass = |d: &mut Vec<f64>, len: usize, lines: usize, at: &dyn Fn(usize, usize) -> usize| {
+        for line in 0..lines {
+            for (q, fq) in f.iter_mut().enumerate().take(len) {
+                *fq = d[at(line, q)];
+            }
+            envelope(&f[..len], &mut out[..len], &mut v, &mut z);
+            for (q, &o) in out.iter().enumerate().take(len) {
+                d[at(line, q)] = o;
             }
         }
+    };
+    pass(&mut d, h, w, &|x, y| y * w + x);
+    pass(&mut d, w, h, &|y, x| y * w + x);
+    d
+}
+
+/// One-dimensional squared distance transform of `f` into `out` (`v`, `z` are scratch).
+fn envelope(f: &[f64], out: &mut [f64], v: &mut [usize], z: &mut [f64]) {
+    let n = f.len();
+    let Some(first) = f.iter().position(|x| x.is_finite()) else {
+        out.fill(f64::INFINITY);
+        return;
+    };
+    let mut k = 0usize;
+    v[0] = first;
+    z[0] = f64::NEG_INFINITY;
+    z[1] = f64::INFINITY;
+    for q in first + 1..n {
+        if !f[q].is_finite() {
+            continue;
+        }
+        let qf = q as f64;
+        let cut = |p: usize| ((f[q] + qf * qf) - (f[p] + (p as f64) * (p as f64))) / (2.0 * (qf - p as f64));
+        let mut s = cut(v[k]);
+        // z[0] is −∞, so this stops at k = 0 at the latest.
+        while s <= z[k] {
+            k -= 1;
+            s = cut(v[k]);
+        }
+        k += 1;
+        v[k] = q;
+        z[k] = s;
+        z[k + 1] = f64::INFINITY;
     }
-    v
+    let mut k = 0usize;
+    for (q, o) in out.iter_mut().enumerate() {
+        let qf = q as f64;
+        while z[k + 1] < qf {
+            k += 1;
+        }
+        let p = v[k] as f64;
+        *o = (qf - p) * (qf - p) + f[v[k]];
+    }
 }
 
 impl CSpace {
@@ -75,28 +130,21 @@ impl CSpace {
     }
 
     /// Inflates the map's obstacles (and its border) by `radius` cells.
+    ///
+    /// A cell is blocked when an obstacle lies within the radius (from the exact distance
+    /// transform, so the cost is O(cells) whatever the radius) or an off-map cell does. A
+    /// non-finite or negative radius counts as 0.
     pub fn with_radius(map: &GridMap, radius: f64) -> Self {
         let (w, h) = (map.width(), map.height());
-        let radius = radius.max(0.0);
+        let radius = if radius.is_finite() { radius.max(0.0) } else { 0.0 };
         let mut free: Vec<bool> = map.obstacles().iter().map(|&b| !b).collect();
         if radius > 0.0 {
-            let offs = disc_offsets(radius);
-            let k = radius.floor() as usize;
-            // The border: cells within k of an edge see an off-map cell within the radius.
-            for y in 0..h {
-                for x in 0..w {
-                    if x < k || y < k || x + k >= w || y + k >= h {
-                        free[y * w + x] = false;
-                    }
-                }
-            }
-            for (i, _) in map.obstacles().iter().enumerate().filter(|(_, b)| **b) {
-                let (ox, oy) = ((i % w) as i32, (i / w) as i32);
-                for &(dx, dy) in &offs {
-                    let (x, y) = (ox + dx, oy + dy);
-                    if x >= 0 && y >= 0 && (x as usize) < w && (y as usize) < h {
-                        free[y as usize * w + x as usize] = false;
-                    }
+            let r2 = radius * radius + 1e-9;
+            let d2 = squared_distance_to_obstacles(map.obstacles(), w, h);
+            for (i, f) in free.iter_mut().enumerate() {
+                let (x, y) = (i % w, i / w);
+                if d2[i] <= r2 || near_border(x, y, w, h, radius) {
+                    *f = false;
                 }
             }
         }
@@ -181,23 +229,30 @@ impl CSpace {
         if self.is_free(c) {
             return None;
         }
-        let mut nearest: Option<(i32, Cell)> = None;
-        let mut border = false;
-        for (dx, dy) in disc_offsets(self.radius) {
-            let n = (c.0 + dx, c.1 + dy);
-            if !map.contains(n) {
-                border = true;
-            } else if map.is_obstacle(n) {
-                let d2 = dx * dx + dy * dy;
-                if nearest.is_none_or(|(b, _)| d2 < b) {
-                    nearest = Some((d2, n));
-                }
+        let mut nearest: Option<(i64, Cell)> = None;
+        for (n, d2) in self.disc_on_map(c) {
+            if map.is_obstacle(n) && nearest.is_none_or(|(b, _)| d2 < b) {
+                nearest = Some((d2, n));
             }
         }
-        match (nearest, border) {
-            (Some((_, n)), _) => Some(Blocked::NearObstacle(n)),
-            (None, _) => Some(Blocked::NearBorder),
+        match nearest {
+            Some((_, n)) => Some(Blocked::NearObstacle(n)),
+            None => Some(Blocked::NearBorder),
         }
+    }
+
+    /// The on-map cells within the radius of `c`, row by row, with their squared distance to `c`:
+    /// at most the map's cells, however large the radius.
+    fn disc_on_map(&self, c: Cell) -> impl Iterator<Item = (Cell, i64)> + '_ {
+        let k = self.radius.floor().min((self.width.max(self.height)) as f64) as i64;
+        let r2 = self.radius * self.radius + 1e-9;
+        let (cx, cy) = (i64::from(c.0), i64::from(c.1));
+        let (x0, x1) = ((cx - k).max(0), (cx + k).min(self.width as i64 - 1));
+        let (y0, y1) = ((cy - k).max(0), (cy + k).min(self.height as i64 - 1));
+        (y0..=y1).flat_map(move |y| (x0..=x1).map(move |x| (x, y))).filter_map(move |(x, y)| {
+            let d2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
+            ((d2 as f64) <= r2).then_some(((x as i32, y as i32), d2))
+        })
     }
 
     /// Validates a route: non-empty, every step a feasible move. Returns its length.
@@ -209,24 +264,21 @@ impl CSpace {
         if !self.is_free(*first) {
             return Err(format!("route starts on blocked cell {first:?}"));
         }
-        let mut len = 0.0;
         for w in route.windows(2) {
             if !self.step_ok(w[0], w[1]) {
                 return Err(format!("illegal step {:?} -> {:?}", w[0], w[1]));
             }
-            len += if w[0].0 != w[1].0 && w[0].1 != w[1].1 { SQRT2 } else { 1.0 };
         }
-        Ok(len)
+        Ok(super::route_length(route))
     }
 
     /// Marks cells as blocked after new obstacle cells appear (inflating them by the radius) and
     /// updates the move masks around them. Returns the cells that became blocked.
     pub fn block(&mut self, obstacles: &[Cell]) -> Vec<Cell> {
-        let offs = disc_offsets(self.radius);
         let mut newly = Vec::new();
-        for &(ox, oy) in obstacles {
-            for &(dx, dy) in &offs {
-                let c = (ox + dx, oy + dy);
+        for &o in obstacles {
+            let cells: Vec<Cell> = self.disc_on_map(o).map(|(c, _)| c).filter(|&c| self.is_free(c)).collect();
+            for c in cells {
                 if self.is_free(c) {
                     let i = c.1 as usize * self.width + c.0 as usize;
                     self.free[i] = false;
@@ -290,6 +342,51 @@ mod tests {
         }
         assert!(CSpace::with_radius(&m, 0.0).is_free((5, 5)));
         assert!(!CSpace::with_radius(&m, 1.0).is_free((5, 5)));
+    }
+
+    /// The inflation by brute force: every obstacle's disc and every off-map cell within the radius.
+    fn brute_free(m: &GridMap, r: f64) -> Vec<bool> {
+        let (w, h) = (m.width() as i32, m.height() as i32);
+        let k = r.floor() as i32;
+        (0..m.len())
+            .map(|i| {
+                let (x, y) = m.cell(i);
+                (-k..=k).all(|dy| {
+                    (-k..=k).all(|dx| {
+                        let inside = f64::from(dx * dx + dy * dy) <= r * r + 1e-9;
+                        let (nx, ny) = (x + dx, y + dy);
+                        let on = nx >= 0 && ny >= 0 && nx < w && ny < h;
+                        !inside || (on && !m.is_obstacle((nx, ny)))
+                    })
+                })
+            })
+            .collect()
+    }
+
+    #[test]
+    fn distance_transform_inflation_matches_brute_force() {
+        for (seed, (w, h)) in [(1u64, (9usize, 7usize)), (2, (13, 13)), (3, (20, 6)), (4, (5, 17))] {
+            let mut m = GridMap::new(w, h).expect("size");
+            m.randomize(0.15, seed);
+            for r in [0.0, 0.5, 1.0, 1.42, 2.0, 2.5, 2.9999, 3.0, 3.61, 4.5] {
+                let cs = CSpace::with_radius(&m, r);
+                assert_eq!(cs.free_mask(), brute_free(&m, r).as_slice(), "{w}×{h} seed {seed} radius {r}");
+            }
+        }
+    }
+
+    #[test]
+    fn huge_radius_blocks_everything_without_looping() {
+        let mut m = GridMap::new(50, 50).expect("size");
+        m.set_obstacle((10, 10), true);
+        for r in [1e6, 1e300, f64::MAX] {
+            let mut cs = CSpace::with_radius(&m, r);
+            assert!(cs.free_mask().iter().all(|f| !f), "radius {r}");
+            assert_eq!(cs.why_blocked(&m, (20, 20)), Some(Blocked::NearObstacle((10, 10))));
+            assert!(cs.block(&[(30, 30)]).is_empty());
+        }
+        let cs = CSpace::with_radius(&m, f64::NAN);
+        assert_eq!(cs.radius(), 0.0);
     }
 
     #[test]

@@ -15,6 +15,10 @@ pub const MAX_SIDE: usize = 8192;
 pub const DEFAULT_SIDE: usize = 50;
 /// Default cell size: the paper's 50 × 50 cells over 2 m × 2 m.
 pub const DEFAULT_CELL_CM: f64 = 4.0;
+/// Smallest supported cell size, cm (0.1 mm).
+pub const MIN_CELL_CM: f64 = 0.01;
+/// Largest supported cell size, cm (100 m).
+pub const MAX_CELL_CM: f64 = 10_000.0;
 
 /// A W × H occupancy grid with a start, a target, a cell size and a robot radius.
 ///
@@ -118,10 +122,12 @@ impl GridMap {
     /// Sets the cell size in cm.
     ///
     /// # Errors
-    /// [`MapError::Invalid`] unless the size is finite and positive.
+    /// [`MapError::Invalid`] unless the size lies in [`MIN_CELL_CM`]..=[`MAX_CELL_CM`].
     pub fn set_cell_size_cm(&mut self, cm: f64) -> Result<(), MapError> {
-        if !(cm.is_finite() && cm > 0.0) {
-            return Err(MapError::Invalid(format!("cell size {cm} cm must be a positive number")));
+        if !(MIN_CELL_CM..=MAX_CELL_CM).contains(&cm) {
+            return Err(MapError::Invalid(format!(
+                "cell size {cm} cm is outside the supported {MIN_CELL_CM}..={MAX_CELL_CM} cm"
+            )));
         }
         self.cell_size_cm = cm;
         Ok(())
@@ -130,16 +136,44 @@ impl GridMap {
     pub fn robot_radius(&self) -> f64 {
         self.robot_radius
     }
+    /// The largest robot radius this map accepts, in cells: half its diagonal. A robot that
+    /// large (or half the shorter side, already) has no cell to stand on, so planning then says
+    /// "no route" with the reason; anything larger is rejected as bad input.
+    pub fn max_robot_radius(&self) -> f64 {
+        max_robot_radius(self.width, self.height)
+    }
+
     /// Sets the robot radius in cells.
     ///
     /// # Errors
-    /// [`MapError::Invalid`] unless the radius is finite and ≥ 0.
+    /// [`MapError::Invalid`] unless the radius lies in `0..=`[`GridMap::max_robot_radius`].
     pub fn set_robot_radius(&mut self, r: f64) -> Result<(), MapError> {
-        if !(r.is_finite() && r >= 0.0) {
-            return Err(MapError::Invalid(format!("robot radius {r} must be a number ≥ 0")));
+        let max = self.max_robot_radius();
+        if !(0.0..=max).contains(&r) {
+            return Err(MapError::Invalid(format!(
+                "robot radius {r} cells is outside 0..={max:.1} (half the diagonal of this {} × {} map)",
+                self.width, self.height
+            )));
         }
         self.robot_radius = r;
         Ok(())
+    }
+
+    /// Checks that `c` lies on the map; `what` names it in the message ("start", "--target").
+    ///
+    /// # Errors
+    /// [`MapError::Invalid`] naming the cell and the accepted ranges.
+    pub fn check_on_map(&self, what: &str, c: Cell) -> Result<(), MapError> {
+        if self.contains(c) {
+            return Ok(());
+        }
+        Err(MapError::Invalid(format!(
+            "{what} ({},{}) is off the map: x must lie in 0..={}, y in 0..={}",
+            c.0,
+            c.1,
+            self.width - 1,
+            self.height - 1
+        )))
     }
     /// True when `c` lies on the map.
     pub fn contains(&self, c: Cell) -> bool {
@@ -189,6 +223,11 @@ impl GridMap {
             self.obstacles[i] = u < density && c != start && c != target;
         }
     }
+}
+
+/// Half the diagonal of a `width` × `height` map, in cells: the largest robot radius it accepts.
+pub fn max_robot_radius(width: usize, height: usize) -> f64 {
+    (width as f64).hypot(height as f64) / 2.0
 }
 
 /// The paper's start and target for a map of this size.
@@ -249,5 +288,22 @@ mod tests {
         assert!(GridMap::new(1024, 1024).is_ok());
         assert!(GridMap::new(MAX_SIDE + 1, 2).is_err());
         assert!(GridMap::from_obstacles(3, 3, vec![false; 8]).is_err());
+    }
+
+    #[test]
+    fn fields_are_bounded() {
+        let mut m = GridMap::new(30, 40).expect("size");
+        assert_eq!(m.max_robot_radius(), 25.0);
+        for bad in [f64::NAN, f64::INFINITY, -0.5, 25.01, 1e6] {
+            let e = m.set_robot_radius(bad).expect_err("rejected").to_string();
+            assert!(e.contains("0..=25.0"), "{e}");
+        }
+        assert!(m.set_robot_radius(25.0).is_ok());
+        for bad in [0.0, -1.0, f64::NAN, 1e300, 0.001] {
+            assert!(m.set_cell_size_cm(bad).is_err(), "{bad}");
+        }
+        let e = m.check_on_map("--start", (30, 0)).expect_err("off").to_string();
+        assert_eq!(e, "--start (30,0) is off the map: x must lie in 0..=29, y in 0..=39");
+        assert!(m.check_on_map("start", (29, 39)).is_ok());
     }
 }

@@ -3,9 +3,14 @@
 mod cspace;
 pub mod formats;
 mod grid;
+mod measure;
 
-pub use cspace::{Blocked, CSpace, DIRS, SQRT2, disc_offsets, step_len};
-pub use grid::{Cell, DEFAULT_CELL_CM, DEFAULT_SIDE, GridMap, MAX_SIDE, MIN_SIDE, default_endpoints};
+pub use cspace::{Blocked, CSpace, DIRS, SQRT2, step_len};
+pub use grid::{
+    Cell, DEFAULT_CELL_CM, DEFAULT_SIDE, GridMap, MAX_CELL_CM, MAX_SIDE, MIN_CELL_CM, MIN_SIDE, default_endpoints,
+    max_robot_radius,
+};
+pub use measure::{cell_centre_cm, cell_of_cm, distance, route_length, step_length};
 
 use std::path::PathBuf;
 

@@ -90,9 +90,9 @@ pub trait RobotLink: Send {
     fn describe(&self) -> String;
 }
 
-/// Frames protocol messages over a [`Transport`]: `In` is what this side receives, `Out` what it
-/// sends. The host uses `Framed<FromRobot, ToRobot>` (a [`RobotLink`]); the simulated robot the
-/// reverse.
+/// Frames protocol messages over a [`Transport`]: `In` is what this side receives; what it sends
+/// is chosen per call ([`Framed::send_frame`] takes a frame of any message type). The host uses
+/// `Framed<FromRobot>` (a [`RobotLink`]); the simulated robot `Framed<ToRobot>`.
 pub struct Framed<In: Message> {
     transport: Box<dyn Transport>,
     decoder: Decoder<In>,

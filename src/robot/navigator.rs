@@ -9,13 +9,12 @@
 //! stays dead ends the navigation with an explanation (the robot halts by itself when its heartbeat
 //! stops). The map with every reported obstacle is kept in the [`NavReport`].
 //!
-//! [`Navigator::run`] blocks; a GUI calls [`spawn`] and reads [`NavEvent`]s from a channel, with a
-//! cancel flag.
+//! [`Navigator::run`] blocks, reporting every [`NavEvent`] to a callback and polling a cancel flag;
+//! the CLI calls it on its main thread, the window on a worker thread that forwards the events over a
+//! channel.
 
 use std::collections::VecDeque;
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver};
 use std::time::{Duration, Instant};
 
 use serde::Serialize;
@@ -340,13 +339,12 @@ impl Navigator {
     }
 
     fn centre_cm(&self, c: Cell) -> [i32; 2] {
-        let s = self.cell_cm();
-        [((f64::from(c.0) + 0.5) * s).round() as i32, ((f64::from(c.1) + 0.5) * s).round() as i32]
+        let (x, y) = crate::map::cell_centre_cm(c, self.cell_cm());
+        [x.round() as i32, y.round() as i32]
     }
 
     fn cell_of(&self, x: f64, y: f64) -> Cell {
-        let s = self.cell_cm();
-        ((x / s).floor() as i32, (y / s).floor() as i32)
+        crate::map::cell_of_cm(x, y, self.cell_cm())
     }
 
     fn emit(&mut self, on_event: &mut dyn FnMut(&NavEvent), e: NavEvent) {
@@ -724,32 +722,6 @@ impl Navigator {
             }
         }
     }
-}
-
-/// A navigation running on its own thread.
-pub struct NavHandle {
-    /// Events as they happen (the last one is [`NavEvent::Finished`]).
-    pub events: Receiver<NavEvent>,
-    /// Set to stop the robot and end the navigation.
-    pub cancel: Arc<AtomicBool>,
-    /// The thread; joins to the report.
-    pub join: std::thread::JoinHandle<NavReport>,
-}
-
-/// Runs `navigator` over `link` on a worker thread (for the GUI): events on a channel, a cancel flag.
-pub fn spawn(navigator: Navigator, mut link: Box<dyn RobotLink>) -> NavHandle {
-    let (tx, events) = mpsc::channel();
-    let cancel = Arc::new(AtomicBool::new(false));
-    let flag = cancel.clone();
-    let join = std::thread::Builder::new()
-        .name("navigator".into())
-        .spawn(move || {
-            navigator.run(link.as_mut(), &flag, &mut |e| {
-                let _ = tx.send(e.clone());
-            })
-        })
-        .expect("spawning a thread only fails when the system is out of resources");
-    NavHandle { events, cancel, join }
 }
 
 #[cfg(test)]

@@ -19,7 +19,7 @@ use serde::Serialize;
 use super::link::{Framed, LinkError, Transport};
 use super::protocol::{self, Frame, FromRobot, RobotState, ToRobot, VERSION};
 use crate::experiment::SeededRng;
-use crate::map::{Cell, GridMap};
+use crate::map::{Cell, GridMap, cell_centre_cm, cell_of_cm};
 
 /// Wheel diameter (cm): the Boe-Bot's 2.6″ wheels ("Robotics with the Boe-Bot").
 pub const WHEEL_DIAMETER_CM: f64 = 6.7;
@@ -33,9 +33,15 @@ pub const TICK_S: f64 = 0.02;
 pub const REACH_TOL_CM: f64 = 1.0;
 /// Default IR detection range (cm).
 pub const DEFAULT_SENSOR_RANGE_CM: f64 = 12.0;
+/// Longest IR range accepted (cm).
+pub const MAX_SENSOR_RANGE_CM: f64 = 1000.0;
+/// Fastest simulated time accepted (simulated seconds per real second).
+pub const MAX_TIME_SCALE: f64 = 10_000.0;
+/// Longest disconnect fault accepted (s).
+pub const MAX_FAULT_DURATION_S: f64 = 3600.0;
 
 /// A fault the simulated robot injects on its side of the link.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FaultKind {
     /// Flips a byte in lines, both directions, with probability `rate` per line.
@@ -48,6 +54,34 @@ pub enum FaultKind {
     Reset,
     /// Bursts of random bytes with probability `rate` per 20 ms tick.
     Garbage,
+}
+
+impl FaultKind {
+    /// Every fault, in the order menus list them.
+    pub const ALL: [FaultKind; 5] =
+        [FaultKind::Corrupt, FaultKind::Drop, FaultKind::Disconnect, FaultKind::Reset, FaultKind::Garbage];
+
+    /// The lowercase name used by the CLI and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            FaultKind::Corrupt => "corrupt",
+            FaultKind::Drop => "drop",
+            FaultKind::Disconnect => "disconnect",
+            FaultKind::Reset => "reset",
+            FaultKind::Garbage => "garbage",
+        }
+    }
+}
+
+impl std::str::FromStr for FaultKind {
+    type Err = String;
+    /// Parses a [`FaultKind::name`].
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL.into_iter().find(|k| k.name() == s).ok_or_else(|| {
+            let names: Vec<&str> = Self::ALL.iter().map(|k| k.name()).collect();
+            format!("unknown fault '{s}' (expected one of {})", names.join(", "))
+        })
+    }
 }
 
 /// Which fault, how often, when.
@@ -92,6 +126,37 @@ pub struct SimConfig {
 }
 
 impl SimConfig {
+    /// Checks every number and the start cell.
+    ///
+    /// # Errors
+    /// A message naming the field, its value and the accepted range.
+    pub fn validate(&self) -> Result<(), String> {
+        let check = |name: &str, v: f64, ok: bool, range: &str| {
+            if ok { Ok(()) } else { Err(format!("{name} {v}: accepted {range}")) }
+        };
+        let t = self.time_scale;
+        check("time scale", t, t > 0.0 && t <= MAX_TIME_SCALE, &format!("(0, {MAX_TIME_SCALE}]"))?;
+        let r = self.sensor_range_cm;
+        check("sensor range", r, r > 0.0 && r <= MAX_SENSOR_RANGE_CM, &format!("(0, {MAX_SENSOR_RANGE_CM}] cm"))?;
+        check("noise", self.noise, (0.0..=1.0).contains(&self.noise), "[0, 1]")?;
+        let f = &self.faults;
+        check("fault rate", f.rate, (0.0..=1.0).contains(&f.rate), "[0, 1]")?;
+        let d = f.duration_s;
+        check(
+            "fault duration",
+            d,
+            (0.0..=MAX_FAULT_DURATION_S).contains(&d),
+            &format!("[0, {MAX_FAULT_DURATION_S}] s"),
+        )?;
+        if !self.world.contains(self.start) || self.world.is_obstacle(self.start) {
+            return Err(format!(
+                "the robot's start ({},{}) is off the world map or on an obstacle",
+                self.start.0, self.start.1
+            ));
+        }
+        Ok(())
+    }
+
     /// A robot on `world` at its start, real time, no noise, no faults.
     pub fn new(world: GridMap) -> Self {
         let start = world.start();
@@ -206,9 +271,8 @@ fn wrap(a: f64) -> f64 {
 impl SimRobot {
     /// A robot at `cfg.start`, powered up (it will say `HELLO`).
     pub fn new(cfg: SimConfig) -> Self {
-        let cell = cfg.world.cell_size_cm();
-        let truth =
-            Pose { x: (f64::from(cfg.start.0) + 0.5) * cell, y: (f64::from(cfg.start.1) + 0.5) * cell, theta: 0.0 };
+        let (x, y) = cell_centre_cm(cfg.start, cfg.world.cell_size_cm());
+        let truth = Pose { x, y, theta: 0.0 };
         let rng = crate::experiment::rng(cfg.seed);
         let handle = SimHandle::default();
         Self {
@@ -446,11 +510,15 @@ impl SimRobot {
             && self.cfg.faults.kind == Some(FaultKind::Disconnect)
         {
             self.one_shot_done = true;
-            if self.cfg.faults.duration_s <= 0.0 {
-                return Ok(false);
-            }
-            self.silent_until = Some(now + Duration::from_secs_f64(self.cfg.faults.duration_s));
-            return Ok(true);
+            // 0 (or anything that is not a valid duration, which `SimConfig::validate` refuses)
+            // means for good.
+            return match Duration::try_from_secs_f64(self.cfg.faults.duration_s) {
+                Ok(d) if !d.is_zero() => {
+                    self.silent_until = Some(now + d);
+                    Ok(true)
+                }
+                _ => Ok(false),
+            };
         }
         let msg = if !self.welcomed {
             FromRobot::Hello { version: VERSION, name: self.cfg.name.clone() }
@@ -584,13 +652,11 @@ impl SimRobot {
         if self.world_blocked(self.truth.x, self.truth.y) {
             // Whiskers: contact. Back to where it was and report the contact point.
             let c = self.cfg.world.cell_size_cm();
-            let (cx, cy) = ((self.truth.x / c).floor(), (self.truth.y / c).floor());
+            let (cx, cy) = cell_centre_cm(cell_of_cm(self.truth.x, self.truth.y, c), c);
             self.truth = before;
             let (ox, oy) = (self.odo.x - self.truth.x, self.odo.y - self.truth.y);
-            self.events.push_back(FromRobot::Obstacle {
-                x_cm: ((cx + 0.5) * c + ox).round() as i32,
-                y_cm: ((cy + 0.5) * c + oy).round() as i32,
-            });
+            self.events
+                .push_back(FromRobot::Obstacle { x_cm: (cx + ox).round() as i32, y_cm: (cy + oy).round() as i32 });
             self.go = false;
             self.state = RobotState::Waiting;
         }
@@ -623,7 +689,7 @@ impl SimRobot {
             while s <= range {
                 let (x, y) = (self.truth.x + s * a.cos(), self.truth.y + s * a.sin());
                 if self.world_blocked(x, y) {
-                    let cell = ((x / c).floor() as i32, (y / c).floor() as i32);
+                    let cell = cell_of_cm(x, y, c);
                     if !cells.contains(&cell) {
                         cells.push(cell);
                     }
@@ -632,11 +698,10 @@ impl SimRobot {
                 s += step;
             }
         }
-        for (cx, cy) in cells.into_iter().take(12) {
-            self.events.push_back(FromRobot::Obstacle {
-                x_cm: ((f64::from(cx) + 0.5) * c + ox).round() as i32,
-                y_cm: ((f64::from(cy) + 0.5) * c + oy).round() as i32,
-            });
+        for cell in cells.into_iter().take(12) {
+            let (cx, cy) = cell_centre_cm(cell, c);
+            self.events
+                .push_back(FromRobot::Obstacle { x_cm: (cx + ox).round() as i32, y_cm: (cy + oy).round() as i32 });
         }
         self.go = false;
         self.state = RobotState::Waiting;

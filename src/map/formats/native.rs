@@ -132,6 +132,9 @@ pub fn parse(text: &str, path: &Path) -> Result<GridMap, MapError> {
     let robot_radius = exact_number(text, "robot_radius", file.robot_radius);
     map.set_cell_size_cm(cell_size_cm).map_err(|e| at("cell_size_cm", e))?;
     map.set_robot_radius(robot_radius).map_err(|e| at("robot_radius", e))?;
+    for (key, c) in [("start", file.start), ("target", file.target)] {
+        map.check_on_map(key, (c[0], c[1])).map_err(|e| at(key, e))?;
+    }
     map.set_start((file.start[0], file.start[1]));
     map.set_target((file.target[0], file.target[1]));
     Ok(map)

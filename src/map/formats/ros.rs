@@ -398,8 +398,24 @@ pub fn load_with(path: &Path, options: &RosOptions) -> Result<RosMap, MapError> 
     let image_bytes = std::fs::read(&file).map_err(|e| {
         MapError::parse(path, key_line(&text, "image"), format!("image '{}' cannot be read: {e}", file.display()))
     })?;
-    let (w, h, occ) = occupancy_of_image(&meta, &file, &image_bytes)?;
-    let mut map = GridMap::new(w, h).map_err(|e| MapError::parse(&file, 0, e.to_string()))?;
+    from_parts(path, &text, meta, &file, &image_bytes, options)
+}
+
+/// Builds a ROS map from the YAML text (already parsed into `meta`) and the image's bytes, with
+/// no file access: `path` and `file` name the YAML and the image in errors.
+///
+/// # Errors
+/// See [`load_with`].
+pub fn from_parts(
+    path: &Path,
+    text: &str,
+    meta: RosMeta,
+    file: &Path,
+    image_bytes: &[u8],
+    options: &RosOptions,
+) -> Result<RosMap, MapError> {
+    let (w, h, occ) = occupancy_of_image(&meta, file, image_bytes)?;
+    let mut map = GridMap::new(w, h).map_err(|e| MapError::parse(file, 0, e.to_string()))?;
     let mut occupancy = vec![0i8; w * h];
     for (i, &v) in occ.iter().enumerate() {
         let (x, y) = (i % w, i / w);
@@ -409,13 +425,15 @@ pub fn load_with(path: &Path, options: &RosOptions) -> Result<RosMap, MapError> 
             map.set_obstacle((x as i32, y as i32), true);
         }
     }
-    let at = |key: &str, e: MapError| MapError::parse(path, key_line(&text, key), e.to_string());
+    let at = |key: &str, e: MapError| MapError::parse(path, key_line(text, key), e.to_string());
     let cm = meta.cell_size_cm.unwrap_or(meta.resolution * 100.0);
     map.set_cell_size_cm(cm).map_err(|e| at("resolution", e))?;
     if let Some(s) = meta.start {
+        map.check_on_map("acotc_start", s).map_err(|e| at("acotc_start", e))?;
         map.set_start(s);
     }
     if let Some(t) = meta.target {
+        map.check_on_map("acotc_target", t).map_err(|e| at("acotc_target", e))?;
         map.set_target(t);
     }
     if let Some(r) = meta.robot_radius {

@@ -1,0 +1,171 @@
+//! Every numeric option's accepted range, in one table: the parser that checks it (a clap value
+//! parser, so a bad value is refused before anything runs, with exit 2) and the words that
+//! `--help` and the error message show. Limits that depend on the map (the robot radius, cells on
+//! the map) are checked by the map itself ([`crate::map::GridMap::set_robot_radius`],
+//! [`crate::map::GridMap::check_on_map`]) once it is loaded.
+
+use crate::map::{MAX_CELL_CM, MIN_CELL_CM};
+use crate::robot::sim;
+
+/// A closed or half-open interval of accepted numbers, with the unit they are in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limit {
+    /// Smallest accepted value (or the open lower end, see `above`).
+    pub lo: f64,
+    /// Largest accepted value.
+    pub hi: f64,
+    /// True when `lo` itself is not accepted.
+    pub above: bool,
+    /// The unit, for messages ("s", "cm", "cells"; "" for none).
+    pub unit: &'static str,
+}
+
+impl Limit {
+    const fn closed(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Self { lo, hi, above: false, unit }
+    }
+    const fn above(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Self { lo, hi, above: true, unit }
+    }
+
+    /// True when `v` is accepted (NaN never is).
+    pub fn contains(&self, v: f64) -> bool {
+        let low_ok = if self.above { v > self.lo } else { v >= self.lo };
+        low_ok && v <= self.hi
+    }
+
+    /// The interval as text: `(0, 3600] s`, `[0, 1]`.
+    pub fn describe(&self) -> String {
+        let open = if self.above { '(' } else { '[' };
+        let unit = if self.unit.is_empty() { String::new() } else { format!(" {}", self.unit) };
+        format!("{open}{}, {}]{unit}", self.lo, self.hi)
+    }
+
+    /// `what` followed by the accepted range, for `--help`.
+    pub fn help(&self, what: &str) -> String {
+        format!("{what} Accepted: {}.", self.describe())
+    }
+
+    /// Parses `text` as a number inside the interval.
+    ///
+    /// # Errors
+    /// A message with the accepted range (clap adds the option and the value).
+    pub fn parse(&self, text: &str) -> Result<f64, String> {
+        let v: f64 = text.trim().parse().map_err(|_| format!("not a number; accepted: {}", self.describe()))?;
+        if self.contains(v) { Ok(v) } else { Err(format!("out of range; accepted: {}", self.describe())) }
+    }
+
+    /// Parses `text` as a whole number inside the interval.
+    ///
+    /// # Errors
+    /// A message with the accepted range.
+    pub fn parse_count(&self, text: &str) -> Result<usize, String> {
+        let v: usize =
+            text.trim().parse().map_err(|_| format!("not a whole number ≥ 0; accepted: {}", self.describe()))?;
+        if self.contains(v as f64) { Ok(v) } else { Err(format!("out of range; accepted: {}", self.describe())) }
+    }
+}
+
+/// Robot radius in cells before the map is known (the map then bounds it by half its diagonal).
+pub const RADIUS: Limit = Limit::closed(0.0, 5793.0, "cells");
+/// Robot radius in cm (`convert --radius-cm`), before the map bounds it.
+pub const RADIUS_CM: Limit = Limit::closed(0.0, 1e8, "cm");
+/// Ants per epoch.
+pub const ANTS: Limit = Limit::closed(1.0, 10_000.0, "");
+/// Maximum epochs.
+pub const EPOCHS: Limit = Limit::closed(1.0, 100_000.0, "");
+/// Initial pheromone τ0.
+pub const TAU0: Limit = Limit::above(0.0, 1e6, "");
+/// Evaporation rate ρ.
+pub const RHO: Limit = Limit::closed(0.0, 1.0, "");
+/// Pheromone gain α.
+pub const ALPHA: Limit = Limit::closed(0.0, 20.0, "");
+/// Distance influence β.
+pub const BETA: Limit = Limit::closed(0.0, 20.0, "");
+/// Memory γ, nodes.
+pub const GAMMA: Limit = Limit::closed(0.0, 100_000.0, "nodes");
+/// STA factor k.
+pub const K: Limit = Limit::closed(0.0, 1.0, "");
+/// Deposit constant Q.
+pub const DEPOSIT: Limit = Limit::closed(0.0, 1e6, "");
+/// Acceptable cost ε.
+pub const EPSILON: Limit = Limit::closed(0.0, 1e12, "");
+/// Step budget per ant (0 = automatic).
+pub const MAX_STEPS: Limit = Limit::closed(0.0, 1e8, "steps");
+/// Steps before the stagnation escape (0 = automatic).
+pub const ESCAPE_AFTER: Limit = Limit::closed(0.0, 1e8, "steps");
+/// Seeded runs of `experiment` and `bench`.
+pub const RUNS: Limit = Limit::closed(1.0, 100_000.0, "");
+/// `navigate --link-timeout`.
+pub const LINK_TIMEOUT: Limit = Limit::above(0.0, 3600.0, "s");
+/// `navigate --timeout`.
+pub const TIMEOUT: Limit = Limit::above(0.0, 86_400.0, "s");
+/// Simulated seconds per real second.
+pub const TIME_SCALE: Limit = Limit::above(0.0, sim::MAX_TIME_SCALE, "");
+/// IR range of the simulated robot.
+pub const SENSOR_RANGE: Limit = Limit::above(0.0, sim::MAX_SENSOR_RANGE_CM, "cm");
+/// Odometry noise.
+pub const NOISE: Limit = Limit::closed(0.0, 1.0, "");
+/// Fault probability.
+pub const FAULT_RATE: Limit = Limit::closed(0.0, 1.0, "");
+/// Seconds a disconnect lasts (0 = for good).
+pub const FAULT_DURATION: Limit = Limit::closed(0.0, sim::MAX_FAULT_DURATION_S, "s");
+/// Picture threshold.
+pub const THRESHOLD: Limit = Limit::closed(0.0, 1.0, "");
+/// Cell or pixel size in cm.
+pub const CELL_CM: Limit = Limit::closed(MIN_CELL_CM, MAX_CELL_CM, "cm");
+/// `scen --query-ms`.
+pub const QUERY_MS: Limit = Limit::above(0.0, 1e9, "ms");
+
+/// Declares a clap value parser per limit: `fn name(text) -> Result<T, String>`.
+macro_rules! parsers {
+    ($($f:ident: $limit:ident as f64),* ; $($g:ident: $climit:ident as usize),*) => {
+        $(
+            #[doc = concat!("Parses a value in [`", stringify!($limit), "`].\n\n# Errors\nThe accepted range.")]
+            pub fn $f(text: &str) -> Result<f64, String> {
+                $limit.parse(text)
+            }
+        )*
+        $(
+            #[doc = concat!("Parses a count in [`", stringify!($climit), "`].\n\n# Errors\nThe accepted range.")]
+            pub fn $g(text: &str) -> Result<usize, String> {
+                $climit.parse_count(text)
+            }
+        )*
+    };
+}
+
+parsers!(
+    radius: RADIUS as f64, radius_cm: RADIUS_CM as f64, tau0: TAU0 as f64, rho: RHO as f64,
+    alpha: ALPHA as f64, beta: BETA as f64, k: K as f64, deposit: DEPOSIT as f64,
+    epsilon: EPSILON as f64, link_timeout: LINK_TIMEOUT as f64, timeout: TIMEOUT as f64,
+    time_scale: TIME_SCALE as f64, sensor_range: SENSOR_RANGE as f64, noise: NOISE as f64,
+    fault_rate: FAULT_RATE as f64, fault_duration: FAULT_DURATION as f64, threshold: THRESHOLD as f64,
+    cell_cm: CELL_CM as f64, query_ms: QUERY_MS as f64;
+    ants: ANTS as usize, epochs: EPOCHS as usize, gamma: GAMMA as usize, max_steps: MAX_STEPS as usize,
+    escape_after: ESCAPE_AFTER as usize, runs: RUNS as usize
+);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_accept_their_ends_and_refuse_the_rest() {
+        assert_eq!(timeout("86400"), Ok(86_400.0));
+        for bad in ["0", "-1", "1e300", "nan", "NaN", "inf", "-inf", "", "x"] {
+            let e = timeout(bad).expect_err(bad);
+            assert!(e.contains("(0, 86400] s"), "{bad}: {e}");
+        }
+        assert_eq!(rho("0"), Ok(0.0));
+        assert_eq!(rho("1"), Ok(1.0));
+        assert!(rho("1.0000001").is_err());
+        assert_eq!(ants("1"), Ok(1));
+        for bad in ["0", "-3", "10001", "1e3", "2.5"] {
+            assert!(ants(bad).expect_err(bad).contains("[1, 10000]"), "{bad}");
+        }
+        assert_eq!(fault_duration("0"), Ok(0.0));
+        assert!(fault_duration("nan").is_err());
+        assert_eq!(TAU0.help("Initial pheromone."), "Initial pheromone. Accepted: (0, 1000000].");
+    }
+}
