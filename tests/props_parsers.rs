@@ -3,7 +3,7 @@
 //! panic either.
 //!
 //! `cargo test --test props_parsers` runs 1 000 cases per parser; the long run,
-//! `cargo test --release --test props_parsers -- --ignored`, runs 100 000 per parser.
+//! `cargo test --test props_parsers -- --ignored`, runs 100 000 per parser.
 
 use std::path::Path;
 
@@ -223,7 +223,7 @@ macro_rules! fuzz {
         proptest! {
             #![proptest_config(ProptestConfig { cases: 100_000, failure_persistence: None, ..ProptestConfig::default() })]
             #[test]
-            #[ignore = "long run: cargo test --release --test props_parsers -- --ignored"]
+            #[ignore = "long run: cargo test --test props_parsers -- --ignored"]
             fn $long(b in $strategy) {
                 $case(&b);
             }

@@ -58,10 +58,10 @@ pub struct MapArgs {
     /// Map file: any supported format (.json, .map, .yaml, .pgm, .png, .jpg); see docs/FORMATS.md.
     pub map: PathBuf,
     /// Start cell `X,Y` (x = column, y = row, 0-based from the top-left).
-    #[arg(long, value_parser = parse_cell)]
+    #[arg(long, value_parser = parse_cell, allow_hyphen_values = true)]
     pub start: Option<Cell>,
     /// Target cell `X,Y`.
-    #[arg(long, value_parser = parse_cell)]
+    #[arg(long, value_parser = parse_cell, allow_hyphen_values = true)]
     pub target: Option<Cell>,
     /// Robot radius in cells (0 = point robot); at most half the map's diagonal.
     #[arg(long, value_parser = limits::radius, help = limits::RADIUS.help("Robot radius in cells (0 = point robot); at most half the map's diagonal."))]
