@@ -147,11 +147,15 @@ fn bad_input_exits_2_and_names_file_and_line() {
 
     let out = acotc(&["run", &root("maps/free50.json"), "--start", "60,2"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("start (60,2) is blocked: it is off the map"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("--start (60,2) is off the map: x must lie in 0..=49, y in 0..=49"),
+        "{}",
+        stderr(&out)
+    );
 
     let out = acotc(&["run", &root("maps/free50.json"), "--rho", "2"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("rho = 2"), "{}", stderr(&out));
+    assert!(stderr(&out).contains("'2' for '--rho <RHO>': out of range; accepted: [0, 1]"), "{}", stderr(&out));
 
     let out = acotc(&["run", &root("maps/nothing-here.json")]);
     assert_eq!(out.status.code(), Some(2));
