@@ -117,6 +117,29 @@ pub const CELL_CM: Limit = Limit::closed(MIN_CELL_CM, MAX_CELL_CM, "cm");
 /// `scen --query-ms`.
 pub const QUERY_MS: Limit = Limit::above(0.0, 1e9, "ms");
 
+/// Waypoints before a one-shot fault.
+pub const FAULT_AFTER: Limit = Limit::closed(0.0, 65_535.0, "waypoints");
+
+/// Parses `--fault-after` (a `u16`).
+///
+/// # Errors
+/// The accepted range.
+pub fn fault_after(text: &str) -> Result<u16, String> {
+    let v = FAULT_AFTER.parse_count(text)?;
+    u16::try_from(v).map_err(|_| format!("out of range; accepted: {}", FAULT_AFTER.describe()))
+}
+
+/// The accepted seeds, as `--help` shows them.
+pub const SEED_RANGE: &str = "[0, 18446744073709551615]";
+
+/// Parses a seed: any whole number that fits in 64 bits.
+///
+/// # Errors
+/// The accepted range.
+pub fn seed(text: &str) -> Result<u64, String> {
+    text.trim().parse().map_err(|_| format!("not a whole number in {SEED_RANGE}"))
+}
+
 /// Declares a clap value parser per limit: `fn name(text) -> Result<T, String>`.
 macro_rules! parsers {
     ($($f:ident: $limit:ident as f64),* ; $($g:ident: $climit:ident as usize),*) => {
@@ -167,5 +190,9 @@ mod tests {
         assert_eq!(fault_duration("0"), Ok(0.0));
         assert!(fault_duration("nan").is_err());
         assert_eq!(TAU0.help("Initial pheromone."), "Initial pheromone. Accepted: (0, 1000000].");
+        assert_eq!(fault_after("65535"), Ok(65_535));
+        assert!(fault_after("65536").expect_err("too many").contains("[0, 65535] waypoints"));
+        assert_eq!(seed("18446744073709551615"), Ok(u64::MAX));
+        assert!(seed("-1").expect_err("negative").contains(SEED_RANGE));
     }
 }

@@ -134,7 +134,7 @@ pub struct AcoArgs {
     #[arg(long)]
     pub smooth: bool,
     /// Random seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = limits::seed, help = format!("Random seed. Accepted: {}.", limits::SEED_RANGE))]
     pub seed: u64,
 }
 
@@ -379,7 +379,7 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let result = aco::run(&map, &params, &mut experiment::rng(a.aco.seed), &mut Lines(a.progress))?;
     let elapsed_ms = t1.elapsed().as_secs_f64() * 1e3;
     let opt_len = optimal.as_ref().map(|o| o.length);
-    let d0 = crate::fuzzy::straight_line(map.start(), map.target());
+    let d0 = map::distance(map.start(), map.target());
     let opt_cost = optimal.as_ref().map(|o| crate::fuzzy::PathCost::paper(params.k).evaluate(&o.path, d0));
     let gap = opt_len.map(|o| 100.0 * (result.cost.length / o - 1.0));
     if a.json {

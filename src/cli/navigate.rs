@@ -38,7 +38,7 @@ pub struct SimOptions {
     #[arg(long, default_value_t = 0.1, value_parser = limits::fault_rate, help = limits::FAULT_RATE.help("Probability per line (corrupt, drop) or per 20 ms tick (garbage)."))]
     pub fault_rate: f64,
     /// Waypoints reached before a disconnect or reset.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, value_parser = limits::fault_after, help = limits::FAULT_AFTER.help("Waypoints reached before a disconnect or reset."))]
     pub fault_after: u16,
     /// Seconds the radio stays silent on a disconnect (0 = for good).
     #[arg(long, default_value_t = 1.0, value_parser = limits::fault_duration, help = limits::FAULT_DURATION.help("Seconds the radio stays silent on a disconnect (0 = for good)."))]
@@ -114,7 +114,7 @@ pub struct SimRobotArgs {
     #[arg(long, value_parser = parse_cell)]
     start: Option<Cell>,
     /// Seed for noise and faults.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = limits::seed, help = format!("Seed for noise and faults. Accepted: {}.", limits::SEED_RANGE))]
     seed: u64,
     #[command(flatten)]
     sim: SimOptions,
