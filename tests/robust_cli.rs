@@ -139,6 +139,10 @@ fn the_issues_crashes_are_clear_messages() {
         (vec!["navigate", &free, "--fault", "fire"], 2, "disconnect"),
         (vec!["navigate", &free, "--robot", "serial:"], 2, "--robot"),
         (vec!["navigate", &free, "--robot", "usb"], 2, "--robot"),
+        (vec!["navigate", &free, "--robot", "ble:"], 2, "no device name after 'ble:'"),
+        (vec!["navigate", &free, "--robot", "serial:/dev/x@0"], 2, "baud rate '0'"),
+        // A link that cannot open is a link failure, exit 3.
+        (vec!["navigate", &free, "--robot", "serial:/nonexistent/tty"], 3, "cannot open /nonexistent/tty"),
     ];
     for (args, code, needle) in cases {
         let o = acotc(&args);

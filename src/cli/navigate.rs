@@ -14,10 +14,11 @@ use serialport::SerialPort as _;
 use super::{AcoArgs, Failure, MapArgs, bad, io, limits, link_failure, parse_cell};
 use crate::error::Kind;
 use crate::map::{Cell, GridMap};
+use crate::robot::connect::{self, LinkSpec};
 use crate::robot::link::{Framed, RobotLink, mem_pair};
 use crate::robot::navigator::{NavConfig, NavEvent, Navigator, Outcome};
+use crate::robot::serial;
 use crate::robot::sim::{self, FaultKind, FaultPlan, SimConfig, SimRobot};
-use crate::robot::{ble, serial};
 
 /// Options of the simulated robot, shared by `navigate --robot sim` and `sim-robot`.
 #[derive(Debug, Args)]
@@ -121,19 +122,11 @@ pub struct SimRobotArgs {
 }
 
 fn open_link(spec: &str) -> Result<Box<dyn RobotLink>, Failure> {
-    if let Some(rest) = spec.strip_prefix("serial:") {
-        let (path, baud) = serial::parse_spec(rest).map_err(|e| bad(anyhow!("--robot {spec}: {e}")))?;
-        let t = serial::SerialTransport::open(&path, baud).map_err(|e| Failure::new(e.kind(), e))?;
-        Ok(Box::new(Framed::new(Box::new(t))))
-    } else if let Some(name) = spec.strip_prefix("ble:") {
-        if name.is_empty() {
-            return Err(bad(anyhow!("--robot {spec}: no device name after 'ble:'")));
-        }
-        let t = ble::BleTransport::connect(name).map_err(|e| Failure::new(e.kind(), e))?;
-        Ok(Box::new(Framed::new(Box::new(t))))
-    } else {
-        Err(bad(anyhow!("--robot '{spec}': expected sim, serial:PATH[@BAUD] or ble:NAME")))
+    if !spec.starts_with("serial:") && !spec.starts_with("ble:") {
+        return Err(bad(anyhow!("--robot '{spec}': expected sim, serial:PATH[@BAUD] or ble:NAME")));
     }
+    let spec: LinkSpec = spec.parse().map_err(|e| bad(anyhow!("--robot {spec}: {e}")))?;
+    connect::open(&spec).map_err(|e| Failure::new(e.kind(), e))
 }
 
 /// Runs `acotc navigate`.

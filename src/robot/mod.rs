@@ -1,6 +1,7 @@
 //! Mode II: the robot link and navigation with dynamic replanning (paper §2, §4.4).
 //!
 //! - [`protocol`]: the line protocol, pure encoding and a streaming decoder (no I/O).
+//! - [`connect`]: opening a real robot link from `serial:PATH[@BAUD]` or `ble:NAME`.
 //! - [`link`]: the [`link::Transport`] and [`link::RobotLink`] traits, framing, the in-process pipe.
 //! - [`serial`]: serial ports (Bluetooth SPP `/dev/rfcomm*`, USB serial, pseudo-terminals).
 //! - [`ble`]: Bluetooth LE serial services (Nordic UART, HM-10), started with a deadline.
@@ -8,6 +9,7 @@
 //! - [`navigator`]: the navigation state machine with replanning.
 
 pub mod ble;
+pub mod connect;
 pub mod link;
 pub mod navigator;
 pub mod protocol;
