@@ -7,7 +7,6 @@ use std::time::Duration;
 
 use anyhow::anyhow;
 use clap::Args;
-use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use serde_json::json;
 use serialport::SerialPort as _;
 
@@ -32,8 +31,11 @@ pub struct SimOptions {
     /// Odometry noise of the simulated robot (relative wheel speed standard deviation).
     #[arg(long, default_value_t = 0.0, value_parser = limits::noise, help = limits::NOISE.help("Odometry noise of the simulated robot (relative wheel speed standard deviation)."))]
     pub noise: f64,
-    /// A fault the simulated robot injects.
-    #[arg(long, value_parser = fault_parser())]
+    /// A fault the simulated robot injects: corrupt (flips a byte in lines, with probability
+    /// --fault-rate per line), drop (loses lines, likewise), disconnect (the radio goes silent
+    /// after --fault-after waypoints, for --fault-duration), reset (the robot forgets its route and
+    /// pose after --fault-after waypoints), garbage (bursts of random bytes, --fault-rate per tick).
+    #[arg(long, value_parser = super::choice::<FaultKind>(FaultKind::ALL.map(FaultKind::name)))]
     pub fault: Option<FaultKind>,
     /// Probability per line (corrupt, drop) or per 20 ms tick (garbage).
     #[arg(long, default_value_t = 0.1, value_parser = limits::fault_rate, help = limits::FAULT_RATE.help("Probability per line (corrupt, drop) or per 20 ms tick (garbage)."))]
@@ -44,19 +46,6 @@ pub struct SimOptions {
     /// Seconds the radio stays silent on a disconnect (0 = for good).
     #[arg(long, default_value_t = 1.0, value_parser = limits::fault_duration, help = limits::FAULT_DURATION.help("Seconds the radio stays silent on a disconnect (0 = for good)."))]
     pub fault_duration: f64,
-}
-
-fn fault_parser() -> impl TypedValueParser<Value = FaultKind> {
-    let values = FaultKind::ALL.map(|k| {
-        PossibleValue::new(k.name()).help(match k {
-            FaultKind::Corrupt => "flips a byte in lines, both directions, with probability --fault-rate per line",
-            FaultKind::Drop => "loses lines, both directions, with probability --fault-rate per line",
-            FaultKind::Disconnect => "the radio goes silent after --fault-after waypoints, for --fault-duration",
-            FaultKind::Reset => "the robot resets after --fault-after waypoints: forgets its route and pose",
-            FaultKind::Garbage => "bursts of random bytes with probability --fault-rate per 20 ms tick",
-        })
-    });
-    PossibleValuesParser::new(values).try_map(|s| s.parse::<FaultKind>())
 }
 
 impl SimOptions {
