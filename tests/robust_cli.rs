@@ -200,3 +200,16 @@ fn stop_reasons_print_as_words() {
         assert!(!out.contains(debug), "{out}");
     }
 }
+
+#[test]
+fn no_display_is_its_own_exit_code() {
+    let out = Command::new(env!("CARGO_BIN_EXE_acotc"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .expect("the binary runs");
+    let e = stderr(&out);
+    assert_eq!(out.status.code(), Some(4), "{e}");
+    assert!(e.contains("cannot open a window"), "{e}");
+}

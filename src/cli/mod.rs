@@ -527,7 +527,8 @@ fn cmd_optimal(a: OptimalArgs, out: &mut dyn Write) -> Result<(), Failure> {
     }
     let t0 = Instant::now();
     let o = baseline::optimal(&cs, map.start(), map.target()).ok_or_else(|| {
-        no_route(anyhow!("no route exists from {:?} to {:?} for this robot size", map.start(), map.target()))
+        let (s, t) = (map.start(), map.target());
+        no_route(anyhow!("no route exists from ({},{}) to ({},{}) for this robot size", s.0, s.1, t.0, t.1))
     })?;
     let ms = t0.elapsed().as_secs_f64() * 1e3;
     if a.json {
