@@ -79,14 +79,28 @@ where
     clap::builder::PossibleValuesParser::new(names).map(|s| s.parse::<T>().expect("clap checked the name"))
 }
 
+/// [`choice`] with one line of `--help` per name: `(name, description)` pairs from the core's own
+/// `describe()`, so the CLI and the window show the same words.
+pub fn described<T>(
+    values: impl IntoIterator<Item = (&'static str, &'static str)>,
+) -> impl clap::builder::TypedValueParser<Value = T>
+where
+    T: std::str::FromStr + Clone + Send + Sync + 'static,
+    T::Err: std::fmt::Debug,
+{
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    let values: Vec<PossibleValue> = values.into_iter().map(|(n, h)| PossibleValue::new(n).help(h)).collect();
+    PossibleValuesParser::new(values).map(|s| s.parse::<T>().expect("clap checked the name"))
+}
+
 /// The colony's parameters; a preset first, then each option given overrides it.
 #[derive(Debug, Args)]
 pub struct AcoArgs {
     /// Algorithm: saco, sacodm, mmas or acs.
-    #[arg(long, value_parser = choice::<Algorithm>(Algorithm::ALL.map(Algorithm::name)))]
+    #[arg(long, value_parser = described::<Algorithm>(Algorithm::ALL.map(|a| (a.name(), a.describe()))))]
     pub algo: Option<Algorithm>,
     /// The paper's settings: Experiments 1, 2, 3(a–c) (exp1, exp2, exp3a, exp3b, exp3c).
-    #[arg(long, value_parser = choice::<Preset>(Preset::ALL.map(Preset::name)))]
+    #[arg(long, value_parser = described::<Preset>(Preset::ALL.map(|p| (p.name(), p.describe()))))]
     pub preset: Option<Preset>,
     /// Ants per epoch.
     #[arg(long, value_parser = limits::ants, help = limits::ANTS.help("Ants per epoch."))]

@@ -31,11 +31,8 @@ pub struct SimOptions {
     /// Odometry noise of the simulated robot (relative wheel speed standard deviation).
     #[arg(long, default_value_t = 0.0, value_parser = limits::noise, help = limits::NOISE.help("Odometry noise of the simulated robot (relative wheel speed standard deviation)."))]
     pub noise: f64,
-    /// A fault the simulated robot injects: corrupt (flips a byte in lines, with probability
-    /// --fault-rate per line), drop (loses lines, likewise), disconnect (the radio goes silent
-    /// after --fault-after waypoints, for --fault-duration), reset (the robot forgets its route and
-    /// pose after --fault-after waypoints), garbage (bursts of random bytes, --fault-rate per tick).
-    #[arg(long, value_parser = super::choice::<FaultKind>(FaultKind::ALL.map(FaultKind::name)))]
+    /// A fault the simulated robot injects (--fault-rate, --fault-after, --fault-duration tune it).
+    #[arg(long, value_parser = super::described::<FaultKind>(FaultKind::ALL.map(|k| (k.name(), k.describe()))))]
     pub fault: Option<FaultKind>,
     /// Probability per line (corrupt, drop) or per 20 ms tick (garbage).
     #[arg(long, default_value_t = 0.1, value_parser = limits::fault_rate, help = limits::FAULT_RATE.help("Probability per line (corrupt, drop) or per 20 ms tick (garbage)."))]

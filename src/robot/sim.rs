@@ -71,6 +71,17 @@ impl FaultKind {
             FaultKind::Garbage => "garbage",
         }
     }
+
+    /// One line on what the fault does (for `--help`, menus and tool tips).
+    pub fn describe(self) -> &'static str {
+        match self {
+            FaultKind::Corrupt => "flips a byte in lines, both directions, with probability rate per line",
+            FaultKind::Drop => "loses lines, both directions, with probability rate per line",
+            FaultKind::Disconnect => "the radio goes silent after some waypoints, for a while (0 s = for good)",
+            FaultKind::Reset => "the robot resets after some waypoints: forgets its route and pose",
+            FaultKind::Garbage => "bursts of random bytes with probability rate per 20 ms tick",
+        }
+    }
 }
 
 impl std::str::FromStr for FaultKind {
