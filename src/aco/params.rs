@@ -11,10 +11,11 @@ pub enum Algorithm {
     /// Simple ACO (§3): pheromone only.
     Saco,
     /// SACOdm (§4): pheromone, distance influence β and memory γ.
-    #[default]
     Sacodm,
     /// MAX–MIN Ant System (Stützle & Hoos 2000) on SACOdm's walk: only the iteration-best or
     /// best-so-far ant deposits, τ is bounded to [τmin, τmax], re-initialised on stagnation.
+    /// The default (see [`Params::recommended`]).
+    #[default]
     Mmas,
     /// Ant Colony System (Dorigo & Gambardella 1997) on SACOdm's walk: pseudo-random-proportional
     /// rule with q0, local pheromone update while walking, global update by the best-so-far ant.

@@ -1,9 +1,11 @@
 //! The command-line interface: a thin shell over the library.
 //!
-//! Exit codes: 0 a route was found, 1 no route exists, 2 bad input (the message names the file,
-//! the line and the problem), 3 a robot link failure.
+//! Exit codes (see [`exit_code`]): 0 a route was found (or the robot arrived), 1 no route exists,
+//! 2 bad input (the message names the file, the line, the option and its accepted range), 3 a
+//! robot link failure, 4 the window cannot open, 130 cancelled.
 
 pub mod interop;
+pub mod limits;
 pub mod navigate;
 
 use std::io::Write;
@@ -14,8 +16,9 @@ use anyhow::anyhow;
 use clap::{Args, Parser, Subcommand};
 use serde_json::json;
 
-use crate::aco::{self, Algorithm, Convergence, DistanceForm, Params, PlanError, Preset};
+use crate::aco::{self, Algorithm, Convergence, DistanceForm, Params, PlanError, Preset, StopReason};
 use crate::baseline;
+use crate::error::{ErrorKind, Kind};
 use crate::experiment::{self, Progress, RunSummary};
 use crate::map::{self, CSpace, Cell, GridMap};
 
@@ -55,13 +58,13 @@ pub struct MapArgs {
     /// Map file: any supported format (.json, .map, .yaml, .pgm, .png, .jpg); see docs/FORMATS.md.
     pub map: PathBuf,
     /// Start cell `X,Y` (x = column, y = row, 0-based from the top-left).
-    #[arg(long, value_parser = parse_cell)]
+    #[arg(long, value_parser = parse_cell, allow_hyphen_values = true)]
     pub start: Option<Cell>,
     /// Target cell `X,Y`.
-    #[arg(long, value_parser = parse_cell)]
+    #[arg(long, value_parser = parse_cell, allow_hyphen_values = true)]
     pub target: Option<Cell>,
-    /// Robot radius in cells (0 = point robot).
-    #[arg(long)]
+    /// Robot radius in cells (0 = point robot); at most half the map's diagonal.
+    #[arg(long, value_parser = limits::radius, help = limits::RADIUS.help("Robot radius in cells (0 = point robot); at most half the map's diagonal."))]
     pub radius: Option<f64>,
 }
 
@@ -76,84 +79,97 @@ where
     clap::builder::PossibleValuesParser::new(names).map(|s| s.parse::<T>().expect("clap checked the name"))
 }
 
+/// [`choice`] with one line of `--help` per name: `(name, description)` pairs from the core's own
+/// `describe()`, so the CLI and the window show the same words.
+pub fn described<T>(
+    values: impl IntoIterator<Item = (&'static str, &'static str)>,
+) -> impl clap::builder::TypedValueParser<Value = T>
+where
+    T: std::str::FromStr + Clone + Send + Sync + 'static,
+    T::Err: std::fmt::Debug,
+{
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    let values: Vec<PossibleValue> = values.into_iter().map(|(n, h)| PossibleValue::new(n).help(h)).collect();
+    PossibleValuesParser::new(values).map(|s| s.parse::<T>().expect("clap checked the name"))
+}
+
 /// The colony's parameters; a preset first, then each option given overrides it.
 #[derive(Debug, Args)]
 pub struct AcoArgs {
     /// Algorithm: saco, sacodm, mmas or acs.
-    #[arg(long, value_parser = choice::<Algorithm>(Algorithm::ALL.map(Algorithm::name)))]
+    #[arg(long, value_parser = described::<Algorithm>(Algorithm::ALL.map(|a| (a.name(), a.describe()))))]
     pub algo: Option<Algorithm>,
     /// The paper's settings: Experiments 1, 2, 3(a–c) (exp1, exp2, exp3a, exp3b, exp3c).
-    #[arg(long, value_parser = choice::<Preset>(Preset::ALL.map(Preset::name)))]
+    #[arg(long, value_parser = described::<Preset>(Preset::ALL.map(|p| (p.name(), p.describe()))))]
     pub preset: Option<Preset>,
     /// Ants per epoch.
-    #[arg(long)]
+    #[arg(long, value_parser = limits::ants, help = limits::ANTS.help("Ants per epoch."))]
     pub ants: Option<usize>,
     /// Maximum epochs.
-    #[arg(long)]
+    #[arg(long, value_parser = limits::epochs, help = limits::EPOCHS.help("Maximum epochs."))]
     pub epochs: Option<usize>,
     /// Initial pheromone τ0.
-    #[arg(long)]
+    #[arg(long, value_parser = limits::tau0, help = limits::TAU0.help("Initial pheromone τ0."))]
     pub tau0: Option<f64>,
-    /// Evaporation rate ρ in [0, 1].
-    #[arg(long)]
+    /// Evaporation rate ρ.
+    #[arg(long, value_parser = limits::rho, help = limits::RHO.help("Evaporation rate ρ."))]
     pub rho: Option<f64>,
     /// Pheromone gain α.
-    #[arg(long)]
+    #[arg(long, value_parser = limits::alpha, help = limits::ALPHA.help("Pheromone gain α."))]
     pub alpha: Option<f64>,
     /// Distance influence β.
-    #[arg(long)]
+    #[arg(long, value_parser = limits::beta, help = limits::BETA.help("Distance influence β."))]
     pub beta: Option<f64>,
     /// Memory γ (nodes).
-    #[arg(long)]
+    #[arg(long, value_parser = limits::gamma, help = limits::GAMMA.help("Memory γ (nodes)."))]
     pub gamma: Option<usize>,
-    /// STA tuning factor k in [0, 1].
-    #[arg(long)]
+    /// STA tuning factor k.
+    #[arg(long, value_parser = limits::k, help = limits::K.help("STA tuning factor k."))]
     pub k: Option<f64>,
     /// Deposit constant Q.
-    #[arg(long)]
+    #[arg(long, value_parser = limits::deposit, help = limits::DEPOSIT.help("Deposit constant Q."))]
     pub deposit: Option<f64>,
     /// Form of the distance influence in eq. (10): inverse or detour.
     #[arg(long, value_parser = choice::<DistanceForm>(DistanceForm::ALL.map(DistanceForm::name)))]
     pub distance: Option<DistanceForm>,
     /// Stop as soon as a route costs less than this (criterion b).
-    #[arg(long)]
+    #[arg(long, value_parser = limits::epsilon, help = limits::EPSILON.help("Stop as soon as a route costs less than this (criterion b)."))]
     pub epsilon: Option<f64>,
     /// Do not stop when all ants follow the same route (criterion c).
     #[arg(long)]
     pub no_converge_stop: bool,
     /// Step budget per ant (0 = automatic).
-    #[arg(long)]
+    #[arg(long, value_parser = limits::max_steps, help = limits::MAX_STEPS.help("Step budget per ant (0 = automatic)."))]
     pub max_steps: Option<usize>,
     /// Steps after which a stuck ant finishes as a depth-first search (0 = automatic).
-    #[arg(long)]
+    #[arg(long, value_parser = limits::escape_after, help = limits::ESCAPE_AFTER.help("Steps after which a stuck ant finishes as a depth-first search (0 = automatic)."))]
     pub escape_after: Option<usize>,
     /// Shorten each ant's route by free straight-and-diagonal shortcuts (not in the paper).
     #[arg(long)]
     pub smooth: bool,
-    /// β shrinks by this fraction each epoch, β_e = β (1 − d)^e (the paper's §6 proposal); [0, 1).
-    #[arg(long)]
+    #[arg(long, value_parser = limits::beta_decay, help = limits::BETA_DECAY.help("β shrinks by this fraction each epoch, β_e = β (1 − d)^e (the paper's §6 proposal)."))]
+    /// β decay per epoch.
     pub beta_decay: Option<f64>,
-    /// ACS: probability q0 of the greedy move, [0, 1].
-    #[arg(long)]
+    #[arg(long, value_parser = limits::q0, help = limits::Q0.help("ACS: probability q0 of the greedy move."))]
+    /// ACS greedy probability.
     pub q0: Option<f64>,
-    /// ACS: local evaporation ξ while walking, [0, 1].
-    #[arg(long)]
+    #[arg(long, value_parser = limits::local_rho, help = limits::LOCAL_RHO.help("ACS: local evaporation ξ while walking."))]
+    /// ACS local evaporation.
     pub local_rho: Option<f64>,
-    /// MMAS: p_best, which sets τmin, (0, 1).
-    #[arg(long)]
+    #[arg(long, value_parser = limits::p_best, help = limits::P_BEST.help("MMAS: p_best, which sets τmin."))]
+    /// MMAS p_best.
     pub p_best: Option<f64>,
-    /// MMAS: re-initialise the pheromone after this many epochs without a better route (0 = on convergence only).
-    #[arg(long)]
+    #[arg(long, value_parser = limits::restart_after, help = limits::RESTART_AFTER.help("MMAS: re-initialise the pheromone after this many epochs without a better route (0 = on convergence only)."))]
+    /// MMAS restart patience.
     pub restart_after: Option<usize>,
-    /// Corridor local search radius in cells (0 = off, at most 16): each route is replaced by the
-    /// shortest one within this distance of it (not in the paper).
-    #[arg(long)]
+    #[arg(long, value_parser = limits::local_search, help = limits::LOCAL_SEARCH.help("Corridor local search radius (0 = off): each route is replaced by the shortest one within this distance of it (not in the paper)."))]
+    /// Corridor local search radius.
     pub local_search: Option<usize>,
     /// When "all ants on one route" ends a run: same-route (the paper) or pheromone (converged field).
     #[arg(long, value_parser = choice::<Convergence>(["same-route", "pheromone"]))]
     pub convergence: Option<Convergence>,
     /// Random seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = limits::seed, help = format!("Random seed. Accepted: {}.", limits::SEED_RANGE))]
     pub seed: u64,
 }
 
@@ -180,7 +196,7 @@ pub struct ExperimentArgs {
     #[command(flatten)]
     aco: AcoArgs,
     /// Number of seeded runs (seeds seed..seed+N−1).
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = limits::runs, help = limits::RUNS.help("Number of seeded runs (seeds seed..seed+N−1)."))]
     runs: usize,
     /// Print one JSON object instead of text.
     #[arg(long)]
@@ -204,43 +220,90 @@ pub struct BenchArgs {
     #[arg(long, default_value = "maps")]
     maps: PathBuf,
     /// Seeded runs per experiment.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = limits::runs, help = limits::RUNS.help("Seeded runs per experiment."))]
     runs: usize,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
 }
 
-/// An error with the exit code it maps to.
+/// Exit code of a run that found a route (or a robot that arrived).
+pub const EXIT_OK: u8 = 0;
+/// Exit code when no route exists (or is left): the message says why.
+pub const EXIT_NO_ROUTE: u8 = 1;
+/// Exit code for bad input: a file, an option, a value out of its range.
+pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit code when the robot link fails.
+pub const EXIT_LINK_FAILURE: u8 = 3;
+/// Exit code when the window cannot open (no display).
+pub const EXIT_NO_WINDOW: u8 = 4;
+/// Exit code when the user cancelled (128 + SIGINT, what shells expect after Ctrl-C).
+pub const EXIT_CANCELLED: u8 = 130;
+
+/// The exit code of a failure kind.
+pub fn exit_code(kind: ErrorKind) -> u8 {
+    match kind {
+        ErrorKind::NoRoute => EXIT_NO_ROUTE,
+        ErrorKind::BadInput => EXIT_BAD_INPUT,
+        ErrorKind::LinkFailure => EXIT_LINK_FAILURE,
+        ErrorKind::Cancelled => EXIT_CANCELLED,
+    }
+}
+
+/// An error with its kind, which gives the exit code.
 #[derive(Debug)]
 pub struct Failure {
-    /// 1 = no route, 2 = bad input, 3 = robot link failure.
-    pub code: u8,
+    /// What kind of failure.
+    pub kind: ErrorKind,
     /// What went wrong.
     pub error: anyhow::Error,
 }
 
+impl Failure {
+    /// A failure of this kind.
+    pub fn new(kind: ErrorKind, error: impl Into<anyhow::Error>) -> Self {
+        Self { kind, error: error.into() }
+    }
+    /// The exit code ([`exit_code`] of the kind).
+    pub fn code(&self) -> u8 {
+        exit_code(self.kind)
+    }
+}
+
 /// A bad-input failure (exit code 2).
 pub fn bad(error: impl Into<anyhow::Error>) -> Failure {
-    Failure { code: 2, error: error.into() }
+    Failure::new(ErrorKind::BadInput, error)
+}
+
+/// A no-route failure (exit code 1).
+pub fn no_route(error: impl Into<anyhow::Error>) -> Failure {
+    Failure::new(ErrorKind::NoRoute, error)
+}
+
+/// A link failure (exit code 3).
+pub fn link_failure(error: impl Into<anyhow::Error>) -> Failure {
+    Failure::new(ErrorKind::LinkFailure, error)
 }
 
 impl From<PlanError> for Failure {
     fn from(e: PlanError) -> Self {
-        let code = match &e {
-            PlanError::BadParams(_) => 2,
-            PlanError::StartBlocked { why, .. } | PlanError::TargetBlocked { why, .. }
-                if why.contains("off the map") =>
-            {
-                2
-            }
-            _ => 1,
-        };
-        let error = match code {
-            1 => anyhow!("no route: {e}"),
+        let kind = e.kind();
+        let error = match kind {
+            ErrorKind::NoRoute => anyhow!("no route: {e}"),
             _ => anyhow!("{e}"),
         };
-        Failure { code, error }
+        Failure { kind, error }
+    }
+}
+
+/// Why a run ended, in words.
+pub fn stop_words(stop: StopReason) -> &'static str {
+    match stop {
+        StopReason::MaxEpochs => "the last epoch ran",
+        StopReason::Acceptable => "a route cost less than ε",
+        StopReason::Converged => "all ants followed the same route",
+        StopReason::Observer => "stopped by the caller",
+        StopReason::Cancelled => "cancelled",
     }
 }
 
@@ -261,14 +324,17 @@ impl MapArgs {
     /// A bad-input [`Failure`] naming the file and the problem.
     pub fn load(&self) -> Result<GridMap, Failure> {
         let mut m = map::formats::load(&self.map).map_err(bad)?;
+        let file = self.map.display();
         if let Some(s) = self.start {
+            m.check_on_map("--start", s).map_err(|e| bad(anyhow!("{e} ({file})")))?;
             m.set_start(s);
         }
         if let Some(t) = self.target {
+            m.check_on_map("--target", t).map_err(|e| bad(anyhow!("{e} ({file})")))?;
             m.set_target(t);
         }
         if let Some(r) = self.radius {
-            m.set_robot_radius(r).map_err(|e| bad(anyhow!("--radius: {e}")))?;
+            m.set_robot_radius(r).map_err(|e| bad(anyhow!("--radius {r}: {e} ({file})")))?;
         }
         Ok(m)
     }
@@ -277,10 +343,12 @@ impl MapArgs {
 impl AcoArgs {
     /// The parameters: the preset (or the default), then every option given.
     pub fn params(&self) -> Params {
-        let mut p = self.preset.map_or_else(Params::default, Preset::params);
-        if let Some(a) = self.algo {
-            p.algorithm = a;
-        }
+        // A preset is the paper's setting (and `--algo` only swaps the algorithm in it); without
+        // one, each algorithm starts from its own recommended settings.
+        let mut p = match (self.preset, self.algo) {
+            (Some(preset), algo) => Params { algorithm: algo.unwrap_or(preset.params().algorithm), ..preset.params() },
+            (None, algo) => Params::recommended(algo.unwrap_or_default()),
+        };
         macro_rules! set {
             ($($f:ident => $g:ident),*) => { $(if let Some(v) = self.$f { p.$g = v; })* };
         }
@@ -321,7 +389,7 @@ pub fn execute(command: Command, out: &mut dyn Write) -> Result<(), Failure> {
 
 /// A failure to write the output (exit code 2).
 pub fn io(e: std::io::Error) -> Failure {
-    Failure { code: 2, error: anyhow::Error::from(e).context("writing the output") }
+    bad(anyhow::Error::from(e).context("writing the output"))
 }
 
 fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
@@ -350,7 +418,7 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let result = aco::run(&map, &params, &mut experiment::rng(a.aco.seed), &mut Lines(a.progress))?;
     let elapsed_ms = t1.elapsed().as_secs_f64() * 1e3;
     let opt_len = optimal.as_ref().map(|o| o.length);
-    let d0 = crate::fuzzy::straight_line(map.start(), map.target());
+    let d0 = map::distance(map.start(), map.target());
     let opt_cost = optimal.as_ref().map(|o| crate::fuzzy::PathCost::paper(params.k).evaluate(&o.path, d0));
     let gap = opt_len.map(|o| 100.0 * (result.cost.length / o - 1.0));
     if a.json {
@@ -408,10 +476,10 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
         .map_err(io)?;
         writeln!(
             out,
-            "  epochs {} (best in epoch {}, stopped: {:?}), {:.2} ms",
+            "  epochs {} (best in epoch {}, stopped: {}), {:.2} ms",
             result.epochs_run,
             result.best_epoch + 1,
-            result.stop,
+            stop_words(result.stop),
             elapsed_ms
         )
         .map_err(io)?;
@@ -443,13 +511,13 @@ impl Progress for StderrProgress {
 fn cmd_experiment(a: ExperimentArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let map = a.map.load()?;
     let params = a.aco.params();
-    if a.runs == 0 {
-        return Err(bad(anyhow!("--runs 0: need at least one run")));
+    if a.aco.seed.checked_add(a.runs as u64 - 1).is_none() {
+        return Err(bad(anyhow!("--seed {} with --runs {}: the seeds would pass {}", a.aco.seed, a.runs, u64::MAX)));
     }
     let e = experiment::run_experiment(&map, &params, a.aco.seed, a.runs, &mut StderrProgress(!a.json))?;
     if e.runs.is_empty() {
         let why = e.failures.first().map_or("no run finished", |f| f.1.as_str());
-        return Err(Failure { code: 1, error: anyhow!("no route in any of {} runs: {why}", a.runs) });
+        return Err(no_route(anyhow!("no route in any of {} runs: {why}", a.runs)));
     }
     if a.json {
         let v = json!({
@@ -492,14 +560,14 @@ fn cmd_optimal(a: OptimalArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let cs = CSpace::new(&map);
     for (what, c) in [("start", map.start()), ("target", map.target())] {
         if let Some(why) = cs.why_blocked(&map, c) {
-            let code = if matches!(why, map::Blocked::OffMap) { 2 } else { 1 };
-            return Err(Failure { code, error: anyhow!("no route: {what} ({},{}) is blocked: {why}", c.0, c.1) });
+            let e = anyhow!("{what} ({},{}) is blocked: {why}", c.0, c.1);
+            return Err(if matches!(why, map::Blocked::OffMap) { bad(e) } else { no_route(e.context("no route")) });
         }
     }
     let t0 = Instant::now();
-    let o = baseline::optimal(&cs, map.start(), map.target()).ok_or_else(|| Failure {
-        code: 1,
-        error: anyhow!("no route exists from {:?} to {:?} for this robot size", map.start(), map.target()),
+    let o = baseline::optimal(&cs, map.start(), map.target()).ok_or_else(|| {
+        let (s, t) = (map.start(), map.target());
+        no_route(anyhow!("no route exists from ({},{}) to ({},{}) for this robot size", s.0, s.1, t.0, t.1))
     })?;
     let ms = t0.elapsed().as_secs_f64() * 1e3;
     if a.json {
@@ -513,9 +581,6 @@ fn cmd_optimal(a: OptimalArgs, out: &mut dyn Write) -> Result<(), Failure> {
 }
 
 fn cmd_bench(a: BenchArgs, out: &mut dyn Write) -> Result<(), Failure> {
-    if a.runs == 0 {
-        return Err(bad(anyhow!("--runs 0: need at least one run")));
-    }
     let rows = crate::bench::paper_benchmarks(&a.maps, a.runs, &mut |msg: &str| eprintln!("{msg}")).map_err(bad)?;
     if a.json {
         writeln!(out, "{}", serde_json::to_string(&rows).map_err(|e| bad(anyhow!(e)))?).map_err(io)?;
