@@ -152,7 +152,7 @@ impl Colony {
     fn refresh_heuristic(&mut self, target: Cell, beta: f64) {
         let n = self.map.len();
         if self.heur.len() != 8 * n {
-            self.heur = vec![f64::NAN; 8 * n];
+            self.heur = vec![0.0; 8 * n]; // zeroed pages come lazily; `heur_version` says what is valid
             self.heur_version = vec![0; n];
             self.version = 0;
         }

@@ -343,9 +343,14 @@ impl MapArgs {
 impl AcoArgs {
     /// The parameters: the preset (or the default), then every option given.
     pub fn params(&self) -> Params {
-        // A preset is the paper's setting (and `--algo` only swaps the algorithm in it); without
-        // one, each algorithm starts from its own recommended settings.
-        let mut p = match (self.preset, self.algo) {
+        self.params_for(self.algo)
+    }
+
+    /// The parameters for `algo` (or the preset's / the default algorithm): a preset is the
+    /// paper's setting (and the algorithm only swaps in it); without one, each algorithm starts
+    /// from its own recommended settings ([`Params::recommended`]); then every option given.
+    pub fn params_for(&self, algo: Option<Algorithm>) -> Params {
+        let mut p = match (self.preset, algo) {
             (Some(preset), algo) => Params { algorithm: algo.unwrap_or(preset.params().algorithm), ..preset.params() },
             (None, algo) => Params::recommended(algo.unwrap_or_default()),
         };
