@@ -1,10 +1,12 @@
 //! Grid maps: cells, obstacles, start and target, the robot's configuration space, and file formats.
 
 mod cspace;
+mod endpoints;
 pub mod formats;
 mod grid;
 
 pub use cspace::{Blocked, CSpace, DIRS, SQRT2, disc_offsets, step_len};
+pub use endpoints::{Endpoint, EndpointMove, fix_endpoints, nearest_free};
 pub use grid::{Cell, DEFAULT_CELL_CM, DEFAULT_SIDE, GridMap, MAX_SIDE, MIN_SIDE, default_endpoints};
 
 use std::path::PathBuf;
