@@ -2,7 +2,7 @@
 
 use std::time::{Duration, Instant};
 
-use acotc::app::{App, Persisted};
+use acotc::app::{App, Command, EditCommand, FileCommand, Persisted};
 use acotc::map::{Cell, GridMap};
 use egui::{Key, Modifiers, Pos2};
 use egui_kittest::Harness;
@@ -13,7 +13,7 @@ fn harness() -> Harness<'static, App> {
         .with_size(egui::vec2(1280.0, 800.0))
         .with_accessibility_check(false)
         .with_max_steps(20)
-        .build_eframe(|cc| App::with_state(cc.egui_ctx.clone(), Persisted::default(), None))
+        .build_eframe(|cc| App::with_state(cc.egui_ctx.clone(), Persisted::default(), Vec::new()))
 }
 
 /// Steps the harness until `done` holds, at most `limit` (real time); panics on timeout.
@@ -59,8 +59,8 @@ fn paint_by_dragging_then_undo_and_redo() {
     let mut h = harness();
     h.get_by_label("Paint").click();
     h.run_ok();
-    let (a, b) = free_run(h.state().map(), 6);
-    let (pa, pb) = (h.state().cell_pos(a), h.state().cell_pos(b));
+    let (a, b) = free_run(h.state().document().map(), 6);
+    let (pa, pb) = (h.state().canvas().cell_center(a), h.state().canvas().cell_center(b));
     h.hover_at(pa);
     h.step();
     h.drag_at(pa);
@@ -71,44 +71,44 @@ fn paint_by_dragging_then_undo_and_redo() {
     }
     h.drop_at(pb);
     h.run_ok();
-    let map = h.state().map();
+    let map = h.state().document().map();
     for x in a.0..=b.0 {
         assert!(map.is_obstacle((x, a.1)), "cell ({x}, {}) was not painted", a.1);
     }
-    assert!(h.state().state().dirty);
+    assert!(h.state().document().is_dirty());
 
     h.get_by_label("Undo").click();
     h.run_ok();
     for x in a.0..=b.0 {
-        assert!(!h.state().map().is_obstacle((x, a.1)), "undo left ({x}, {})", a.1);
+        assert!(!h.state().document().map().is_obstacle((x, a.1)), "undo left ({x}, {})", a.1);
     }
     // Ctrl+Shift+Z redoes, Ctrl+Z undoes again.
     h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
     h.run_ok();
-    assert!(h.state().map().is_obstacle(a));
+    assert!(h.state().document().map().is_obstacle(a));
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     h.run_ok();
-    assert!(!h.state().map().is_obstacle(a));
+    assert!(!h.state().document().map().is_obstacle(a));
 }
 
 #[test]
 fn set_start_and_target_by_clicking() {
     let mut h = harness();
-    let (a, b) = free_run(h.state().map(), 8);
+    let (a, b) = free_run(h.state().document().map(), 8);
     h.get_by_label("Set start").click();
     h.run_ok();
-    let p = h.state().cell_pos(a);
+    let p = h.state().canvas().cell_center(a);
     press_release(&mut h, p);
     h.run_ok();
-    assert_eq!(h.state().map().start(), a);
+    assert_eq!(h.state().document().map().start(), a);
 
     h.get_by_label("Set target").click();
     h.run_ok();
-    let p = h.state().cell_pos(b);
+    let p = h.state().canvas().cell_center(b);
     press_release(&mut h, p);
     h.run_ok();
-    assert_eq!(h.state().map().target(), b);
-    assert!(h.state().state().dirty);
+    assert_eq!(h.state().document().map().target(), b);
+    assert!(h.state().document().is_dirty());
 }
 
 #[test]
@@ -121,8 +121,8 @@ fn preset_run_shows_the_result() {
     assert_eq!(h.state().state().params.gamma, 7);
     h.get_by_label("Run").click();
     h.step();
-    assert!(h.state().is_running() || h.state().state().params.epochs > 0);
-    wait_until(&mut h, Duration::from_secs(60), |a| !a.is_running());
+    assert!(h.state().planning().is_running() || h.state().state().params.epochs > 0);
+    wait_until(&mut h, Duration::from_secs(60), |a| !a.planning().is_running());
     let length = label_text(&h, "Length: ");
     assert!(length.contains("cells"), "{length}");
     assert!(label_text(&h, "Cost: ").chars().any(|c| c.is_ascii_digit()));
@@ -141,7 +141,7 @@ fn step_runs_one_epoch_at_a_time() {
     for n in 1..=2 {
         h.get_by_label("Step").click();
         h.step();
-        wait_until(&mut h, Duration::from_secs(30), |a| !a.is_running());
+        wait_until(&mut h, Duration::from_secs(30), |a| !a.planning().is_running());
         let epochs = label_text(&h, "Epochs run: ");
         assert!(epochs.starts_with(&format!("Epochs run: {n} ")), "{epochs}");
     }
@@ -164,10 +164,10 @@ fn stop_ends_a_long_run_quickly() {
         h.step();
         std::thread::sleep(Duration::from_millis(10));
     }
-    assert!(h.state().is_running(), "the long run ended on its own");
+    assert!(h.state().planning().is_running(), "the long run ended on its own");
     h.get_by_label("Stop").click();
     let stopped = Instant::now();
-    wait_until(&mut h, Duration::from_secs(2), |a| !a.is_running());
+    wait_until(&mut h, Duration::from_secs(2), |a| !a.planning().is_running());
     assert!(stopped.elapsed() < Duration::from_millis(1500), "stop took {:?}", stopped.elapsed());
     assert!(label_text(&h, "Epochs run: ").contains("stopped"));
 }
@@ -176,13 +176,13 @@ fn stop_ends_a_long_run_quickly() {
 fn errors_show_in_the_window() {
     let mut h = harness();
     // Put the start on an obstacle: the run must report it, not panic.
-    let map = h.state().map().clone();
+    let map = h.state().document().map().clone();
     let blocked =
         (0..map.len()).map(|i| map.cell(i)).find(|&c| map.is_obstacle(c)).expect("the default map has obstacles");
-    h.state_mut().apply(acotc::app::Command::SetStart { cell: blocked, begin: true });
+    h.state_mut().apply(Command::Edit(EditCommand::SetStart { cell: blocked, begin: true }));
     h.get_by_label("Run").click();
     h.step();
-    wait_until(&mut h, Duration::from_secs(10), |a| !a.is_running());
+    wait_until(&mut h, Duration::from_secs(10), |a| !a.planning().is_running());
     let err = label_text(&h, "Error: ");
     assert!(err.contains("start"), "{err}");
 }
@@ -196,15 +196,15 @@ fn save_and_open_maps_in_a_temp_dir() {
     h.run_ok();
     h.get_by_label("Save to path").click();
     h.run_ok();
-    assert!(saved.exists(), "{:?}", h.state().message());
+    assert!(saved.exists(), "{:?}", h.state().status().message());
     let back = acotc::map::formats::load(&saved).expect("the saved map loads");
-    assert_eq!(&back, h.state().map());
-    assert!(!h.state().state().dirty);
+    assert_eq!(&back, h.state().document().map());
+    assert!(!h.state().document().is_dirty());
 
     // An edit, then opening another map asks first.
     h.get_by_label("Clear").click();
     h.run_ok();
-    assert!(h.state().state().dirty);
+    assert!(h.state().document().is_dirty());
     let other = dir.path().join("free.map");
     let free = GridMap::new(30, 20).expect("valid size");
     acotc::map::formats::save(&free, &other).expect("save a Moving AI map");
@@ -212,11 +212,11 @@ fn save_and_open_maps_in_a_temp_dir() {
     h.run_ok();
     h.get_by_label("Open path").click();
     h.run_ok();
-    assert_eq!(h.state().map().width(), 50, "opened without asking");
+    assert_eq!(h.state().document().map().width(), 50, "opened without asking");
     h.get_by_label("Discard changes").click();
     h.run_ok();
-    assert_eq!((h.state().map().width(), h.state().map().height()), (30, 20));
-    assert!(!h.state().state().dirty);
+    assert_eq!((h.state().document().map().width(), h.state().document().map().height()), (30, 20));
+    assert!(!h.state().document().is_dirty());
     assert_eq!(h.state().state().recent.first(), Some(&other));
 
     // A bad file is reported in the window.
@@ -226,7 +226,7 @@ fn save_and_open_maps_in_a_temp_dir() {
     h.run_ok();
     h.get_by_label("Open path").click();
     h.run_ok();
-    assert!(h.state().message().is_some_and(|m| m.contains("cannot open")));
+    assert!(h.state().status().message().is_some_and(|m| m.contains("cannot open")));
     assert!(h.query_by_label_contains("cannot open").is_some());
 }
 
@@ -242,7 +242,7 @@ fn experiment_batch_fills_the_table() {
     h.run_ok();
     h.get_by_label("SACO vs SACOdm").click();
     h.step();
-    wait_until(&mut h, Duration::from_secs(60), |a| !a.is_batch_running());
+    wait_until(&mut h, Duration::from_secs(60), |a| !a.batch().is_running());
     h.run_ok();
     assert!(h.query_by_label("Runs succeeded").is_some());
     assert!(h.query_by_label("Mean gap to optimum").is_some());
@@ -251,7 +251,7 @@ fn experiment_batch_fills_the_table() {
 
     let dir = tempfile::tempdir().expect("temp dir");
     let csv = dir.path().join("runs.csv");
-    h.state_mut().apply(acotc::app::Command::ExportBatchTo(csv.clone()));
+    h.state_mut().apply(Command::Batch(acotc::app::BatchCommand::Export(csv.clone())));
     let text = std::fs::read_to_string(&csv).expect("csv written");
     assert_eq!(text.lines().count(), 7, "{text}");
 }
@@ -261,7 +261,7 @@ fn export_png_writes_an_image() {
     let dir = tempfile::tempdir().expect("temp dir");
     let png = dir.path().join("canvas.png");
     let mut h = harness();
-    h.state_mut().apply(acotc::app::Command::ExportPng(png.clone()));
+    h.state_mut().apply(Command::File(FileCommand::ExportPng(png.clone())));
     let bytes = std::fs::read(&png).expect("png written");
     assert_eq!(&bytes[1..4], b"PNG");
 }
@@ -281,36 +281,39 @@ fn drag_to(h: &mut Harness<'static, App>, a: Pos2, b: Pos2, n: usize) {
 #[test]
 fn painting_a_512_map_patches_the_texture_and_updates_the_cspace_after_the_stroke() {
     let mut h = harness();
-    h.state_mut().apply(acotc::app::Command::NewMap(512, 512));
-    h.state_mut().apply(acotc::app::Command::SetRadius(1.0));
+    h.state_mut().apply(Command::File(FileCommand::New(512, 512)));
+    h.state_mut().apply(Command::Edit(EditCommand::SetRadius(1.0)));
     h.run_ok();
     h.get_by_label("Paint").click();
     h.run_ok();
     let (a, b) = ((200, 250), (300, 250));
-    let (pa, pb) = (h.state().cell_pos(a), h.state().cell_pos(b));
-    let before = h.state().partial_texture_uploads();
+    let (pa, pb) = (h.state().canvas().cell_center(a), h.state().canvas().cell_center(b));
+    let before = h.state().canvas().partial_uploads;
     drag_to(&mut h, pa, pb, 8);
     // Mid-stroke: the map changed, the texture was patched, and new obstacles are already
     // inflated incrementally (the C-space stays current while painting obstacles).
-    let painted = (a.0..=b.0).filter(|&x| h.state().map().is_obstacle((x, 250))).count();
+    let painted = (a.0..=b.0).filter(|&x| h.state().document().map().is_obstacle((x, 250))).count();
     assert!(painted > 50, "only {painted} cells painted");
-    assert!(h.state().partial_texture_uploads() > before, "no partial texture upload while painting");
-    assert!(h.state().cspace_is_current());
+    assert!(h.state().canvas().partial_uploads > before, "no partial texture upload while painting");
+    assert!(h.state().document().cspace_is_current());
     h.drop_at(pb);
     h.run_ok();
-    assert!(h.state().cspace_is_current());
-    assert!(!h.state().cspace_free((250, 251)), "the cell next to the stroke is still free in the C-space");
+    assert!(h.state().document().cspace_is_current());
+    assert!(
+        !h.state().document().cspace().is_free((250, 251)),
+        "the cell next to the stroke is still free in the C-space"
+    );
 
     // Erasing: the C-space waits for the end of the stroke, then frees the cells.
     h.get_by_label("Erase").click();
     h.run_ok();
     drag_to(&mut h, pa, pb, 8);
-    assert!(!h.state().map().is_obstacle((250, 250)));
-    assert!(!h.state().cspace_is_current(), "the C-space was rebuilt during the erase stroke");
+    assert!(!h.state().document().map().is_obstacle((250, 250)));
+    assert!(!h.state().document().cspace_is_current(), "the C-space was rebuilt during the erase stroke");
     h.drop_at(pb);
     h.run_ok();
-    assert!(h.state().cspace_is_current());
-    assert!(h.state().cspace_free((250, 251)));
+    assert!(h.state().document().cspace_is_current());
+    assert!(h.state().document().cspace().is_free((250, 251)));
 }
 
 #[test]
@@ -319,13 +322,17 @@ fn the_heat_map_follows_the_run_epoch_by_epoch() {
     h.state_mut().state_mut().layers.pheromone = true;
     h.get_by_label("Exp 3b").click();
     h.run_ok();
-    let v0 = h.state().pheromone_version();
+    let v0 = h.state().planning().pheromone_version();
     h.get_by_label("Run").click();
     h.step();
-    wait_until(&mut h, Duration::from_secs(60), |a| !a.is_running());
+    wait_until(&mut h, Duration::from_secs(60), |a| !a.planning().is_running());
     let epochs = h.state().state().params.epochs as u64;
     // One snapshot per epoch on a small map, plus the final field.
-    assert!(h.state().pheromone_version() - v0 > epochs.min(3), "only {} updates", h.state().pheromone_version() - v0);
+    assert!(
+        h.state().planning().pheromone_version() - v0 > epochs.min(3),
+        "only {} updates",
+        h.state().planning().pheromone_version() - v0
+    );
 }
 
 #[test]
@@ -336,14 +343,14 @@ fn open_accepts_the_new_formats_or_shows_the_loader_error() {
     let bmp = dir.path().join("tiny.bmp");
     std::fs::write(&bmp, "BM").unwrap();
     let mut h = harness();
-    h.state_mut().apply(acotc::app::Command::Open(pgm.clone()));
+    h.state_mut().apply(Command::File(FileCommand::Open(pgm.clone())));
     h.run_ok();
-    let m = h.state().message().unwrap_or_default().to_string();
-    let opened = (h.state().map().width(), h.state().map().height()) == (6, 4);
+    let m = h.state().status().message().unwrap_or_default().to_string();
+    let opened = (h.state().document().map().width(), h.state().document().map().height()) == (6, 4);
     assert!(opened || m.starts_with("cannot open"), "neither opened nor an error: {m}");
-    h.state_mut().apply(acotc::app::Command::Open(bmp));
+    h.state_mut().apply(Command::File(FileCommand::Open(bmp)));
     h.run_ok();
-    let m = h.state().message().unwrap_or_default().to_string();
+    let m = h.state().status().message().unwrap_or_default().to_string();
     assert!(m.starts_with("cannot open"), "{m}");
     h.get_by_label_contains("cannot open");
 }
@@ -356,12 +363,15 @@ fn a_big_maze_opens_whole_with_usable_endpoints() {
         return;
     }
     let mut h = harness();
-    h.state_mut().apply(acotc::app::Command::Open(maze.to_path_buf()));
+    h.state_mut().apply(Command::File(FileCommand::Open(maze.to_path_buf())));
     h.run_ok();
     let app = h.state();
-    assert_eq!((app.map().width(), app.map().height()), (512, 512));
+    assert_eq!((app.document().map().width(), app.document().map().height()), (512, 512));
     // Fit to view: both corners of the map are on the canvas.
-    let (a, b) = (app.cell_pos((0, 0)), app.cell_pos((511, 511)));
+    let (a, b) = (app.canvas().cell_center((0, 0)), app.canvas().cell_center((511, 511)));
     assert!(a.x >= 0.0 && a.y >= 0.0 && b.x <= 1280.0 && b.y <= 800.0, "{a:?} {b:?}");
-    assert!(app.cspace_free(app.map().start()) && app.cspace_free(app.map().target()));
+    assert!(
+        app.document().cspace().is_free(app.document().map().start())
+            && app.document().cspace().is_free(app.document().map().target())
+    );
 }

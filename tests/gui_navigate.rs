@@ -16,7 +16,12 @@ fn harness(time_scale: f64) -> Harness<'static, App> {
         .with_size(egui::vec2(1280.0, 800.0))
         .with_accessibility_check(false)
         .with_max_steps(20)
-        .build_eframe(move |cc| App::with_state(cc.egui_ctx.clone(), state.clone(), None))
+        .build_eframe(move |cc| App::with_state(cc.egui_ctx.clone(), state.clone(), Vec::new()))
+}
+
+/// The robot's cell from its last reported pose.
+fn robot_cell(app: &App) -> Option<acotc::map::Cell> {
+    app.robot().robot_cell(app.document().map().cell_size_cm())
 }
 
 /// Steps until `done` holds, at most `limit` of real time.
@@ -26,7 +31,7 @@ fn wait_until(h: &mut Harness<'static, App>, limit: Duration, what: &str, done: 
         assert!(
             t0.elapsed() < limit,
             "timed out after {limit:?} waiting for {what}; log:\n{}",
-            h.state().nav_log().join("\n")
+            h.state().robot().log.join("\n")
         );
         h.step();
         std::thread::sleep(Duration::from_millis(15));
@@ -43,21 +48,21 @@ fn open_chooser_and_connect(h: &mut Harness<'static, App>) {
     h.get_by_label("Connect and navigate").click();
     h.step();
     h.step();
-    assert!(h.state().is_navigating() || h.state().nav_outcome().is_some());
+    assert!(h.state().robot().active() || h.state().robot().outcome().is_some());
 }
 
 #[test]
 fn navigate_with_the_simulated_robot_and_see_it_arrive() {
     let mut h = harness(20.0);
     open_chooser_and_connect(&mut h);
-    wait_until(&mut h, Duration::from_secs(90), "the navigation to end", |a| a.nav_outcome().is_some());
-    assert_eq!(h.state().nav_outcome(), Some(&Outcome::Reached), "log:\n{}", h.state().nav_log().join("\n"));
+    wait_until(&mut h, Duration::from_secs(90), "the navigation to end", |a| a.robot().outcome().is_some());
+    assert_eq!(h.state().robot().outcome(), Some(&Outcome::Reached), "log:\n{}", h.state().robot().log.join("\n"));
     h.get_by_label("arrived");
-    assert!(!h.state().nav_routes().is_empty());
-    let target = h.state().map().target();
-    let at = h.state().robot_cell().expect("the robot reported its pose");
+    assert!(!h.state().robot().routes().is_empty());
+    let target = h.state().document().map().target();
+    let at = robot_cell(h.state()).expect("the robot reported its pose");
     assert!((at.0 - target.0).abs() <= 1 && (at.1 - target.1).abs() <= 1, "robot at {at:?}, target {target:?}");
-    assert!(h.state().nav_log().iter().any(|l| l.contains("connected to")));
+    assert!(h.state().robot().log.iter().any(|l| l.contains("connected to")));
 }
 
 #[test]
@@ -66,14 +71,14 @@ fn an_obstacle_dropped_during_navigation_forces_a_replan() {
     h.state_mut().state_mut().editor.brush = 2;
     open_chooser_and_connect(&mut h);
     wait_until(&mut h, Duration::from_secs(30), "the first route and a pose", |a| {
-        !a.nav_routes().is_empty() && a.robot_cell().is_some()
+        !a.robot().routes().is_empty() && robot_cell(a).is_some()
     });
     // A cell on the route, well ahead of the robot.
-    let route = h.state().nav_routes()[0].clone();
-    let robot = h.state().robot_cell().unwrap_or(route[0]);
+    let route = h.state().robot().routes()[0].clone();
+    let robot = robot_cell(h.state()).unwrap_or(route[0]);
     let here = route.iter().position(|&c| (c.0 - robot.0).abs() <= 1 && (c.1 - robot.1).abs() <= 1).unwrap_or(0);
     let ahead = route[(here + 12).min(route.len() - 4)];
-    let p = h.state().cell_pos(ahead);
+    let p = h.state().canvas().cell_center(ahead);
     h.hover_at(p);
     h.step();
     h.drag_at(p);
@@ -81,19 +86,21 @@ fn an_obstacle_dropped_during_navigation_forces_a_replan() {
     h.drop_at(p);
     h.step();
     assert!(
-        h.state().nav_log().iter().any(|l| l.contains("obstacle dropped")),
+        h.state().robot().log.iter().any(|l| l.contains("obstacle dropped")),
         "the click did not reach the robot's world; log:\n{}",
-        h.state().nav_log().join("\n")
+        h.state().robot().log.join("\n")
     );
-    wait_until(&mut h, Duration::from_secs(60), "a replan", |a| a.nav_replans() >= 1 || a.nav_outcome().is_some());
-    assert!(h.state().nav_replans() >= 1, "no replan; log:\n{}", h.state().nav_log().join("\n"));
+    wait_until(&mut h, Duration::from_secs(60), "a replan", |a| {
+        a.robot().replans() >= 1 || a.robot().outcome().is_some()
+    });
+    assert!(h.state().robot().replans() >= 1, "no replan; log:\n{}", h.state().robot().log.join("\n"));
     h.get_by_label_contains("Replans: 1");
-    assert!(h.state().nav_routes().len() >= 2);
+    assert!(h.state().robot().routes().len() >= 2);
     // Stop: the robot is told to halt and the navigation ends (or it already arrived).
-    if h.state().is_navigating() {
+    if h.state().robot().active() {
         h.get_by_label("Halt robot").click();
         h.step();
     }
-    wait_until(&mut h, Duration::from_secs(20), "the end", |a| a.nav_outcome().is_some());
-    assert!(matches!(h.state().nav_outcome(), Some(Outcome::Cancelled | Outcome::Reached)));
+    wait_until(&mut h, Duration::from_secs(20), "the end", |a| a.robot().outcome().is_some());
+    assert!(matches!(h.state().robot().outcome(), Some(Outcome::Cancelled | Outcome::Reached)));
 }

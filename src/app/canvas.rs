@@ -3,8 +3,9 @@
 use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, Vec2, pos2, vec2};
 use serde::{Deserialize, Serialize};
 
-use super::Command;
+use super::commands::{Command, EditCommand};
 use super::editor::{Tool, brush_cells, line_cells};
+use super::navigate::NavCommand;
 use super::navigate::NavOverlay;
 use crate::aco::EpochRecord;
 use crate::map::{CSpace, Cell, GridMap};
@@ -30,6 +31,37 @@ pub struct Layers {
 impl Default for Layers {
     fn default() -> Self {
         Self { cspace: true, pheromone: false, optimal: true, ants: true, best: true, grid: true }
+    }
+}
+
+/// One canvas layer, to name in a command.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layer {
+    /// [`Layers::cspace`].
+    CSpace,
+    /// [`Layers::pheromone`].
+    Pheromone,
+    /// [`Layers::optimal`].
+    Optimal,
+    /// [`Layers::ants`].
+    Ants,
+    /// [`Layers::best`].
+    Best,
+    /// [`Layers::grid`].
+    Grid,
+}
+
+impl Layers {
+    /// The switch of one layer.
+    pub fn switch(&mut self, layer: Layer) -> &mut bool {
+        match layer {
+            Layer::CSpace => &mut self.cspace,
+            Layer::Pheromone => &mut self.pheromone,
+            Layer::Optimal => &mut self.optimal,
+            Layer::Ants => &mut self.ants,
+            Layer::Best => &mut self.best,
+            Layer::Grid => &mut self.grid,
+        }
     }
 }
 
@@ -356,7 +388,7 @@ impl Canvas {
             let mut cells = Vec::new();
             brush_cells(c, scene.brush, &mut cells);
             cells.retain(|&c| map.contains(c));
-            return Some(Command::NavClick(cells));
+            return Some(Command::Nav(NavCommand::Click(cells)));
         }
         match scene.tool {
             Tool::Paint | Tool::Erase => {
@@ -372,7 +404,7 @@ impl Canvas {
                     brush_cells(p, scene.brush, &mut cells);
                 }
                 cells.retain(|&c| map.contains(c));
-                Some(Command::Paint { cells, obstacle: scene.tool == Tool::Paint, begin })
+                Some(Command::Edit(EditCommand::Paint { cells, obstacle: scene.tool == Tool::Paint, begin }))
             }
             Tool::Rect => {
                 if down {
@@ -385,7 +417,7 @@ impl Canvas {
                     None
                 } else if let Some((a, b)) = self.rect.take() {
                     let erase = ui.input(|i| i.modifiers.shift);
-                    Some(Command::Rect { a, b, obstacle: !erase })
+                    Some(Command::Edit(EditCommand::Rect { a, b, obstacle: !erase }))
                 } else {
                     None
                 }
@@ -400,9 +432,9 @@ impl Canvas {
                     return None;
                 }
                 Some(if scene.tool == Tool::Start {
-                    Command::SetStart { cell: c, begin }
+                    Command::Edit(EditCommand::SetStart { cell: c, begin })
                 } else {
-                    Command::SetTarget { cell: c, begin }
+                    Command::Edit(EditCommand::SetTarget { cell: c, begin })
                 })
             }
             Tool::Pan => None,

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::Command;
+use super::commands::{Command, EditCommand, FileCommand};
 use crate::map::{Cell, GridMap};
 
 /// What a primary-button press on the canvas does.
@@ -202,17 +202,17 @@ impl EditorPanel {
                 .on_hover_text("Undo the last edit (Ctrl+Z)")
                 .clicked()
             {
-                cmd = Some(Command::Undo);
+                cmd = Some(Command::Edit(EditCommand::Undo));
             }
             if ui
                 .add_enabled(history.can_redo(), egui::Button::new("Redo"))
                 .on_hover_text("Redo (Ctrl+Shift+Z)")
                 .clicked()
             {
-                cmd = Some(Command::Redo);
+                cmd = Some(Command::Edit(EditCommand::Redo));
             }
             if ui.button("Clear").on_hover_text("Remove every obstacle").clicked() {
-                cmd = Some(Command::ClearMap);
+                cmd = Some(Command::Edit(EditCommand::Clear));
             }
             ui.separator();
             let mut r = radius;
@@ -222,7 +222,7 @@ impl EditorPanel {
                 .on_hover_text("Robot radius in cells: the C-space shrinks by it")
                 .changed()
             {
-                cmd = Some(Command::SetRadius(r));
+                cmd = Some(Command::Edit(EditCommand::SetRadius(r)));
             }
         });
         ui.horizontal_wrapped(|ui| {
@@ -235,14 +235,14 @@ impl EditorPanel {
                 .on_hover_text("Replace the obstacles by random ones of this density and seed")
                 .clicked()
             {
-                cmd = Some(Command::RandomMap { density: s.density, seed: s.random_seed });
+                cmd = Some(Command::Edit(EditCommand::Random { density: s.density, seed: s.random_seed }));
             }
             ui.separator();
             ui.add(egui::DragValue::new(&mut s.new_w).range(2..=4096).suffix(" W"));
             ui.label("×");
             ui.add(egui::DragValue::new(&mut s.new_h).range(2..=4096).suffix(" H"));
             if ui.button("New map").on_hover_text("A new empty map of W × H cells (Ctrl+N)").clicked() {
-                cmd = Some(Command::NewMap(s.new_w, s.new_h));
+                cmd = Some(Command::File(FileCommand::New(s.new_w, s.new_h)));
             }
         });
         cmd

@@ -7,7 +7,7 @@ use std::path::Path;
 use egui_plot::{Bar, BarChart, Legend, Plot};
 use serde::{Deserialize, Serialize};
 
-use super::Command;
+use super::commands::{BatchCommand, Command};
 use crate::aco::Algorithm;
 use crate::experiment::Experiment;
 
@@ -34,6 +34,8 @@ pub struct BatchState {
     pub running: bool,
     /// Runs done and asked for.
     pub progress: (usize, usize),
+    /// The algorithms asked for, in order (each run with the same seeds).
+    pub algorithms: Vec<Algorithm>,
     /// One experiment per algorithm.
     pub results: Vec<(Algorithm, Experiment)>,
     /// The batch was cancelled.
@@ -116,21 +118,21 @@ impl ExperimentsPanel {
                 .on_hover_text(format!("Run {} times with the panel's algorithm ({})", settings.runs, algorithm.name()))
                 .clicked()
             {
-                cmd = Some(Command::RunBatch(vec![algorithm]));
+                cmd = Some(Command::Batch(BatchCommand::Run(vec![algorithm])));
             }
             if ui
                 .add_enabled(!state.running, egui::Button::new("SACO vs SACOdm"))
                 .on_hover_text("Run both algorithms with the same seeds, side by side")
                 .clicked()
             {
-                cmd = Some(Command::RunBatch(vec![Algorithm::Saco, Algorithm::Sacodm]));
+                cmd = Some(Command::Batch(BatchCommand::Run(vec![Algorithm::Saco, Algorithm::Sacodm])));
             }
             if ui
                 .add_enabled(state.running, egui::Button::new("Cancel"))
                 .on_hover_text("Stop the batch; finished runs are kept")
                 .clicked()
             {
-                cmd = Some(Command::CancelBatch);
+                cmd = Some(Command::Batch(BatchCommand::Cancel));
             }
         });
         if state.running || state.progress.1 > 0 {
@@ -149,10 +151,10 @@ impl ExperimentsPanel {
         }
         ui.horizontal(|ui| {
             if ui.button("Export CSV…").on_hover_text("One line per run").clicked() {
-                cmd = Some(Command::ExportBatch { json: false });
+                cmd = Some(Command::Batch(BatchCommand::ExportDialog { json: false }));
             }
             if ui.button("Export JSON…").on_hover_text("Runs and statistics").clicked() {
-                cmd = Some(Command::ExportBatch { json: true });
+                cmd = Some(Command::Batch(BatchCommand::ExportDialog { json: true }));
             }
         });
         ui.separator();

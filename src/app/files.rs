@@ -2,8 +2,8 @@
 
 use std::path::{Path, PathBuf};
 
-use super::Command;
 use super::canvas::{BEST, Layers, OPTIMAL, ant_color, map_image};
+use super::commands::{Command, EditCommand, FileCommand, ViewCommand};
 use crate::aco::EpochRecord;
 use crate::map::{CSpace, Cell, GridMap};
 
@@ -59,10 +59,10 @@ impl FilesPanel {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
                 if ui.button("New map").on_hover_text("Ctrl+N").clicked() {
-                    cmd = Some(Command::NewDefault);
+                    cmd = Some(Command::File(FileCommand::NewDefault));
                 }
                 if ui.button("Open…").on_hover_text("Ctrl+O").clicked() {
-                    cmd = Some(Command::OpenDialog);
+                    cmd = Some(Command::File(FileCommand::OpenDialog));
                 }
                 ui.menu_button("Open recent", |ui| {
                     if recent.is_empty() {
@@ -70,34 +70,34 @@ impl FilesPanel {
                     }
                     for p in recent {
                         if ui.button(p.display().to_string()).clicked() {
-                            cmd = Some(Command::Open(p.clone()));
+                            cmd = Some(Command::File(FileCommand::Open(p.clone())));
                         }
                     }
                 });
                 if ui.button("Open default map").on_hover_text("The cluttered map of the paper's Fig. 1").clicked() {
-                    cmd = Some(Command::OpenDefault);
+                    cmd = Some(Command::File(FileCommand::OpenDefault));
                 }
                 ui.separator();
                 if ui.button("Save").on_hover_text("Ctrl+S").clicked() {
-                    cmd = Some(Command::Save);
+                    cmd = Some(Command::File(FileCommand::Save));
                 }
                 if ui.button("Save As…").on_hover_text("Ctrl+Shift+S").clicked() {
-                    cmd = Some(Command::SaveAsDialog);
+                    cmd = Some(Command::File(FileCommand::SaveAsDialog));
                 }
                 if ui.button("Export PNG…").on_hover_text("The map with its routes as an image").clicked() {
-                    cmd = Some(Command::ExportPngDialog);
+                    cmd = Some(Command::File(FileCommand::ExportPngDialog));
                 }
                 ui.separator();
                 if ui.button("Quit").on_hover_text("Ctrl+Q").clicked() {
-                    cmd = Some(Command::Quit);
+                    cmd = Some(Command::File(FileCommand::Quit));
                 }
             });
             ui.menu_button("Edit", |ui| {
                 if ui.add_enabled(can_undo, egui::Button::new("Undo edit")).on_hover_text("Ctrl+Z").clicked() {
-                    cmd = Some(Command::Undo);
+                    cmd = Some(Command::Edit(EditCommand::Undo));
                 }
                 if ui.add_enabled(can_redo, egui::Button::new("Redo edit")).on_hover_text("Ctrl+Shift+Z").clicked() {
-                    cmd = Some(Command::Redo);
+                    cmd = Some(Command::Edit(EditCommand::Redo));
                 }
             });
             ui.menu_button("View", |ui| {
@@ -106,7 +106,7 @@ impl FilesPanel {
                 ui.checkbox(panels.0, "Run panel");
                 ui.checkbox(panels.1, "Analysis panel");
                 if ui.button("Fit map to window").on_hover_text("F").clicked() {
-                    cmd = Some(Command::Fit);
+                    cmd = Some(Command::View(ViewCommand::Fit));
                 }
             });
         });
@@ -137,7 +137,7 @@ impl FilesPanel {
             if (ui.button("Open path").on_hover_text("Open the file named on the left").clicked() || enter)
                 && !path.trim().is_empty()
             {
-                cmd = Some(Command::Open(p.clone()));
+                cmd = Some(Command::File(FileCommand::Open(p.clone())));
             }
             if ui
                 .button("Save to path")
@@ -145,7 +145,7 @@ impl FilesPanel {
                 .clicked()
                 && !path.trim().is_empty()
             {
-                cmd = Some(Command::SaveAs(p));
+                cmd = Some(Command::File(FileCommand::SaveAs(p)));
             }
         });
         cmd

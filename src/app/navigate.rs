@@ -185,6 +185,15 @@ pub enum NavCommand {
     Stop,
     /// Put the obstacles the robot reported on the editor's map.
     KeepObstacles,
+    /// A click on the map during a navigation (or with the chooser open): these cells.
+    Click(Vec<Cell>),
+    /// Use the simulated robot at this many times real time.
+    Simulate {
+        /// Speed-up over real time.
+        time_scale: f64,
+    },
+    /// Hide an obstacle half-way along the shortest route, so the simulated robot has to replan.
+    HideOnShortestRoute,
 }
 
 fn cell_of(x_cm: f64, y_cm: f64, cell_cm: f64) -> Cell {
@@ -496,6 +505,30 @@ impl NavPanel {
     /// The robot's cell, from its last pose.
     pub fn robot_cell(&self, cell_cm: f64) -> Option<Cell> {
         self.run.as_ref()?.pose.map(|(x, y, _)| cell_of(x, y, cell_cm))
+    }
+
+    /// The current or last navigation's outcome, once it ended.
+    pub fn outcome(&self) -> Option<&Outcome> {
+        self.run.as_ref().and_then(|r| r.outcome.as_ref())
+    }
+
+    /// Replans of the current or last navigation.
+    pub fn replans(&self) -> usize {
+        self.run.as_ref().map_or(0, |r| r.replans)
+    }
+
+    /// The routes of the current or last navigation, oldest first.
+    pub fn routes(&self) -> &[Vec<Cell>] {
+        self.run.as_ref().map_or(&[], |r| r.routes.as_slice())
+    }
+
+    /// Hides a 2 × 2 obstacle half-way along the shortest route of `map` from the simulated robot's
+    /// planner (it finds it with its sensor and replans); nothing when no route exists.
+    pub fn hide_on_shortest_route(&mut self, map: &GridMap) {
+        if let Some(opt) = crate::baseline::optimal(&crate::map::CSpace::new(map), map.start(), map.target()) {
+            let mid = opt.path[opt.path.len() / 2];
+            self.hidden = vec![mid, (mid.0 + 1, mid.1), (mid.0, mid.1 + 1), (mid.0 + 1, mid.1 + 1)];
+        }
     }
 
     /// The chooser window.

@@ -1,6 +1,6 @@
 //! The run panel: algorithm, every parameter, presets, Run / Stop / Step, results and replay.
 
-use super::Command;
+use super::commands::{Command, PlanCommand};
 use crate::aco::{Algorithm, DistanceForm, EpochRecord, Params, Preset, RunResult, StopReason};
 use crate::baseline::Optimal;
 
@@ -101,7 +101,7 @@ impl RunPanel {
         ui.horizontal_wrapped(|ui| {
             for p in Preset::ALL {
                 if ui.button(preset_label(p)).on_hover_text(preset_tip(p)).clicked() {
-                    cmd = Some(Command::Preset(p));
+                    cmd = Some(Command::Plan(PlanCommand::Preset(p)));
                 }
             }
         });
@@ -114,28 +114,28 @@ impl RunPanel {
                 .on_hover_text("Plan from start to target with these parameters (F5)")
                 .clicked()
             {
-                cmd = Some(Command::Run);
+                cmd = Some(Command::Plan(PlanCommand::Run));
             }
             if ui
                 .add_enabled(run.running, egui::Button::new("Stop"))
                 .on_hover_text("Stop the run, keeping the best route so far (Esc)")
                 .clicked()
             {
-                cmd = Some(Command::Stop);
+                cmd = Some(Command::Plan(PlanCommand::Stop));
             }
             if ui
                 .add_enabled(!run.running, egui::Button::new("Step"))
                 .on_hover_text("Run one epoch on the kept colony (F6)")
                 .clicked()
             {
-                cmd = Some(Command::Step);
+                cmd = Some(Command::Plan(PlanCommand::Step));
             }
             if ui
                 .add_enabled(!run.running && run.stepping, egui::Button::new("Reset"))
                 .on_hover_text("Forget the stepped colony and its pheromone")
                 .clicked()
             {
-                cmd = Some(Command::ResetSteps);
+                cmd = Some(Command::Plan(PlanCommand::ResetSteps));
             }
         });
         if run.running {

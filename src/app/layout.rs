@@ -1,0 +1,214 @@
+//! One frame of the window: poll the workers, lay the panels out, collect their commands, apply
+//! them, and ask for the next frame only when something is moving.
+
+use std::time::{Duration, Instant};
+
+use super::canvas::Scene;
+use super::commands::{Command, FileCommand, ViewCommand};
+use super::editor::EditorPanel;
+use super::experiments::ExperimentsPanel;
+use super::files::FilesPanel;
+use super::fuzzy_panel::FuzzyPanel;
+use super::navigate::{NavCommand, NavOverlay};
+use super::plots::ConvergencePanel;
+use super::run_panel::RunPanel;
+use super::status::{Confirm, StatusView, confirm_dialog};
+use super::{App, Tab, input};
+use crate::map::formats::native;
+
+/// The panels that keep no state of their own beyond their caches.
+#[derive(Default)]
+pub struct Panels {
+    editor: EditorPanel,
+    run: RunPanel,
+    files: FilesPanel,
+    convergence: ConvergencePanel,
+    fuzzy: FuzzyPanel,
+    experiments: ExperimentsPanel,
+}
+
+impl App {
+    /// The unsaved-changes dialog, when a command waits for it; the command to go on with.
+    fn confirm(&mut self, ctx: &egui::Context) -> Option<Command> {
+        self.runtime.confirm.as_ref()?;
+        let answer = confirm_dialog(ctx)?;
+        let pending = self.runtime.confirm.take()?;
+        match answer {
+            Confirm::SaveFirst => {
+                self.apply_confirmed(FileCommand::Save.into());
+                (!self.runtime.doc.is_dirty()).then_some(pending)
+            }
+            Confirm::Discard => {
+                self.runtime.doc.discard_changes();
+                Some(pending)
+            }
+            Confirm::Cancel => None,
+        }
+    }
+
+    fn toolbar(&mut self, ui: &mut egui::Ui, cmds: &mut Vec<Command>) {
+        let s = &mut self.state;
+        let r = &mut self.runtime;
+        ui.add_space(2.0);
+        cmds.extend(r.panels.files.location(ui, &mut r.path_text, r.doc.is_dirty()));
+        cmds.extend(r.panels.editor.ui(ui, &mut s.editor, r.doc.history(), r.doc.map().robot_radius()));
+        ui.horizontal_wrapped(|ui| {
+            ui.label("Show:");
+            FilesPanel::layer_toggles(ui, &mut s.layers);
+            if ui.button("Fit").on_hover_text("Fit the map to the window (F)").clicked() {
+                cmds.push(ViewCommand::Fit.into());
+            }
+            ui.separator();
+            let busy = r.nav.active();
+            if ui
+                .add_enabled(!busy, egui::Button::new("Navigate…"))
+                .on_hover_text("Mode II: connect to a robot (simulated, serial, Bluetooth LE) and drive the route")
+                .clicked()
+            {
+                cmds.push(NavCommand::Open.into());
+            }
+            if busy && ui.button("Stop robot").on_hover_text("Tell the robot to halt").clicked() {
+                cmds.push(NavCommand::Stop.into());
+            }
+        });
+        ui.add_space(2.0);
+    }
+
+    fn analysis(&mut self, ui: &mut egui::Ui, cmds: &mut Vec<Command>) {
+        let s = &mut self.state;
+        let r = &mut self.runtime;
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut s.tab, Tab::Convergence, "Convergence");
+            ui.selectable_value(&mut s.tab, Tab::Fuzzy, "Fuzzy cost");
+            ui.selectable_value(&mut s.tab, Tab::Experiments, "Experiments");
+            ui.selectable_value(&mut s.tab, Tab::Robot, "Robot");
+        });
+        ui.separator();
+        match s.tab {
+            Tab::Convergence => {
+                r.panels.convergence.ui(ui, &r.planning.run().epochs, r.planning.replay().epoch);
+            }
+            Tab::Fuzzy => {
+                let route = r.planning.outcome().map(|o| {
+                    let (a, b) = (o.result.start, o.result.target);
+                    let d0 = crate::fuzzy::straight_line(a, b).max(1.0);
+                    (o.result.cost.effort / d0, o.result.cost.length / d0)
+                });
+                r.panels.fuzzy.ui(ui, &mut s.params.k, route);
+            }
+            Tab::Experiments => {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    cmds.extend(r.panels.experiments.ui(ui, &mut s.batch, r.batch.state(), s.params.algorithm));
+                });
+            }
+            Tab::Robot => cmds.extend(r.nav.ui(ui).map(Command::Nav)),
+        }
+    }
+
+    fn central(&mut self, ui: &mut egui::Ui, cmds: &mut Vec<Command>) {
+        let r = &mut self.runtime;
+        let s = &self.state;
+        let damage = r.doc.take_damage();
+        let (doc, planning) = (&r.doc, &r.planning);
+        let outcome = planning.outcome();
+        let scene = Scene {
+            map: doc.map(),
+            cspace: doc.cspace(),
+            texture_version: doc.texture_version(),
+            damage,
+            pheromone: planning.pheromone().map(|p| (p, planning.pheromone_version())),
+            layers: &s.layers,
+            epoch: planning.shown_epoch(),
+            anim_steps: planning.replay().playing.then_some(planning.replay().t),
+            best: outcome.map(|o| o.result.path.as_slice()),
+            optimal: outcome.and_then(|o| o.optimal.as_ref()).map(|o| o.path.as_slice()),
+            tool: s.editor.tool,
+            brush: s.editor.brush,
+            nav: Some(NavOverlay {
+                cell_cm: doc.map().cell_size_cm(),
+                robot_radius: doc.map().robot_radius(),
+                run: r.nav.run.as_ref(),
+                hidden: &r.nav.hidden,
+            }),
+            nav_clicks: r.nav.wants_clicks(),
+        };
+        cmds.extend(r.canvas.ui(ui, &scene));
+    }
+}
+
+impl eframe::App for App {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let t0 = Instant::now();
+        let ctx = ui.ctx().clone();
+        let r = &mut self.runtime;
+        r.planning.poll();
+        r.batch.poll();
+        let mut cmds: Vec<Command> = std::mem::take(&mut r.startup);
+        if ctx.input(|i| i.viewport().close_requested()) && r.doc.is_dirty() && !r.allow_close {
+            ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            r.confirm = Some(FileCommand::Quit.into());
+        }
+        if r.confirm.is_none() {
+            cmds.extend(input::read(&ctx));
+        }
+        r.nav.poll();
+        let dt = ctx.input(|i| i.stable_dt);
+        let animating = r.planning.animate(dt, self.state.anim_speed);
+        r.doc.settle(r.canvas.stroking());
+
+        egui::Panel::top("menu").show(ui, |ui| {
+            let (s, r) = (&mut self.state, &mut self.runtime);
+            let h = r.doc.history();
+            let panels = (&mut s.show_run_panel, &mut s.show_analysis);
+            cmds.extend(r.panels.files.menu(ui, &s.recent, &mut s.layers, panels, h.can_undo(), h.can_redo()));
+        });
+        egui::Panel::top("toolbar").show(ui, |ui| self.toolbar(ui, &mut cmds));
+        egui::Panel::bottom("status").show(ui, |ui| {
+            let r = &mut self.runtime;
+            let view = StatusView { hover: r.canvas.hover, pheromone: r.planning.pheromone() };
+            r.status.ui(ui, &mut r.doc, &view);
+        });
+        if self.state.show_run_panel {
+            egui::Panel::left("run_panel").resizable(true).default_size(330.0).show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    let (s, r) = (&mut self.state, &mut self.runtime);
+                    let (run, replay) = r.planning.panel_parts();
+                    cmds.extend(r.panels.run.ui(ui, &mut s.params, &mut s.seed, run, replay, &mut s.anim_speed));
+                });
+            });
+        }
+        if self.state.show_analysis {
+            egui::Panel::right("analysis")
+                .resizable(true)
+                .default_size(430.0)
+                .show(ui, |ui| self.analysis(ui, &mut cmds));
+        }
+        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.central(ui, &mut cmds));
+        cmds.extend(self.runtime.nav.chooser(&ctx, &mut self.state.nav).map(Command::Nav));
+        cmds.extend(self.confirm(&ctx));
+
+        for c in cmds {
+            self.apply(c);
+        }
+        let r = &mut self.runtime;
+        if animating {
+            ctx.request_repaint();
+        } else if r.planning.is_running() || r.batch.is_running() || r.nav.active() {
+            // Workers repaint on every message; this keeps the spinner turning in between.
+            ctx.request_repaint_after(Duration::from_millis(50));
+        }
+        let what = if r.canvas.stroking() { "painting" } else { "idle" };
+        r.status.frame_done(t0, what);
+        if r.status.logging_frames() {
+            ctx.request_repaint();
+        }
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        let doc = &self.runtime.doc;
+        self.state.map_text = native::to_string(doc.map());
+        self.state.map_path = doc.path().map(std::path::Path::to_path_buf);
+        self.state.dirty = doc.is_dirty();
+        eframe::set_value(storage, eframe::APP_KEY, &self.state);
+    }
+}

@@ -1,0 +1,338 @@
+//! The planning session: one colony run (or stepped epoch by epoch) on a worker thread, the epochs it
+//! reported, the pheromone field, and the replay and animation of those epochs.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, Sender, channel};
+
+use super::run_panel::{Outcome, Replay, RunState};
+use super::worker::{self, Msg, RunJob, StepSession};
+use crate::aco::Params;
+use crate::map::GridMap;
+
+/// A colony run or stepping session and what it reported.
+pub struct PlanningSession {
+    run: RunState,
+    replay: Replay,
+    cancel: Arc<AtomicBool>,
+    generation: u64,
+    /// Epochs stepped before the current step (the worker counts from 0).
+    step_offset: usize,
+    session: Option<StepSession>,
+    pheromone: Option<Vec<f64>>,
+    pheromone_version: u64,
+    tx: Sender<Msg>,
+    rx: Receiver<Msg>,
+}
+
+impl Default for PlanningSession {
+    fn default() -> Self {
+        let (tx, rx) = channel();
+        Self {
+            run: RunState::default(),
+            replay: Replay::default(),
+            cancel: Arc::new(AtomicBool::new(false)),
+            generation: 0,
+            step_offset: 0,
+            session: None,
+            pheromone: None,
+            pheromone_version: 0,
+            tx,
+            rx,
+        }
+    }
+}
+
+impl PlanningSession {
+    /// The run state the panels read.
+    pub fn run(&self) -> &RunState {
+        &self.run
+    }
+
+    /// A run or step is on the worker.
+    pub fn is_running(&self) -> bool {
+        self.run.running
+    }
+
+    /// The replay position.
+    pub fn replay(&self) -> &Replay {
+        &self.replay
+    }
+
+    /// The run state and the replay, for the run panel (which moves the replay).
+    pub fn panel_parts(&mut self) -> (&RunState, &mut Replay) {
+        (&self.run, &mut self.replay)
+    }
+
+    /// The last finished run.
+    pub fn outcome(&self) -> Option<&Outcome> {
+        self.run.outcome.as_ref()
+    }
+
+    /// The epoch the replay shows.
+    pub fn shown_epoch(&self) -> Option<&crate::aco::EpochRecord> {
+        self.run.epochs.get(self.replay.epoch)
+    }
+
+    /// The latest pheromone per cell.
+    pub fn pheromone(&self) -> Option<&[f64]> {
+        self.pheromone.as_deref()
+    }
+
+    /// Bumped whenever a new pheromone field arrived (per epoch during a run, and at its end).
+    pub fn pheromone_version(&self) -> u64 {
+        self.pheromone_version
+    }
+
+    /// Starts a run of `params`, or one more epoch on the kept colony when `step` (a fresh colony
+    /// when none is kept or the parameters changed). Ignored while a run is on the worker.
+    pub fn start(&mut self, ctx: &egui::Context, map: &GridMap, params: &Params, seed: u64, step: bool) {
+        if self.run.running {
+            return;
+        }
+        let mut params = params.clone();
+        params.keep_routes = true;
+        let session = if step { self.session.take().filter(|s| s.colony.params() == &params) } else { None };
+        if session.is_none() {
+            self.run.epochs.clear();
+            self.run.outcome = None;
+            self.replay = Replay::default();
+        }
+        self.step_offset = session.as_ref().map_or(0, |s| s.epochs_done);
+        self.run.epochs_asked = if step { self.step_offset + 1 } else { params.epochs };
+        self.run.error = None;
+        self.run.running = true;
+        self.replay.follow = true;
+        self.replay.playing = false;
+        self.cancel = Arc::new(AtomicBool::new(false));
+        self.generation += 1;
+        let job = RunJob { map: map.clone(), params, seed, session, step };
+        worker::spawn_run(ctx.clone(), job, self.tx.clone(), self.cancel.clone(), self.generation);
+    }
+
+    /// Asks the run on the worker to stop; true when one was running.
+    pub fn stop(&self) -> bool {
+        if self.run.running {
+            self.cancel.store(true, Ordering::Relaxed);
+        }
+        self.run.running
+    }
+
+    /// Forgets the stepped colony (the map or the parameters changed, or the user asked).
+    pub fn forget_steps(&mut self) {
+        self.session = None;
+        self.run.stepping = false;
+    }
+
+    /// Forgets every result (a new map): the next run starts from nothing.
+    pub fn clear(&mut self) {
+        self.forget_steps();
+        self.run.outcome = None;
+        self.run.epochs.clear();
+        self.run.error = None;
+        self.pheromone = None;
+        self.replay = Replay::default();
+    }
+
+    /// Shows the previous recorded epoch and stops following the live run.
+    pub fn replay_prev(&mut self) {
+        if !self.run.epochs.is_empty() {
+            self.replay.epoch = self.replay.epoch.saturating_sub(1);
+            self.replay.follow = false;
+        }
+    }
+
+    /// Shows the next recorded epoch; follows the live run again from the newest.
+    pub fn replay_next(&mut self) {
+        if let Some(last) = self.run.epochs.len().checked_sub(1) {
+            self.replay.epoch = (self.replay.epoch + 1).min(last);
+            self.replay.follow = self.replay.epoch == last;
+        }
+    }
+
+    /// Advances the ants' animation by `dt` seconds at `speed` cells per second; true while it
+    /// plays (the window must draw again).
+    pub fn animate(&mut self, dt: f32, speed: f32) -> bool {
+        if !self.replay.playing {
+            return false;
+        }
+        let n = self.run.epochs.len();
+        let Some(ep) = self.run.epochs.get(self.replay.epoch) else {
+            self.replay.playing = false;
+            return false;
+        };
+        let longest = ep.ants.iter().filter_map(|a| a.path.as_ref().map(Vec::len)).max().unwrap_or(0) as f32;
+        self.replay.t += dt.min(0.1) * speed;
+        if self.replay.t > longest + speed * 0.4 {
+            if self.replay.epoch + 1 < n {
+                self.replay.epoch += 1;
+                self.replay.t = 0.0;
+            } else {
+                self.replay.playing = false;
+            }
+        }
+        true
+    }
+
+    /// Takes every message the worker sent; true when something arrived.
+    pub fn poll(&mut self) -> bool {
+        let mut any = false;
+        while let Ok(msg) = self.rx.try_recv() {
+            any = true;
+            match msg {
+                Msg::Epoch(g, mut rec, snapshot) if g == self.generation => {
+                    if let Some(p) = snapshot {
+                        self.pheromone = Some(p);
+                        self.pheromone_version += 1;
+                    }
+                    if let Some(prev) = self.run.epochs.last().and_then(|e| e.best_so_far) {
+                        rec.best_so_far = Some(rec.best_so_far.map_or(prev, |b| b.min(prev)));
+                    }
+                    self.run.epochs.push(*rec);
+                    if self.replay.follow {
+                        self.replay.epoch = self.run.epochs.len() - 1;
+                    }
+                }
+                Msg::RunDone(g, done) if g == self.generation => self.finish(*done),
+                _ => {}
+            }
+        }
+        any
+    }
+
+    /// A run or step ended: keep its result, or for a step the better of the old and the new one.
+    fn finish(&mut self, done: worker::RunDone) {
+        self.run.running = false;
+        let stepped = done.session.is_some();
+        match done.result {
+            Ok(mut res) => {
+                res.best_epoch += self.step_offset;
+                res.epochs_run += self.step_offset;
+                let keep_prev =
+                    stepped && self.run.outcome.as_ref().is_some_and(|o| o.result.cost.cost <= res.cost.cost);
+                match (&mut self.run.outcome, keep_prev) {
+                    (Some(prev), true) => {
+                        prev.result.epochs_run = res.epochs_run;
+                        prev.elapsed_ms += done.elapsed_ms;
+                    }
+                    (prev, _) => {
+                        let elapsed = if stepped { prev.as_ref().map_or(0.0, |p| p.elapsed_ms) } else { 0.0 };
+                        *prev =
+                            Some(Outcome { result: res, elapsed_ms: elapsed + done.elapsed_ms, optimal: done.optimal });
+                    }
+                }
+            }
+            Err(e) => self.run.error = Some(e.to_string()),
+        }
+        if !done.pheromone.is_empty() {
+            self.pheromone = Some(done.pheromone);
+            self.pheromone_version += 1;
+        }
+        self.run.stepping = stepped;
+        self.session = done.session;
+        self.replay.follow = true;
+        if let Some(n) = self.run.epochs.len().checked_sub(1) {
+            self.replay.epoch = n;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::time::{Duration, Instant};
+
+    use super::*;
+    use crate::aco::Preset;
+
+    /// Polls until the worker is done (hang guard only).
+    fn wait(s: &mut PlanningSession) {
+        let t0 = Instant::now();
+        while s.is_running() {
+            assert!(t0.elapsed() < Duration::from_secs(60), "the worker hung");
+            s.poll();
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+
+    fn small_map() -> GridMap {
+        GridMap::new(12, 12).expect("valid size")
+    }
+
+    #[test]
+    fn steps_add_one_epoch_each_on_the_kept_colony() {
+        let ctx = egui::Context::default();
+        let (map, params) = (small_map(), Preset::Exp3c.params());
+        let mut s = PlanningSession::default();
+        for n in 1..=3 {
+            s.start(&ctx, &map, &params, 7, true);
+            assert!(s.is_running());
+            wait(&mut s);
+            assert_eq!(s.run().epochs.len(), n);
+            assert!(s.run().stepping);
+            assert_eq!(s.outcome().expect("a route on an open map").result.epochs_run, n);
+        }
+        assert!(s.pheromone().is_some_and(|p| p.len() == map.len()));
+        s.forget_steps();
+        s.start(&ctx, &map, &params, 7, true);
+        wait(&mut s);
+        assert_eq!(s.run().epochs.len(), 1, "a forgotten colony starts again");
+    }
+
+    #[test]
+    fn replay_moves_between_recorded_epochs_and_follows_at_the_end() {
+        let ctx = egui::Context::default();
+        let mut params = Preset::Exp3c.params();
+        params.epochs = 4;
+        params.stop_when_converged = false;
+        params.acceptable_cost = None;
+        let mut s = PlanningSession::default();
+        s.replay_prev();
+        s.replay_next();
+        assert_eq!(s.replay().epoch, 0, "no epochs: nothing moves");
+        s.start(&ctx, &small_map(), &params, 3, false);
+        wait(&mut s);
+        let n = s.run().epochs.len();
+        assert_eq!(n, 4);
+        assert_eq!(s.replay().epoch, n - 1);
+        s.replay_prev();
+        s.replay_prev();
+        assert_eq!(s.replay().epoch, n - 3);
+        assert!(!s.replay().follow);
+        s.replay_next();
+        s.replay_next();
+        s.replay_next();
+        assert_eq!(s.replay().epoch, n - 1);
+        assert!(s.replay().follow);
+        assert!(s.shown_epoch().is_some());
+    }
+
+    #[test]
+    fn the_animation_walks_through_the_epochs_then_stops() {
+        let ctx = egui::Context::default();
+        let mut s = PlanningSession::default();
+        assert!(!s.animate(0.05, 30.0), "nothing plays before a run");
+        s.start(&ctx, &small_map(), &Preset::Exp3c.params(), 1, false);
+        wait(&mut s);
+        s.panel_parts().1.epoch = 0;
+        s.panel_parts().1.playing = true;
+        let mut frames = 0;
+        while s.animate(0.1, 100.0) {
+            frames += 1;
+            assert!(frames < 10_000, "the animation never ended");
+        }
+        assert_eq!(s.replay().epoch + 1, s.run().epochs.len());
+        assert!(!s.replay().playing);
+    }
+
+    #[test]
+    fn clear_forgets_every_result() {
+        let ctx = egui::Context::default();
+        let mut s = PlanningSession::default();
+        s.start(&ctx, &small_map(), &Preset::Exp3c.params(), 1, false);
+        wait(&mut s);
+        assert!(s.outcome().is_some());
+        s.clear();
+        assert!(s.outcome().is_none() && s.run().epochs.is_empty() && s.pheromone().is_none());
+        assert!(!s.stop(), "nothing to stop");
+    }
+}
