@@ -1,0 +1,154 @@
+//! The window's parts driven through egui_kittest: keyboard input becomes commands, start-up hooks
+//! are replayed through the same path, and the document, planning and batch sessions answer.
+
+use std::time::{Duration, Instant};
+
+use acotc::aco::{Algorithm, Preset};
+use acotc::app::{
+    App, BatchCommand, Command, EditCommand, FileCommand, Layer, Persisted, PlanCommand, Tab, ViewCommand,
+};
+use egui::{Key, Modifiers};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+
+fn harness(startup: Vec<Command>) -> Harness<'static, App> {
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_accessibility_check(false)
+        .with_max_steps(20)
+        .build_eframe(move |cc| App::with_state(cc.egui_ctx.clone(), Persisted::default(), startup.clone()))
+}
+
+/// Steps until `done` holds (a hang guard, not a timing assertion).
+fn wait_until(h: &mut Harness<'static, App>, done: impl Fn(&App) -> bool) {
+    let t0 = Instant::now();
+    while !done(h.state()) {
+        assert!(t0.elapsed() < Duration::from_secs(60), "timed out");
+        h.step();
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    h.step();
+}
+
+#[test]
+fn plain_keys_toggle_layers_pick_tools_and_size_the_brush() {
+    let mut h = harness(Vec::new());
+    h.run_ok();
+    let before = h.state().state().layers.pheromone;
+    h.key_press(Key::M);
+    h.run_ok();
+    assert_eq!(h.state().state().layers.pheromone, !before);
+    h.key_press(Key::E);
+    h.run_ok();
+    assert_eq!(h.state().state().editor.tool, acotc::app::Tool::Erase);
+    let brush = h.state().state().editor.brush;
+    h.key_press(Key::CloseBracket);
+    h.key_press(Key::CloseBracket);
+    h.run_ok();
+    assert_eq!(h.state().state().editor.brush, brush + 2);
+    for _ in 0..100 {
+        h.key_press(Key::OpenBracket);
+    }
+    h.run_ok();
+    assert_eq!(h.state().state().editor.brush, 1, "the brush stops at one cell");
+}
+
+#[test]
+fn f6_steps_and_the_arrow_keys_replay_epochs() {
+    let mut h = harness(vec![PlanCommand::Preset(Preset::Exp3c).into()]);
+    h.run_ok();
+    for n in 1..=3 {
+        h.key_press(Key::F6);
+        h.step();
+        wait_until(&mut h, |a| !a.planning().is_running());
+        assert_eq!(h.state().planning().run().epochs.len(), n);
+    }
+    assert_eq!(h.state().planning().replay().epoch, 2);
+    h.key_press(Key::ArrowLeft);
+    h.run_ok();
+    h.key_press(Key::ArrowLeft);
+    h.run_ok();
+    assert_eq!(h.state().planning().replay().epoch, 0);
+    assert!(!h.state().planning().replay().follow);
+    h.key_press(Key::ArrowRight);
+    h.run_ok();
+    assert_eq!(h.state().planning().replay().epoch, 1);
+}
+
+#[test]
+fn start_up_commands_run_at_the_first_frame() {
+    let startup = vec![
+        ViewCommand::SetLayer(Layer::Pheromone, true).into(),
+        ViewCommand::Tab(Tab::Experiments).into(),
+        BatchCommand::Runs(2).into(),
+        BatchCommand::Run(vec![Algorithm::Saco, Algorithm::Sacodm]).into(),
+    ];
+    let mut h = harness(startup);
+    h.step();
+    assert!(h.state().state().layers.pheromone);
+    assert_eq!(h.state().state().tab, Tab::Experiments);
+    assert_eq!(h.state().state().batch.runs, 2);
+    wait_until(&mut h, |a| !a.batch().is_running());
+    h.run_ok();
+    assert_eq!(h.state().batch().algorithms(), &[Algorithm::Saco, Algorithm::Sacodm]);
+    assert!(h.state().batch().result(Algorithm::Sacodm).is_some());
+    assert!(h.query_by_label_contains("4 / 4 runs").is_some());
+}
+
+#[test]
+fn the_start_up_hooks_of_the_environment_parse_into_the_same_commands() {
+    let cmds = acotc::app::startup::commands(|name| match name {
+        "ACOTC_AUTORUN" => Some("exp3c".into()),
+        "ACOTC_TAB" => Some("fuzzy".into()),
+        _ => None,
+    });
+    let mut h = harness(cmds);
+    h.step();
+    assert_eq!(h.state().state().tab, Tab::Fuzzy);
+    assert_eq!(h.state().state().params, Preset::Exp3c.params());
+    wait_until(&mut h, |a| !a.planning().is_running());
+    assert!(h.state().planning().outcome().is_some());
+}
+
+#[test]
+fn an_edit_makes_the_document_dirty_and_open_asks_first_then_save_first_saves() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mut h = harness(Vec::new());
+    h.run_ok();
+    h.state_mut().apply(EditCommand::Clear.into());
+    assert!(h.state().document().is_dirty());
+    assert!(h.state().document().history().can_undo());
+    // No file yet: Save first would need a dialog, so give the document a file by saving it.
+    let saved = dir.path().join("cleared.json");
+    h.state_mut().apply(FileCommand::SaveAs(saved.clone()).into());
+    assert!(!h.state().document().is_dirty());
+    h.state_mut().apply(EditCommand::Rect { a: (10, 10), b: (12, 12), obstacle: true }.into());
+    assert!(h.state().document().is_dirty());
+    h.state_mut().apply(FileCommand::OpenDefault.into());
+    h.run_ok();
+    assert_eq!(h.state().document().map().obstacle_count(), 9, "opened without asking");
+    h.get_by_label("Save first").click();
+    h.run_ok();
+    assert!(!h.state().document().is_dirty());
+    let back = acotc::map::formats::load(&saved).expect("the saved map loads");
+    assert_eq!(back.obstacle_count(), 9, "the edit was saved before the default map replaced it");
+    assert!(h.state().document().map().obstacle_count() > 9, "the default map is open now");
+    assert!(!h.state().document().history().can_undo(), "a new map has no undo");
+}
+
+#[test]
+fn ctrl_z_goes_through_the_document_and_a_step_colony_is_forgotten_on_an_edit() {
+    let mut h = harness(vec![PlanCommand::Preset(Preset::Exp3c).into(), PlanCommand::Step.into()]);
+    h.step();
+    wait_until(&mut h, |a| !a.planning().is_running());
+    assert!(h.state().planning().run().stepping);
+    h.state_mut().apply(EditCommand::Clear.into());
+    assert!(!h.state().planning().run().stepping, "the kept colony was for the old map");
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_ok();
+    assert!(!h.state().document().history().can_undo());
+    assert!(h.state().document().history().can_redo());
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_ok();
+    assert_eq!(h.state().status().message(), Some("nothing to undo"));
+}
