@@ -1,16 +1,32 @@
 #!/usr/bin/env bash
 # Usage: scripts/screenshot.sh OUT.png
+#        scripts/screenshot.sh --tabs OUTDIR
 #
 # Builds the release binary, starts the ACO Test Center under Xvfb with a fresh (empty) session,
 # auto-runs one of the paper's presets (ACOTC_AUTORUN, default exp3b), waits, and writes a PNG of
-# the window to OUT.png. Installs Xvfb, ImageMagick and Mesa with apt-get when they are missing.
+# the window to OUT.png. With --tabs it takes one picture per right-hand tab into OUTDIR:
+# convergence.png and fuzzy.png after the run, experiments.png after a 20-run SACO vs SACOdm batch,
+# robot.png during a simulated navigation. Installs Xvfb, ImageMagick and Mesa with apt-get when
+# they are missing.
 #
 # Environment: ACOTC_AUTORUN (exp1 exp2 exp3a exp3b exp3c), WAIT (seconds before the capture, 10),
-# SIZE (1280x800), DISPLAY_NUM (99); the app also reads ACOTC_MAP=FILE, ACOTC_HEATMAP=1,
-# ACOTC_TAB=fuzzy|experiments|robot, ACOTC_AUTONAV=sim (a simulated Mode II navigation with a hidden
-# obstacle on the way; ACOTC_NAV_SPEED, default 4× real time) and ACOTC_FRAME_LOG=1 (frame statistics
-# on stderr, kept in the app log).
+# SIZE (1280x800), DISPLAY_NUM (99), CARGO_TARGET_DIR (target); the app also reads the start-up hooks
+# of src/app/startup.rs: ACOTC_MAP=FILE, ACOTC_HEATMAP=1, ACOTC_TAB=convergence|fuzzy|experiments|robot,
+# ACOTC_PLAY=1 (animate the ants after the run), ACOTC_BATCH=N (an N-run SACO vs SACOdm batch),
+# ACOTC_AUTONAV=sim (a simulated Mode II navigation with a hidden obstacle on the way; ACOTC_NAV_SPEED,
+# default 4× real time) and ACOTC_FRAME_LOG=1 (frame statistics on stderr, printed after the capture).
 set -euo pipefail
+
+if [ "${1:-}" = "--tabs" ]; then
+    dir=${2:?usage: scripts/screenshot.sh --tabs OUTDIR}
+    mkdir -p "$dir"
+    self="$(cd "$(dirname "$0")" && pwd)/$(basename "$0")"
+    ACOTC_TAB=convergence "$self" "$dir/convergence.png"
+    ACOTC_TAB=fuzzy "$self" "$dir/fuzzy.png"
+    ACOTC_AUTORUN=none ACOTC_BATCH=20 WAIT=${WAIT:-20} "$self" "$dir/experiments.png"
+    ACOTC_AUTORUN=none ACOTC_TAB=robot ACOTC_AUTONAV=sim WAIT=${WAIT:-8} "$self" "$dir/robot.png"
+    exit 0
+fi
 
 out=${1:?usage: scripts/screenshot.sh OUT.png}
 preset=${ACOTC_AUTORUN:-exp3b}
@@ -36,7 +52,7 @@ if [ ${#pkgs[@]} -gt 0 ]; then
 fi
 
 cargo build --release --quiet
-bin=target/release/acotc
+bin=${CARGO_TARGET_DIR:-target}/release/acotc
 
 session=$(mktemp -d)
 cleanup() {
@@ -65,3 +81,6 @@ if ! kill -0 "$app_pid" 2>/dev/null; then
 fi
 DISPLAY=":$num" import -window root "$out"
 echo "screenshot: wrote $out ($preset)"
+if [ -n "${ACOTC_FRAME_LOG:-}" ]; then
+    grep '^frames' "$session/app.log" >&2 || true
+fi

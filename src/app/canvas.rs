@@ -65,6 +65,9 @@ impl Layers {
     }
 }
 
+/// Route points closer than this on screen are merged when drawing (see [`route_points`]).
+const MIN_SEGMENT_PX: f32 = 1.5;
+
 /// Everything the canvas draws, borrowed from the app for one frame.
 pub struct Scene<'a> {
     /// The map.
@@ -475,7 +478,7 @@ impl Canvas {
         if scene.layers.optimal
             && let Some(opt) = scene.optimal
         {
-            let pts: Vec<Pos2> = opt.iter().map(|&c| at(c)).collect();
+            let pts = route_points(opt, at, MIN_SEGMENT_PX);
             let width = (z * 0.18).clamp(1.5, 4.0);
             painter.extend(Shape::dashed_line(
                 &pts,
@@ -489,7 +492,7 @@ impl Canvas {
             && scene.anim_steps.is_none()
             && let Some(best) = scene.best
         {
-            let pts: Vec<Pos2> = best.iter().map(|&c| at(c)).collect();
+            let pts = route_points(best, at, MIN_SEGMENT_PX);
             let width = (z * 0.35).clamp(2.5, 7.0);
             painter.add(Shape::line(pts.clone(), Stroke::new(width + 2.0, Color32::WHITE)));
             painter.add(Shape::line(pts, Stroke::new(width, BEST)));
@@ -511,7 +514,7 @@ impl Canvas {
                 // Offset each ant slightly so overlapping routes stay visible.
                 let k = ep.ants.len().max(1) as f32;
                 let shift = (i as f32 - (k - 1.0) / 2.0) * (z * 0.12).min(2.5);
-                let pts: Vec<Pos2> = path[..n].iter().map(|&c| at(c) + vec2(shift, shift)).collect();
+                let pts = route_points(&path[..n], |c| at(c) + vec2(shift, shift), MIN_SEGMENT_PX);
                 let color = ant_color(i);
                 painter.add(Shape::line(pts.clone(), Stroke::new(width, color.gamma_multiply(0.85))));
                 if scene.anim_steps.is_some()
@@ -558,6 +561,29 @@ impl Canvas {
     }
 }
 
+/// The screen points of a route of cells: its turns only (a straight run needs just its ends), and
+/// of those only points at least `min_px` from the last one kept, so a long route over a zoomed-out
+/// map tessellates into a few hundred segments instead of one per cell. The ends are always kept.
+pub fn route_points(cells: &[Cell], at: impl Fn(Cell) -> Pos2, min_px: f32) -> Vec<Pos2> {
+    let mut out: Vec<Pos2> = Vec::new();
+    let last = cells.len().saturating_sub(1);
+    for (i, &c) in cells.iter().enumerate() {
+        let turn = i == 0 || i == last || {
+            let (p, n) = (cells[i - 1], cells[i + 1]);
+            (c.0 - p.0, c.1 - p.1) != (n.0 - c.0, n.1 - c.1)
+        };
+        if !turn {
+            continue;
+        }
+        let q = at(c);
+        match out.last() {
+            Some(&k) if i != last && k.distance(q) < min_px => {}
+            _ => out.push(q),
+        }
+    }
+    out
+}
+
 /// Draws Mode II: hidden and reported obstacles, every route (older ones faded), the trail and
 /// the robot with its heading.
 fn paint_nav(painter: &egui::Painter, nav: &NavOverlay<'_>, origin: Pos2, z: f32) {
@@ -575,7 +601,7 @@ fn paint_nav(painter: &egui::Painter, nav: &NavOverlay<'_>, origin: Pos2, z: f32
         let last = i + 1 == n;
         let fade = if last { 1.0 } else { 0.2 + 0.4 * (i as f32 + 1.0) / n as f32 };
         let width = if last { (z * 0.3).clamp(2.0, 6.0) } else { (z * 0.18).clamp(1.0, 3.5) };
-        let pts: Vec<Pos2> = route.iter().map(|&c| at(c)).collect();
+        let pts = route_points(route, at, MIN_SEGMENT_PX);
         painter.add(Shape::line(pts, Stroke::new(width, ROUTE.gamma_multiply(fade))));
     }
     for &c in &run.reported {
@@ -595,5 +621,34 @@ fn paint_nav(painter: &egui::Painter, nav: &NavOverlay<'_>, origin: Pos2, z: f32
         painter.circle(p, r, Color32::from_rgba_unmultiplied(30, 30, 30, 200), Stroke::new(2.0, Color32::WHITE));
         painter.line_segment([p, p + dir * r * 1.6], Stroke::new(3.0, Color32::from_rgb(255, 210, 0)));
         painter.circle_filled(p + dir * r * 1.6, 3.0, Color32::from_rgb(255, 210, 0));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(c: Cell) -> Pos2 {
+        pos2(c.0 as f32 * 10.0, c.1 as f32 * 10.0)
+    }
+
+    #[test]
+    fn straight_runs_keep_their_ends_and_turns_stay() {
+        let route: Vec<Cell> = (0..5).map(|x| (x, 0)).chain((1..4).map(|y| (4, y))).collect();
+        let pts = route_points(&route, at, 1.0);
+        assert_eq!(pts, vec![at((0, 0)), at((4, 0)), at((4, 3))]);
+    }
+
+    #[test]
+    fn sub_pixel_steps_merge_but_the_ends_are_kept() {
+        // A staircase at 0.5 px per cell: every cell is a turn, most are closer than 1.5 px.
+        let route: Vec<Cell> = (0..20).map(|i| (i / 2 + i % 2, i / 2)).collect();
+        let half = |c: Cell| pos2(c.0 as f32 * 0.5, c.1 as f32 * 0.5);
+        let pts = route_points(&route, half, 1.5);
+        assert!(pts.len() < route.len() / 2, "{} of {}", pts.len(), route.len());
+        assert_eq!(pts.first(), Some(&half(route[0])));
+        assert_eq!(pts.last(), Some(&half(route[19])));
+        assert!(route_points(&[], at, 1.5).is_empty());
+        assert_eq!(route_points(&[(3, 3)], at, 1.5), vec![at((3, 3))]);
     }
 }

@@ -125,6 +125,8 @@ pub enum PlanCommand {
     Step,
     /// Forget the stepped colony.
     ResetSteps,
+    /// Animate the ants from the first recorded epoch (once the run on the worker ends).
+    Play,
     /// Show the previous recorded epoch.
     ReplayPrev,
     /// Show the next recorded epoch.
@@ -166,8 +168,11 @@ pub enum ViewCommand {
     Tool(Tool),
     /// Make the brush this many cells bigger (negative: smaller).
     Brush(i32),
-    /// Redraw continuously and print frame statistics to stderr (benchmarks).
-    FrameLog,
+    /// Print frame statistics to stderr (benchmarks); `continuous` also redraws every frame.
+    FrameLog {
+        /// Redraw continuously instead of only on input or a running job.
+        continuous: bool,
+    },
 }
 
 impl Command {

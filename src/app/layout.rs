@@ -197,9 +197,17 @@ impl eframe::App for App {
             // Workers repaint on every message; this keeps the spinner turning in between.
             ctx.request_repaint_after(Duration::from_millis(50));
         }
-        let what = if r.canvas.stroking() { "painting" } else { "idle" };
+        let what = if r.canvas.stroking() {
+            "painting"
+        } else if animating {
+            "animating"
+        } else if r.planning.is_running() {
+            "running"
+        } else {
+            "idle"
+        };
         r.status.frame_done(t0, what);
-        if r.status.logging_frames() {
+        if r.status.redraws_continuously() {
             ctx.request_repaint();
         }
     }

@@ -342,6 +342,7 @@ impl App {
                 r.planning.forget_steps();
                 r.status.info("stepped colony reset");
             }
+            PlanCommand::Play => r.planning.play(),
             PlanCommand::ReplayPrev => r.planning.replay_prev(),
             PlanCommand::ReplayNext => r.planning.replay_next(),
         }
@@ -416,7 +417,7 @@ impl App {
             }
             ViewCommand::Tool(t) => s.editor.tool = t,
             ViewCommand::Brush(d) => s.editor.brush = (s.editor.brush as i64 + i64::from(d)).clamp(1, 64) as usize,
-            ViewCommand::FrameLog => self.runtime.status.log_frames(),
+            ViewCommand::FrameLog { continuous } => self.runtime.status.log_frames(continuous),
         }
     }
 }

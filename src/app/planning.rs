@@ -19,6 +19,8 @@ pub struct PlanningSession {
     /// Epochs stepped before the current step (the worker counts from 0).
     step_offset: usize,
     session: Option<StepSession>,
+    /// Start the animation when the run on the worker ends.
+    play_when_done: bool,
     pheromone: Option<Vec<f64>>,
     pheromone_version: u64,
     tx: Sender<Msg>,
@@ -35,6 +37,7 @@ impl Default for PlanningSession {
             generation: 0,
             step_offset: 0,
             session: None,
+            play_when_done: false,
             pheromone: None,
             pheromone_version: 0,
             tx,
@@ -132,6 +135,16 @@ impl PlanningSession {
         self.run.error = None;
         self.pheromone = None;
         self.replay = Replay::default();
+    }
+
+    /// Animates the ants from the first recorded epoch, now or, while a run is on the worker, when
+    /// it ends.
+    pub fn play(&mut self) {
+        if self.run.running {
+            self.play_when_done = true;
+        } else if !self.run.epochs.is_empty() {
+            self.replay = Replay { epoch: 0, follow: false, playing: true, t: 0.0 };
+        }
     }
 
     /// Shows the previous recorded epoch and stops following the live run.
@@ -234,6 +247,9 @@ impl PlanningSession {
         if let Some(n) = self.run.epochs.len().checked_sub(1) {
             self.replay.epoch = n;
         }
+        if std::mem::take(&mut self.play_when_done) {
+            self.play();
+        }
     }
 }
 
@@ -313,8 +329,8 @@ mod tests {
         assert!(!s.animate(0.05, 30.0), "nothing plays before a run");
         s.start(&ctx, &small_map(), &Preset::Exp3c.params(), 1, false);
         wait(&mut s);
-        s.panel_parts().1.epoch = 0;
-        s.panel_parts().1.playing = true;
+        s.play();
+        assert!(s.replay().playing && s.replay().epoch == 0);
         let mut frames = 0;
         while s.animate(0.1, 100.0) {
             frames += 1;
@@ -322,6 +338,19 @@ mod tests {
         }
         assert_eq!(s.replay().epoch + 1, s.run().epochs.len());
         assert!(!s.replay().playing);
+    }
+
+    #[test]
+    fn play_during_a_run_starts_the_animation_when_it_ends() {
+        let ctx = egui::Context::default();
+        let mut s = PlanningSession::default();
+        s.play();
+        assert!(!s.replay().playing, "nothing to play");
+        s.start(&ctx, &small_map(), &Preset::Exp3c.params(), 1, false);
+        s.play();
+        wait(&mut s);
+        assert!(s.replay().playing);
+        assert_eq!(s.replay().epoch, 0);
     }
 
     #[test]

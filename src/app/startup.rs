@@ -8,9 +8,10 @@
 //! | `ACOTC_TAB=convergence\|fuzzy\|experiments\|robot` | show that tab |
 //! | `ACOTC_HEATMAP=1` | turn the pheromone layer on |
 //! | `ACOTC_AUTORUN=exp1\|exp2\|exp3a\|exp3b\|exp3c` | load that preset and run it |
+//! | `ACOTC_PLAY=1` | animate the ants once the run ends |
 //! | `ACOTC_BATCH=N` | run an N-run SACO vs SACOdm batch (shows the Experiments tab) |
 //! | `ACOTC_AUTONAV=sim` | a simulated navigation at `ACOTC_NAV_SPEED`× real time (default 4), with an obstacle hidden half-way along the shortest route |
-//! | `ACOTC_FRAME_LOG=1` | redraw continuously, frame statistics on stderr |
+//! | `ACOTC_FRAME_LOG=1` | redraw continuously, frame statistics on stderr (`=count`: without redrawing, to count the frames drawn) |
 
 use super::Tab;
 use super::canvas::Layer;
@@ -46,6 +47,9 @@ pub fn commands(var: impl Fn(&str) -> Option<String>) -> Vec<Command> {
         cmds.push(PlanCommand::Preset(p).into());
         cmds.push(PlanCommand::Run.into());
     }
+    if var("ACOTC_PLAY").is_some() {
+        cmds.push(PlanCommand::Play.into());
+    }
     if let Some(runs) = var("ACOTC_BATCH").and_then(|n| n.parse::<usize>().ok()).filter(|&n| n > 0) {
         cmds.push(BatchCommand::Runs(runs).into());
         cmds.push(BatchCommand::Run(vec![Algorithm::Saco, Algorithm::Sacodm]).into());
@@ -57,8 +61,8 @@ pub fn commands(var: impl Fn(&str) -> Option<String>) -> Vec<Command> {
         cmds.push(NavCommand::HideOnShortestRoute.into());
         cmds.push(NavCommand::Start.into());
     }
-    if var("ACOTC_FRAME_LOG").is_some() {
-        cmds.push(ViewCommand::FrameLog.into());
+    if let Some(v) = var("ACOTC_FRAME_LOG") {
+        cmds.push(ViewCommand::FrameLog { continuous: v != "count" }.into());
     }
     cmds
 }

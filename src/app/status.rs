@@ -61,14 +61,14 @@ impl StatusBar {
         }
     }
 
-    /// Logs frame statistics to stderr (and redraws continuously) from now on.
-    pub fn log_frames(&mut self) {
-        self.frame_log.get_or_insert_with(FrameLog::default);
+    /// Logs frame statistics to stderr from now on; `continuous`: redraw every frame as well.
+    pub fn log_frames(&mut self, continuous: bool) {
+        self.frame_log = Some(FrameLog { continuous, ..FrameLog::default() });
     }
 
-    /// Frame statistics are logged.
-    pub fn logging_frames(&self) -> bool {
-        self.frame_log.is_some()
+    /// Frame statistics are logged with continuous redrawing.
+    pub fn redraws_continuously(&self) -> bool {
+        self.frame_log.as_ref().is_some_and(|l| l.continuous)
     }
 
     /// Records a frame that started at `t0` and ends now; `what` names the activity in the log.
@@ -140,6 +140,7 @@ impl StatusBar {
 /// Frame statistics printed every two seconds (`ACOTC_FRAME_LOG=1`, for benchmarks).
 #[derive(Default)]
 struct FrameLog {
+    continuous: bool,
     since: Option<Instant>,
     ui_ms: Vec<f32>,
     interval_ms: Vec<f32>,
@@ -150,14 +151,15 @@ impl FrameLog {
         let since = *self.since.get_or_insert_with(Instant::now);
         self.ui_ms.push(ui_ms);
         self.interval_ms.extend(interval_ms);
-        if since.elapsed().as_secs_f32() >= 2.0 {
+        let secs = since.elapsed().as_secs_f32();
+        if secs >= 2.0 {
             eprintln!(
-                "frames {} [{what}] ui ms: {} | interval ms: {}",
+                "frames {} in {secs:.1} s [{what}] ui ms: {} | interval ms: {}",
                 self.ui_ms.len(),
                 summary(&mut self.ui_ms),
                 summary(&mut self.interval_ms)
             );
-            *self = Self { since: Some(Instant::now()), ..Self::default() };
+            *self = Self { continuous: self.continuous, since: Some(Instant::now()), ..Self::default() };
         }
     }
 }
