@@ -44,6 +44,14 @@ pub struct BatchState {
     pub error: Option<String>,
 }
 
+/// The algorithm as the paper writes it (SACO, SACOdm), for headings and legends.
+fn label(a: Algorithm) -> &'static str {
+    match a {
+        Algorithm::Saco => "SACO",
+        Algorithm::Sacodm => "SACOdm",
+    }
+}
+
 /// The results as CSV: one line per run.
 pub fn to_csv(results: &[(Algorithm, Experiment)]) -> String {
     let mut s = String::from("algorithm,seed,cost,length,effort,fuzzy_weight,epochs_run,elapsed_ms,optimal\n");
@@ -115,7 +123,7 @@ impl ExperimentsPanel {
         ui.horizontal_wrapped(|ui| {
             if ui
                 .add_enabled(!state.running, egui::Button::new("Run batch"))
-                .on_hover_text(format!("Run {} times with the panel's algorithm ({})", settings.runs, algorithm.name()))
+                .on_hover_text(format!("Run {} times with the panel's algorithm ({})", settings.runs, label(algorithm)))
                 .clicked()
             {
                 cmd = Some(Command::Batch(BatchCommand::Run(vec![algorithm])));
@@ -168,10 +176,7 @@ impl ExperimentsPanel {
         egui::Grid::new("stats").striped(true).num_columns(results.len() + 1).show(ui, |ui| {
             ui.strong("Statistic");
             for (a, _) in results {
-                ui.strong(match a {
-                    Algorithm::Saco => "SACO",
-                    Algorithm::Sacodm => "SACOdm",
-                });
+                ui.strong(label(*a));
             }
             ui.end_row();
             type Row = (&'static str, fn(&Experiment) -> String);
@@ -183,8 +188,8 @@ impl ExperimentsPanel {
                 ("Cost min … max", |e| format!("{:.3} … {:.3}", e.summary.cost.min, e.summary.cost.max)),
                 ("Length mean ± std", |e| format!("{:.2} ± {:.2}", e.summary.length.mean, e.summary.length.std)),
                 ("Median length", |e| format!("{:.2}", e.summary.median_length)),
-                ("Best route found", |e| format!("{} times", e.summary.best_found)),
-                ("Optimum found", |e| format!("{} times", e.summary.optimum_found)),
+                ("Runs finding the best route", |e| format!("{} of {}", e.summary.best_found, e.summary.runs)),
+                ("Runs finding the optimum", |e| format!("{} of {}", e.summary.optimum_found, e.summary.runs)),
                 ("Optimal length", |e| format!("{:.2} ({:.2} ms)", e.summary.optimal_length, e.summary.optimal_ms)),
                 ("Mean gap to optimum", |e| format!("{:.2} %", e.summary.mean_gap_percent)),
                 ("Median gap to optimum", |e| format!("{:.2} %", e.summary.median_gap_percent)),
@@ -226,7 +231,7 @@ impl ExperimentsPanel {
                     Bar::new(x, n as f64).width(width / k * 0.9)
                 })
                 .collect();
-            charts.push(BarChart::new(alg.name(), bars).color(colors[i % 2]));
+            charts.push(BarChart::new(label(*alg), bars).color(colors[i % 2]));
         }
         Plot::new("cost_histogram")
             .height(180.0)

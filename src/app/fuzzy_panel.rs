@@ -64,7 +64,7 @@ impl FuzzyPanel {
         ];
         let names: Vec<&str> = tuned.terms.iter().map(|t| t.name.as_str()).collect();
         ui.label(format!("{} [{}] (dashed: before STA, solid: after)", tuned.name, names.join(" ")));
-        Plot::new(id).height(110.0).include_y(0.0).include_y(1.05).allow_scroll(false).show(ui, |p| {
+        Plot::new(id).height(90.0).include_y(0.0).include_y(1.05).allow_scroll(false).show(ui, |p| {
             for (i, (name, pts)) in fuzzy::sample_variable(base, 64).into_iter().enumerate() {
                 p.line(
                     Line::new(format!("{name} base"), pts)
@@ -110,7 +110,7 @@ impl FuzzyPanel {
             let (x0, x1) = ex.range;
             let (y0, y1) = dy.range;
             Plot::new("fis_surface")
-                .height(220.0)
+                .height(200.0)
                 .x_axis_label("Effort / D0")
                 .y_axis_label("Length / D0")
                 .allow_scroll(false)

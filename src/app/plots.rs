@@ -46,6 +46,8 @@ impl ConvergencePanel {
         let costs = epochs.iter().flat_map(|e| [e.best_cost, e.mean_cost, e.best_so_far]).flatten();
         let (lo, hi) = costs.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
         let pad = if lo.is_finite() { (hi.abs() * 0.02).max((hi - lo) * 0.05).max(1e-3) } else { 0.0 };
+        // egui_plot fades out tick labels closer than about 60 px, so ask for fewer marks than fit.
+        let max_ticks = (ui.available_width() / 75.0).floor().max(2.0) as usize;
         let mut plot = Plot::new("convergence");
         if lo.is_finite() {
             plot = plot.include_y(lo - pad).include_y(hi + pad);
@@ -55,7 +57,7 @@ impl ConvergencePanel {
             .y_axis_label("cost")
             .include_x(1.0)
             .include_x(last.max(2.0))
-            .x_grid_spacer(|input: GridInput| epoch_marks(input.bounds, 8))
+            .x_grid_spacer(move |input: GridInput| epoch_marks(input.bounds, max_ticks))
             .x_axis_formatter(|mark, _range| {
                 if mark.value >= 0.5 && (mark.value - mark.value.round()).abs() < 1e-6 {
                     format!("{}", mark.value.round() as i64)
