@@ -7,7 +7,7 @@ use std::path::Path;
 use egui_plot::{Bar, BarChart, Legend, Plot};
 use serde::{Deserialize, Serialize};
 
-use super::Command;
+use super::commands::{BatchCommand, Command};
 use crate::aco::Algorithm;
 use crate::experiment::Experiment;
 
@@ -34,6 +34,8 @@ pub struct BatchState {
     pub running: bool,
     /// Runs done and asked for.
     pub progress: (usize, usize),
+    /// The algorithms asked for, in order (each run with the same seeds).
+    pub algorithms: Vec<Algorithm>,
     /// One experiment per algorithm.
     pub results: Vec<(Algorithm, Experiment)>,
     /// The batch was cancelled.
@@ -42,6 +44,7 @@ pub struct BatchState {
     pub error: Option<String>,
 }
 
+/// The algorithm as the paper writes it (SACO, SACOdm), for headings and legends.
 /// The results as CSV: one line per run.
 pub fn to_csv(results: &[(Algorithm, Experiment)]) -> String {
     let mut s = String::from("algorithm,seed,cost,length,effort,fuzzy_weight,epochs_run,elapsed_ms,optimal\n");
@@ -113,24 +116,28 @@ impl ExperimentsPanel {
         ui.horizontal_wrapped(|ui| {
             if ui
                 .add_enabled(!state.running, egui::Button::new("Run batch"))
-                .on_hover_text(format!("Run {} times with the panel's algorithm ({})", settings.runs, algorithm.name()))
+                .on_hover_text(format!(
+                    "Run {} times with the panel's algorithm ({})",
+                    settings.runs,
+                    algorithm.label()
+                ))
                 .clicked()
             {
-                cmd = Some(Command::RunBatch(vec![algorithm]));
+                cmd = Some(Command::Batch(BatchCommand::Run(vec![algorithm])));
             }
             if ui
                 .add_enabled(!state.running, egui::Button::new("SACO vs SACOdm"))
                 .on_hover_text("Run both algorithms with the same seeds, side by side")
                 .clicked()
             {
-                cmd = Some(Command::RunBatch(vec![Algorithm::Saco, Algorithm::Sacodm]));
+                cmd = Some(Command::Batch(BatchCommand::Run(vec![Algorithm::Saco, Algorithm::Sacodm])));
             }
             if ui
                 .add_enabled(state.running, egui::Button::new("Cancel"))
                 .on_hover_text("Stop the batch; finished runs are kept")
                 .clicked()
             {
-                cmd = Some(Command::CancelBatch);
+                cmd = Some(Command::Batch(BatchCommand::Cancel));
             }
         });
         if state.running || state.progress.1 > 0 {
@@ -149,10 +156,10 @@ impl ExperimentsPanel {
         }
         ui.horizontal(|ui| {
             if ui.button("Export CSV…").on_hover_text("One line per run").clicked() {
-                cmd = Some(Command::ExportBatch { json: false });
+                cmd = Some(Command::Batch(BatchCommand::ExportDialog { json: false }));
             }
             if ui.button("Export JSON…").on_hover_text("Runs and statistics").clicked() {
-                cmd = Some(Command::ExportBatch { json: true });
+                cmd = Some(Command::Batch(BatchCommand::ExportDialog { json: true }));
             }
         });
         ui.separator();
@@ -178,8 +185,8 @@ impl ExperimentsPanel {
                 ("Cost min … max", |e| format!("{:.3} … {:.3}", e.summary.cost.min, e.summary.cost.max)),
                 ("Length mean ± std", |e| format!("{:.2} ± {:.2}", e.summary.length.mean, e.summary.length.std)),
                 ("Median length", |e| format!("{:.2}", e.summary.median_length)),
-                ("Best route found", |e| format!("{} times", e.summary.best_found)),
-                ("Optimum found", |e| format!("{} times", e.summary.optimum_found)),
+                ("Runs finding the best route", |e| format!("{} of {}", e.summary.best_found, e.summary.runs)),
+                ("Runs finding the optimum", |e| format!("{} of {}", e.summary.optimum_found, e.summary.runs)),
                 ("Optimal length", |e| format!("{:.2} ({:.2} ms)", e.summary.optimal_length, e.summary.optimal_ms)),
                 ("Mean gap to optimum", |e| format!("{:.2} %", e.summary.mean_gap_percent)),
                 ("Median gap to optimum", |e| format!("{:.2} %", e.summary.median_gap_percent)),
@@ -221,7 +228,7 @@ impl ExperimentsPanel {
                     Bar::new(x, n as f64).width(width / k * 0.9)
                 })
                 .collect();
-            charts.push(BarChart::new(alg.name(), bars).color(colors[i % 2]));
+            charts.push(BarChart::new(alg.label(), bars).color(colors[i % 2]));
         }
         Plot::new("cost_histogram")
             .height(180.0)

@@ -1,11 +1,13 @@
 //! Grid maps: cells, obstacles, start and target, the robot's configuration space, and file formats.
 
 mod cspace;
+mod endpoints;
 pub mod formats;
 mod grid;
 mod measure;
 
 pub use cspace::{Blocked, CSpace, DIRS, SQRT2, step_len};
+pub use endpoints::{Endpoint, EndpointMove, fix_endpoints, nearest_free};
 pub use grid::{
     Cell, DEFAULT_CELL_CM, DEFAULT_SIDE, GridMap, MAX_CELL_CM, MAX_SIDE, MIN_CELL_CM, MIN_SIDE, default_endpoints,
     max_robot_radius,
