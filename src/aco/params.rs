@@ -230,7 +230,7 @@ impl Params {
     /// The recommended settings of each algorithm (what the window's Run and the CLI without a
     /// preset use; `compare` runs each algorithm with its own). All share the colony size of the
     /// paper's Experiment 3 (3 ants, 15 epochs, α 2, γ 7), the route shortcut, the corridor local
-    /// search (radius 2) and the pheromone convergence rule, so that a comparison is about the
+    /// search (radius 4) and the pheromone convergence rule, so that a comparison is about the
     /// colonies; they differ where the literature does:
     /// - SACO: β = 0 (pheromone only), ρ 0.2, every ant deposits (the paper's eq. 9).
     /// - SACOdm: a soft distance influence, β 0.2 (detour form), ρ 0.2, every ant deposits.
@@ -243,7 +243,7 @@ impl Params {
             algorithm,
             beta: 0.2,
             smooth: true,
-            local_search: 2,
+            local_search: 4,
             convergence: Convergence::Pheromone,
             ..Preset::Exp3b.params()
         };
