@@ -125,8 +125,9 @@ fn exploration_does_not_collapse_after_the_first_epoch() {
     assert_eq!(p.convergence, Convergence::Pheromone);
     let r = aco::run(&map, &p, &mut rng(3), &mut ()).expect("route");
     assert!(r.epochs_run > 1, "stopped after {} epoch(s): {:?}", r.epochs_run, r.stop);
-    // Walks that escape a dead end differ between ants.
-    let keep = Params { keep_routes: true, ants: 6, epochs: 1, ..p };
+    // The walks themselves (before the shortcut and the local search straighten them) differ
+    // between ants, also when they escape a dead end.
+    let keep = Params { keep_routes: true, ants: 6, epochs: 1, local_search: 0, smooth: false, ..p };
     let r = aco::run(&map, &keep, &mut rng(3), &mut ()).expect("route");
     let routes: Vec<_> = r.history[0].ants.iter().filter_map(|a| a.path.clone()).collect();
     assert!(routes.len() >= 2, "ants reached the target");
@@ -190,4 +191,33 @@ fn the_paper_presets_keep_the_paper_algorithm() {
     };
     let (b0, b1, b5) = (first_epoch(0.0), first_epoch(0.1), first_epoch(0.5));
     assert!(b0 > b1 && b1 > b5, "first-epoch length ratios β=0: {b0}, β=0.1: {b1}, β=0.5: {b5}");
+}
+
+#[test]
+fn escaping_walks_differ_between_ants() {
+    // A cup open towards the start with the target behind it: a goal-directed ant walks in, and
+    // after `escape_after` steps finishes as a depth-first search. Those searches must not all
+    // be the same walk (they draw their moves at random, weighted like the walk).
+    let mut map = GridMap::new(40, 40).expect("size");
+    for k in 10..30 {
+        map.set_obstacle((28, k), true); // the cup's bottom, across the way to the target
+        map.set_obstacle((k, 10), true);
+        map.set_obstacle((k, 29), true);
+    }
+    map.set_start((5, 20));
+    map.set_target((36, 20));
+    let p = Params {
+        keep_routes: true,
+        ants: 6,
+        epochs: 1,
+        beta: 0.5,
+        escape_after: 150,
+        local_search: 0,
+        smooth: false,
+        ..Params::recommended(Algorithm::Sacodm)
+    };
+    let r = aco::run(&map, &p, &mut rng(5), &mut ()).expect("route");
+    let escaped: Vec<_> = r.history[0].ants.iter().filter(|a| a.escaped).filter_map(|a| a.path.clone()).collect();
+    assert!(escaped.len() >= 2, "{} of 6 ants escaped", escaped.len());
+    assert!(escaped.iter().any(|q| *q != escaped[0]), "every escaping ant walked the same route");
 }
