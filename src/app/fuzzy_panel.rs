@@ -109,8 +109,12 @@ impl FuzzyPanel {
             };
             let (x0, x1) = ex.range;
             let (y0, y1) = dy.range;
+            let ticks = |px: f32| (px / 75.0).floor().max(2.0) as usize;
+            let (xt, yt) = (ticks(ui.available_width()), ticks(200.0));
             Plot::new("fis_surface")
                 .height(200.0)
+                .x_grid_spacer(move |i| super::plots::nice_marks(i.bounds, xt, 1e-3))
+                .y_grid_spacer(move |i| super::plots::nice_marks(i.bounds, yt, 1e-3))
                 .x_axis_label("Effort / D0")
                 .y_axis_label("Length / D0")
                 .allow_scroll(false)

@@ -11,10 +11,17 @@ pub struct ConvergencePanel;
 /// Whole-epoch ticks on the x axis: a 1-2-5 step of at least one epoch, about `max_ticks` marks
 /// over the visible range (so a 3-epoch run shows 1, 2, 3 and not 1.5, 2.5).
 pub fn epoch_marks(bounds: (f64, f64), max_ticks: usize) -> Vec<GridMark> {
+    nice_marks(bounds, max_ticks, 1.0)
+}
+
+/// Axis marks on a 1-2-5 step of at least `min_step` (a power of ten), at most about `max_ticks`
+/// over the visible range. egui_plot fades out the labels of marks closer than about 60 px, so
+/// callers derive `max_ticks` from the plot's size to keep every mark labelled.
+pub fn nice_marks(bounds: (f64, f64), max_ticks: usize, min_step: f64) -> Vec<GridMark> {
     let (lo, hi) = (bounds.0.min(bounds.1), bounds.0.max(bounds.1));
-    let span = (hi - lo).max(1.0);
-    let mut step = 1.0;
-    'outer: for decade in [1.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6] {
+    let span = (hi - lo).max(min_step);
+    let mut step = min_step;
+    'outer: for decade in (0..12).map(|k| min_step * 10f64.powi(k)) {
         for m in [1.0, 2.0, 5.0] {
             step = m * decade;
             if span / step <= max_ticks.max(1) as f64 {
@@ -22,13 +29,9 @@ pub fn epoch_marks(bounds: (f64, f64), max_ticks: usize) -> Vec<GridMark> {
             }
         }
     }
-    let mut marks = Vec::new();
-    let mut v = (lo / step).ceil() * step;
-    while v <= hi && marks.len() < 1000 {
-        marks.push(GridMark { value: v, step_size: step });
-        v += step;
-    }
-    marks
+    // Whole multiples of the step, with a little slack so 0.6 / 0.2 still counts 0.6.
+    let (first, last) = ((lo / step - 1e-9).ceil() as i64, (hi / step + 1e-9).floor() as i64);
+    (first..=last.min(first + 1000)).map(|k| GridMark { value: k as f64 * step, step_size: step }).collect()
 }
 
 impl ConvergencePanel {
@@ -104,5 +107,12 @@ mod tests {
         let long = epoch_marks((0.0, 300.0), 8);
         assert!(long.len() <= 8 && long.iter().all(|m| m.value.fract() == 0.0));
         assert_eq!(long[1].value - long[0].value, 50.0);
+    }
+
+    #[test]
+    fn fractional_ranges_get_a_fractional_step() {
+        let v: Vec<f64> = nice_marks((0.0, 0.6), 4, 1e-3).iter().map(|m| m.value).collect();
+        assert_eq!(v.len(), 4, "{v:?}");
+        assert!((v[1] - v[0] - 0.2).abs() < 1e-9, "{v:?}");
     }
 }
