@@ -24,7 +24,7 @@ if [ "${1:-}" = "--tabs" ]; then
     ACOTC_TAB=convergence "$self" "$dir/convergence.png"
     ACOTC_TAB=fuzzy "$self" "$dir/fuzzy.png"
     ACOTC_AUTORUN=none ACOTC_BATCH=20 WAIT=${WAIT:-20} "$self" "$dir/experiments.png"
-    ACOTC_AUTORUN=none ACOTC_TAB=robot ACOTC_AUTONAV=sim WAIT=${WAIT:-8} "$self" "$dir/robot.png"
+    ACOTC_AUTORUN=none ACOTC_TAB=robot ACOTC_AUTONAV=sim WAIT=${WAIT:-5} "$self" "$dir/robot.png"
     exit 0
 fi
 

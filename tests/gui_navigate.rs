@@ -98,7 +98,9 @@ fn an_obstacle_dropped_during_navigation_forces_a_replan() {
     assert!(h.state().robot().routes().len() >= 2);
     // Stop: the robot is told to halt and the navigation ends (or it already arrived).
     if h.state().robot().active() {
-        h.get_by_label("Halt robot").click();
+        // The toolbar and the Robot tab both offer it, under the same name.
+        assert_eq!(h.query_all_by_label("Halt robot").count(), 2);
+        h.query_all_by_label("Halt robot").next().expect("a Halt robot button").click();
         h.step();
     }
     wait_until(&mut h, Duration::from_secs(20), "the end", |a| a.robot().outcome().is_some());

@@ -67,7 +67,8 @@ impl App {
             {
                 cmds.push(NavCommand::Open.into());
             }
-            if busy && ui.button("Stop robot").on_hover_text("Tell the robot to halt").clicked() {
+            if busy && ui.button("Halt robot").on_hover_text("Tell the robot to halt and end the navigation").clicked()
+            {
                 cmds.push(NavCommand::Stop.into());
             }
         });
