@@ -1,9 +1,12 @@
 //! Repeated seeded runs and the statistics the paper reports, shared by the CLI and the GUI.
 //!
 //! Run `i` of an experiment uses seed `seed + i`, so any single run can be replayed with
-//! `acotc run … --seed S`.
+//! `acotc run … --seed S`. Runs may go on several threads ([`batch`]): each run still uses its own
+//! seed and the results come back in index order, so any number of jobs gives the same results.
 
-use std::time::Instant;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
 
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
@@ -22,6 +25,113 @@ pub fn rng(seed: u64) -> SeededRng {
 
 /// Two lengths closer than this count as equal (routes are sums of 1 and √2).
 pub const LENGTH_EPS: f64 = 1e-6;
+
+/// A route's length beside the optimal length under the same rules: the one place this is computed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BesideOptimum {
+    /// The route's length.
+    pub length: f64,
+    /// The optimal length.
+    pub optimal_length: f64,
+    /// `length / optimal_length` (1 when both are 0, infinite when only the optimum is 0).
+    pub ratio: f64,
+    /// `100 × (ratio − 1)`.
+    pub gap_percent: f64,
+    /// Whether the route is as short as the optimum (within [`LENGTH_EPS`]).
+    pub optimal: bool,
+}
+
+impl BesideOptimum {
+    /// `length` beside `optimal_length`.
+    pub fn new(length: f64, optimal_length: f64) -> Self {
+        let ratio = if optimal_length > 0.0 {
+            length / optimal_length
+        } else if length <= LENGTH_EPS {
+            1.0
+        } else {
+            f64::INFINITY
+        };
+        Self {
+            length,
+            optimal_length,
+            ratio,
+            gap_percent: 100.0 * (ratio - 1.0),
+            optimal: length <= optimal_length + LENGTH_EPS,
+        }
+    }
+}
+
+/// The number of jobs `--jobs` means by default: every core.
+pub fn all_cores() -> usize {
+    std::thread::available_parallelism().map_or(1, std::num::NonZero::get)
+}
+
+/// Runs `work(i, stop)` for `i in 0..n` on `jobs` threads (a rayon pool of its own) and returns the
+/// results in index order; `None` for runs skipped after a cancel.
+///
+/// - `on_done(i, &result)` is called on the calling thread as each run finishes (in finishing order).
+/// - `cancelled()` is polled on the calling thread between finishes (at least every 50 ms);
+///   once it says `true`, `stop` is set for the running work and no new run starts.
+///
+/// Neither callback needs to be `Send`, so a GUI worker thread can pass its own state.
+pub fn batch<T, W, D, C>(n: usize, jobs: usize, work: W, mut on_done: D, mut cancelled: C) -> Vec<Option<T>>
+where
+    T: Send,
+    W: Fn(usize, &AtomicBool) -> T + Sync,
+    D: FnMut(usize, &T),
+    C: FnMut() -> bool,
+{
+    let mut out: Vec<Option<T>> = (0..n).map(|_| None).collect();
+    if n == 0 {
+        return out;
+    }
+    let stop = AtomicBool::new(false);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.clamp(1, n)).build();
+    let (tx, rx) = mpsc::channel::<(usize, T)>();
+    std::thread::scope(|scope| {
+        let (stop, work) = (&stop, &work);
+        let runner = scope.spawn(move || {
+            let each = |i: usize| {
+                if !stop.load(Ordering::Relaxed) {
+                    let _ = tx.send((i, work(i, stop)));
+                }
+            };
+            match pool {
+                Ok(pool) => pool.install(|| {
+                    use rayon::prelude::*;
+                    (0..n).into_par_iter().for_each_with(each, |each, i| each(i));
+                }),
+                // No pool (threads unavailable): run here, one after another.
+                Err(_) => (0..n).for_each(each),
+            }
+        });
+        loop {
+            match rx.recv_timeout(Duration::from_millis(50)) {
+                Ok((i, r)) => {
+                    on_done(i, &r);
+                    out[i] = Some(r);
+                }
+                Err(mpsc::RecvTimeoutError::Timeout) => {}
+                Err(mpsc::RecvTimeoutError::Disconnected) => break,
+            }
+            if !stop.load(Ordering::Relaxed) && cancelled() {
+                stop.store(true, Ordering::Relaxed);
+            }
+        }
+        if let Err(panic) = runner.join() {
+            std::panic::resume_unwind(panic);
+        }
+    });
+    out
+}
+
+/// An observer that stops a run when a batch's `stop` flag is set.
+pub struct StopFlag<'a>(pub &'a AtomicBool);
+impl Observer for StopFlag<'_> {
+    fn cancelled(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+}
 
 /// One run of an experiment.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -142,23 +252,36 @@ pub trait Progress {
 
 impl Progress for () {}
 
-struct Cancel<'a, P: Progress + ?Sized>(&'a P);
-impl<P: Progress + ?Sized> Observer for Cancel<'_, P> {
-    fn cancelled(&self) -> bool {
-        self.0.cancelled()
-    }
-}
-
-/// Runs `runs` seeded runs (seeds `seed..seed + runs`) and summarises them beside the optimum.
+/// Runs `runs` seeded runs (seeds `seed..seed + runs`) one after another and summarises them
+/// beside the optimum; [`run_experiment_jobs`] with one job.
 ///
 /// # Errors
-/// Problems that no run can get past (blocked or unreachable ends, bad parameters) are returned
-/// before the first run; a run that fails otherwise is listed in `failures`.
+/// See [`run_experiment_jobs`].
 pub fn run_experiment<P: Progress + ?Sized>(
     map: &GridMap,
     params: &Params,
     seed: u64,
     runs: usize,
+    progress: &mut P,
+) -> Result<Experiment, PlanError> {
+    run_experiment_jobs(map, params, seed, runs, 1, progress)
+}
+
+/// Runs `runs` seeded runs (seeds `seed..seed + runs`) on `jobs` threads and summarises them
+/// beside the optimum. The runs and the summary are the same for any `jobs`, except the times.
+///
+/// `progress` hears of each finished run on the calling thread, in finishing order; `done` counts
+/// the finished runs. Each run's `elapsed_ms` is measured inside the run.
+///
+/// # Errors
+/// Problems that no run can get past (blocked or unreachable ends, bad parameters) are returned
+/// before the first run; a run that fails otherwise is listed in `failures`.
+pub fn run_experiment_jobs<P: Progress + ?Sized>(
+    map: &GridMap,
+    params: &Params,
+    seed: u64,
+    runs: usize,
+    jobs: usize,
     progress: &mut P,
 ) -> Result<Experiment, PlanError> {
     let mut colony = aco::Colony::new(map, params)?;
@@ -167,41 +290,98 @@ pub fn run_experiment<P: Progress + ?Sized>(
     let optimal = baseline::optimal(&CSpace::new(map), map.start(), map.target())
         .ok_or(PlanError::Unreachable { start: map.start(), target: map.target() })?;
     let optimal_ms = t0.elapsed().as_secs_f64() * 1e3;
-    let mut out = Vec::with_capacity(runs);
-    let mut failures = Vec::new();
-    for i in 0..runs {
-        if progress.cancelled() {
-            break;
-        }
+    let colony = &colony;
+    let work = |i: usize, stop: &AtomicBool| {
         let s = seed + i as u64;
         let t = Instant::now();
-        let result = colony.clone().run(map.start(), &mut rng(s), &mut Cancel(&*progress));
+        let result = colony.clone().run(map.start(), &mut rng(s), &mut StopFlag(stop));
         let elapsed_ms = t.elapsed().as_secs_f64() * 1e3;
-        match result {
-            Ok(r) => {
-                let summary = RunSummary {
-                    seed: s,
-                    cost: r.cost.cost,
-                    length: r.cost.length,
-                    effort: r.cost.effort,
-                    fuzzy_weight: r.cost.fuzzy_weight,
-                    epochs_run: r.epochs_run,
-                    elapsed_ms,
-                    optimal: r.cost.length <= optimal.length + LENGTH_EPS,
-                    total_steps: r.total_steps,
-                };
-                progress.run_done(i + 1, runs, Some(&summary));
-                out.push(summary);
+        result.map(|r| RunSummary {
+            seed: s,
+            cost: r.cost.cost,
+            length: r.cost.length,
+            effort: r.cost.effort,
+            fuzzy_weight: r.cost.fuzzy_weight,
+            epochs_run: r.epochs_run,
+            elapsed_ms,
+            optimal: BesideOptimum::new(r.cost.length, optimal.length).optimal,
+            total_steps: r.total_steps,
+        })
+    };
+    let progress = std::cell::RefCell::new(progress);
+    let mut done = 0;
+    let results = batch(
+        runs,
+        jobs,
+        work,
+        |_, r: &Result<RunSummary, PlanError>| {
+            if !matches!(r, Err(PlanError::Cancelled)) {
+                done += 1;
+                progress.borrow_mut().run_done(done, runs, r.as_ref().ok());
             }
-            Err(PlanError::Cancelled) => break,
-            Err(e) => {
-                progress.run_done(i + 1, runs, None);
-                failures.push((s, e.to_string()));
-            }
+        },
+        || progress.borrow().cancelled(),
+    );
+    let mut out = Vec::with_capacity(runs);
+    let mut failures = Vec::new();
+    for (i, r) in results.into_iter().enumerate() {
+        match r {
+            Some(Ok(summary)) => out.push(summary),
+            Some(Err(PlanError::Cancelled)) | None => {}
+            Some(Err(e)) => failures.push((seed + i as u64, e.to_string())),
         }
     }
     let summary = summarise(&out, runs, optimal.length, optimal_ms);
     Ok(Experiment { runs: out, failures, summary })
+}
+
+/// Experiments as CSV, one line per run (and one per failed run): the export of the CLI's
+/// `experiment --csv` and the window's Experiments tab.
+pub fn to_csv(results: &[(aco::Algorithm, Experiment)]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::from("algorithm,seed,cost,length,effort,fuzzy_weight,epochs_run,elapsed_ms,optimal\n");
+    for (alg, e) in results {
+        for r in &e.runs {
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{},{},{}",
+                alg.name(),
+                r.seed,
+                r.cost,
+                r.length,
+                r.effort,
+                r.fuzzy_weight,
+                r.epochs_run,
+                r.elapsed_ms,
+                r.optimal
+            );
+        }
+        for (seed, why) in &e.failures {
+            let _ = writeln!(s, "{},{seed},,,,,,,\"failed: {}\"", alg.name(), why.replace('"', "'"));
+        }
+    }
+    s
+}
+
+/// Experiments as JSON: `[{"algorithm": …, "experiment": …}, …]`.
+pub fn to_json(results: &[(aco::Algorithm, Experiment)]) -> String {
+    #[derive(Serialize)]
+    struct Entry<'a> {
+        algorithm: aco::Algorithm,
+        experiment: &'a Experiment,
+    }
+    let v: Vec<Entry<'_>> = results.iter().map(|(a, e)| Entry { algorithm: *a, experiment: e }).collect();
+    serde_json::to_string_pretty(&v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+}
+
+/// Writes [`to_json`] (a `.json` path) or [`to_csv`] (any other) to `path`.
+///
+/// # Errors
+/// The I/O error, naming the file.
+pub fn export(results: &[(aco::Algorithm, Experiment)], path: &std::path::Path) -> Result<(), String> {
+    let json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let text = if json { to_json(results) } else { to_csv(results) };
+    crate::map::formats::write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())
 }
 
 /// The statistics of a set of runs against the optimal length.
@@ -209,7 +389,7 @@ pub fn summarise(runs: &[RunSummary], asked: usize, optimal_length: f64, optimal
     let col = |f: fn(&RunSummary) -> f64| runs.iter().map(f).collect::<Vec<_>>();
     let (times, costs, lengths) = (col(|r| r.elapsed_ms), col(|r| r.cost), col(|r| r.length));
     let cost = Stats::of(&costs);
-    let gaps: Vec<f64> = lengths.iter().map(|l| 100.0 * (l / optimal_length - 1.0)).collect();
+    let gaps: Vec<f64> = lengths.iter().map(|&l| BesideOptimum::new(l, optimal_length).gap_percent).collect();
     Summary {
         runs: asked,
         succeeded: runs.len(),

@@ -4,6 +4,7 @@
 //! - [`aco`]: the SACO / SACOdm ant colony planner.
 //! - [`fuzzy`]: Mamdani fuzzy inference, the Simple Tuning Algorithm, the paper's route-cost FIS.
 //! - [`baseline`]: the exact optimal route under the same rules, for comparison.
+//! - [`compare`]: algorithms side by side, seeded runs on every core.
 //! - [`robot`]: Mode II: robot link protocol, transports, simulated Boe-Bot, navigator with replanning.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -13,6 +14,7 @@ pub mod app;
 pub mod baseline;
 pub mod bench;
 pub mod cli;
+pub mod compare;
 pub mod experiment;
 pub mod fuzzy;
 pub mod map;

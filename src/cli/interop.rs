@@ -14,6 +14,7 @@ use anyhow::anyhow;
 use clap::{Args, ValueEnum};
 use serde_json::json;
 
+use super::merge::{QueryRow, ScenMeta, scen_summary, scen_text};
 use super::{AcoArgs, Failure, bad, io};
 use crate::aco::{self, Algorithm};
 use crate::baseline;
@@ -95,9 +96,15 @@ pub struct ScenArgs {
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
-    /// No progress lines on stderr.
+    /// No progress bar on stderr (there is none when stderr is not a terminal either).
     #[arg(long)]
     pub quiet: bool,
+    /// Threads for the queries (default: every core); the results are the same for any number.
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    pub jobs: Option<u16>,
+    /// Run only share K of N (queries K, K+N, …; K from 0); `acotc merge` joins the JSON outputs.
+    #[arg(long, value_parser = super::compare::parse_shard)]
+    pub shard: Option<(usize, usize)>,
 }
 
 /// Runs `acotc convert`.
@@ -202,14 +209,6 @@ fn find_map(scen_file: &Path, name: &str) -> Result<PathBuf, Failure> {
     })
 }
 
-#[derive(Default)]
-struct Bucket {
-    n: usize,
-    ok: usize,
-    ratios: Vec<f64>,
-    mismatches: usize,
-}
-
 struct Deadline {
     t0: Instant,
     ms: Option<f64>,
@@ -251,17 +250,11 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
     if a.method != ScenAlgo::Optimal {
         params.validate().map_err(Failure::from)?;
     }
+    let shard = a.shard.unwrap_or((0, 1));
+    let chosen: Vec<usize> = (shard.0..scens.len()).step_by(shard.1).collect();
     let mut maps: BTreeMap<String, (PathBuf, GridMap, CSpace)> = BTreeMap::new();
-    let progress = !a.quiet && scens.len() > 1;
-    let total = scens.len();
-    let t_all = Instant::now();
-    let mut last_report = Instant::now();
-    let (mut mismatches, mut succeeded, mut query_ms) = (0usize, 0usize, 0.0f64);
-    let (mut slowest_ms, mut within_1s) = (0.0f64, 0usize);
-    let mut ratios = Vec::new();
-    let mut buckets: BTreeMap<u32, Bucket> = BTreeMap::new();
-    let mut failures: Vec<serde_json::Value> = Vec::new();
-    for (i, s) in scens.iter().enumerate() {
+    for &i in &chosen {
+        let s = &scens[i];
         let key = if a.map.is_some() { String::new() } else { s.map.clone() };
         if !maps.contains_key(&key) {
             let path = match &a.map {
@@ -272,7 +265,7 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
             let cs = CSpace::new(&m);
             maps.insert(key.clone(), (path, m, cs));
         }
-        let Some((path, map, cs)) = maps.get(&key) else { continue };
+        let Some((path, map, _)) = maps.get(&key) else { continue };
         if (s.width, s.height) != (map.width(), map.height()) {
             return Err(bad(anyhow!(
                 "{}, line {}: the scenario is for a {} × {} map, but {} is {} × {}",
@@ -285,113 +278,50 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
                 map.height()
             )));
         }
-        let b = buckets.entry(s.bucket).or_default();
-        b.n += 1;
-        let t0 = Instant::now();
-        let (length, why) = run_query(&a, &params, map, cs, s, i, t0);
-        let this_ms = t0.elapsed().as_secs_f64() * 1e3;
-        query_ms += this_ms;
-        slowest_ms = slowest_ms.max(this_ms);
-        within_1s += usize::from(length.is_some() && this_ms <= 1000.0);
-        let tol = 1e-4 * s.optimal.max(1.0);
-        match length {
-            Some(d) => {
-                succeeded += 1;
-                b.ok += 1;
-                let ratio = if s.optimal > 0.0 {
-                    d / s.optimal
-                } else if d == 0.0 {
-                    1.0
-                } else {
-                    f64::INFINITY
-                };
-                ratios.push(ratio);
-                b.ratios.push(ratio);
-                if a.method == ScenAlgo::Optimal && (d - s.optimal).abs() > tol {
-                    mismatches += 1;
-                    b.mismatches += 1;
-                    failures.push(json!({"line": s.line, "length": d, "optimal": s.optimal}));
-                }
-            }
-            None => {
-                if a.method == ScenAlgo::Optimal {
-                    mismatches += 1;
-                    b.mismatches += 1;
-                }
-                failures.push(json!({"line": s.line, "length": null, "optimal": s.optimal, "why": why}));
-            }
-        }
-        if progress && last_report.elapsed().as_secs_f64() >= 1.0 {
-            last_report = Instant::now();
-            eprintln!("scen: {}/{total} queries, {succeeded} answered, {mismatches} mismatches", i + 1);
-        }
     }
-    let elapsed_ms = t_all.elapsed().as_secs_f64() * 1e3;
-    let n = scens.len();
-    let mean = |v: &[f64]| if v.is_empty() { None } else { Some(v.iter().sum::<f64>() / v.len() as f64) };
-    let max = |v: &[f64]| v.iter().copied().fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
-    let success_rate = if n > 0 { succeeded as f64 / n as f64 } else { 0.0 };
-    let qps = if query_ms > 0.0 { n as f64 / (query_ms / 1e3) } else { 0.0 };
-    let map_names: Vec<String> = maps.values().map(|(p, _, _)| p.display().to_string()).collect();
-    if a.json {
-        let per_bucket: Vec<serde_json::Value> = buckets
-            .iter()
-            .map(|(k, b)| {
-                json!({"bucket": k, "scenarios": b.n, "answered": b.ok, "mismatches": b.mismatches,
-                       "mean_ratio": mean(&b.ratios), "max_ratio": max(&b.ratios)})
-            })
+    let bar = super::compare::progress_bar(chosen.len(), a.quiet || chosen.len() < 2, "scen");
+    let t_all = Instant::now();
+    let work = |j: usize, _stop: &std::sync::atomic::AtomicBool| {
+        let i = chosen[j];
+        let s = &scens[i];
+        let key = if a.map.is_some() { "" } else { s.map.as_str() };
+        let (length, why, ms) = match maps.get(key) {
+            Some((_, map, cs)) => {
+                let t0 = Instant::now();
+                let (length, why) = run_query(&a, &params, map, cs, s, i, t0);
+                (length, why, t0.elapsed().as_secs_f64() * 1e3)
+            }
+            None => (None, Some("map not loaded".to_string()), 0.0),
+        };
+        QueryRow { index: i, line: s.line, bucket: s.bucket, optimal: s.optimal, length, ms, why }
+    };
+    let rows: Vec<QueryRow> =
+        crate::experiment::batch(chosen.len(), super::compare::jobs(a.jobs), work, |_, _| bar.inc(1), || false)
+            .into_iter()
+            .flatten()
             .collect();
-        failures.truncate(50);
-        let v = json!({
-            "file": a.file.display().to_string(),
-            "maps": map_names,
-            "algorithm": match a.method { ScenAlgo::Optimal => "optimal", _ => params.algorithm.name() },
-            "scenarios": n,
-            "answered": succeeded,
-            "mismatches": mismatches,
-            "success_rate": success_rate,
-            "mean_ratio": mean(&ratios),
-            "max_ratio": max(&ratios),
-            "elapsed_ms": elapsed_ms,
-            "query_ms_total": query_ms,
-            "ms_per_query": if n > 0 { query_ms / n as f64 } else { 0.0 },
-            "queries_per_second": qps,
-            "max_query_ms": slowest_ms,
-            "within_1s_rate": if n > 0 { within_1s as f64 / n as f64 } else { 0.0 },
-            "seed": a.aco.seed,
-            "params": if a.method == ScenAlgo::Optimal { serde_json::Value::Null } else { json!(params) },
-            "buckets": per_bucket,
-            "failures": failures,
-        });
+    bar.finish_and_clear();
+    let meta = ScenMeta {
+        file: a.file.display().to_string(),
+        maps: maps.values().map(|(p, _, _)| p.display().to_string()).collect(),
+        algorithm: match a.method {
+            ScenAlgo::Optimal => "optimal".to_string(),
+            _ => params.algorithm.name().to_string(),
+        },
+        seed: a.aco.seed,
+        params: if a.method == ScenAlgo::Optimal { serde_json::Value::Null } else { json!(params) },
+        elapsed_ms: t_all.elapsed().as_secs_f64() * 1e3,
+        shard,
+    };
+    let v = scen_summary(&meta, &rows);
+    if a.json {
         writeln!(out, "{v}").map_err(io)?;
     } else {
-        let algo = match a.method {
-            ScenAlgo::Optimal => "optimal",
-            _ => params.algorithm.name(),
-        };
-        writeln!(out, "{algo} on {} ({}): {n} scenarios", a.file.display(), map_names.join(", ")).map_err(io)?;
-        writeln!(
-            out,
-            "  answered {succeeded}/{n} ({:.1}%), mismatches {mismatches}, length ratio mean {:.4} max {:.4}",
-            100.0 * success_rate,
-            mean(&ratios).unwrap_or(f64::NAN),
-            max(&ratios).unwrap_or(f64::NAN)
-        )
-        .map_err(io)?;
-        writeln!(
-            out,
-            "  {:.1} ms in all, {:.3} ms per query (slowest {:.1} ms), {:.0} queries/s; {within_1s}/{n} answered within 1 s",
-            elapsed_ms,
-            if n > 0 { query_ms / n as f64 } else { 0.0 },
-            slowest_ms,
-            qps
-        )
-        .map_err(io)?;
-        for f in failures.iter().take(10) {
-            writeln!(out, "  line {}: length {} vs optimal {}", f["line"], f["length"], f["optimal"]).map_err(io)?;
-        }
+        write!(out, "{}", scen_text(&v)).map_err(io)?;
     }
+    let mismatches = v["mismatches"].as_u64().unwrap_or(0);
     if a.method == ScenAlgo::Optimal && mismatches > 0 {
+        let n = rows.len();
         return Err(Failure { code: 1, error: anyhow!("{mismatches} of {n} optimal lengths do not match the file") });
     }
     Ok(())

@@ -3,7 +3,9 @@
 //! Exit codes: 0 a route was found, 1 no route exists, 2 bad input (the message names the file,
 //! the line and the problem), 3 a robot link failure.
 
+pub mod compare;
 pub mod interop;
+pub mod merge;
 pub mod navigate;
 
 use std::io::Write;
@@ -47,6 +49,10 @@ pub enum Command {
     Navigate(navigate::NavigateArgs),
     /// A simulated Boe-Bot on a pseudo-terminal: prints its device path, then speaks the protocol.
     SimRobot(navigate::SimRobotArgs),
+    /// Algorithms side by side: seeded runs of each on one map, beside the optimum.
+    Compare(compare::CompareArgs),
+    /// Join the JSON outputs of `scen --shard` or `compare --shard` into one summary.
+    Merge(merge::MergeArgs),
 }
 
 /// The map and what overrides its start, target and robot size.
@@ -163,6 +169,11 @@ pub struct ExperimentArgs {
     /// Print one JSON object instead of text.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    batch: compare::BatchArgs,
+    /// Also write every run as CSV to this file.
+    #[arg(long)]
+    csv: Option<PathBuf>,
 }
 
 /// `acotc optimal`.
@@ -292,6 +303,8 @@ pub fn execute(command: Command, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Scen(a) => interop::scen(a, out),
         Command::Navigate(a) => navigate::navigate(a, out),
         Command::SimRobot(a) => navigate::sim_robot(a, out),
+        Command::Compare(a) => compare::compare(a, out),
+        Command::Merge(a) => merge::merge(a, out),
     }
 }
 
@@ -401,18 +414,14 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
     Ok(())
 }
 
-struct StderrProgress(bool);
-impl Progress for StderrProgress {
-    fn run_done(&mut self, done: usize, total: usize, run: Option<&RunSummary>) {
-        if self.0 {
-            match run {
-                Some(r) => eprintln!(
-                    "run {done}/{total}: seed {} cost {:.3} length {:.3} {:.1} ms",
-                    r.seed, r.cost, r.length, r.elapsed_ms
-                ),
-                None => eprintln!("run {done}/{total}: no route"),
-            }
+struct BarProgress(indicatif::ProgressBar);
+impl Progress for BarProgress {
+    fn run_done(&mut self, _done: usize, _total: usize, run: Option<&RunSummary>) {
+        match run {
+            Some(r) => self.0.set_message(format!("seed {} length {:.3}", r.seed, r.length)),
+            None => self.0.set_message("no route"),
         }
+        self.0.inc(1);
     }
 }
 
@@ -422,7 +431,12 @@ fn cmd_experiment(a: ExperimentArgs, out: &mut dyn Write) -> Result<(), Failure>
     if a.runs == 0 {
         return Err(bad(anyhow!("--runs 0: need at least one run")));
     }
-    let e = experiment::run_experiment(&map, &params, a.aco.seed, a.runs, &mut StderrProgress(!a.json))?;
+    let mut bar = BarProgress(compare::progress_bar(a.runs, a.batch.quiet, "experiment"));
+    let e = experiment::run_experiment_jobs(&map, &params, a.aco.seed, a.runs, a.batch.jobs(), &mut bar)?;
+    bar.0.finish_and_clear();
+    if let Some(p) = &a.csv {
+        experiment::export(&[(params.algorithm, e.clone())], p).map_err(|e| bad(anyhow!(e)))?;
+    }
     if e.runs.is_empty() {
         let why = e.failures.first().map_or("no run finished", |f| f.1.as_str());
         return Err(Failure { code: 1, error: anyhow!("no route in any of {} runs: {why}", a.runs) });

@@ -1,0 +1,273 @@
+//! `acotc compare`: algorithms side by side on one map (issue 9), and what every batch command
+//! shares: `--jobs N`, `--quiet`, the parsing of `--shard K/N` and the progress bar.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::anyhow;
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::json;
+
+use super::{AcoArgs, Failure, MapArgs, bad, choice, io};
+use crate::aco::Algorithm;
+use crate::compare::{self, CompareOptions, Comparison};
+use crate::experiment;
+
+/// `--jobs`, `--quiet`: how a batch runs.
+#[derive(Debug, Args)]
+pub struct BatchArgs {
+    /// Threads for the runs (default: every core); the results are the same for any number.
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    pub jobs: Option<u16>,
+    /// No progress bar (there is none when stderr is not a terminal either).
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+impl BatchArgs {
+    /// The number of threads.
+    pub fn jobs(&self) -> usize {
+        jobs(self.jobs)
+    }
+}
+
+/// `--jobs N`, or every core.
+pub fn jobs(n: Option<u16>) -> usize {
+    n.map_or_else(experiment::all_cores, usize::from)
+}
+
+/// Parses `K/N` with `K < N`.
+///
+/// # Errors
+/// A message naming the bad text.
+pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let (k, n) = s.split_once('/').ok_or_else(|| format!("'{s}' is not K/N"))?;
+    let num = |t: &str| t.trim().parse::<usize>().map_err(|_| format!("'{t}' in '{s}' is not a whole number ≥ 0"));
+    let (k, n) = (num(k)?, num(n)?);
+    if n == 0 || k >= n {
+        return Err(format!("'{s}': need N ≥ 1 and 0 ≤ K < N"));
+    }
+    Ok((k, n))
+}
+
+/// A progress bar of `total` steps on stderr: hidden with `quiet`, and by indicatif when stderr
+/// is not a terminal.
+pub fn progress_bar(total: usize, quiet: bool, what: &str) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(total as u64);
+    if let Ok(style) = ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {msg} ({elapsed}, ~{eta} left)") {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_prefix(what.to_string());
+    bar
+}
+
+/// `acotc compare MAP`.
+#[derive(Debug, Args)]
+#[command(mut_arg("algo", |a| a.hide(true)))]
+pub struct CompareArgs {
+    #[command(flatten)]
+    map: MapArgs,
+    /// The algorithms, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "saco,sacodm,mmas,acs",
+          value_parser = choice::<Algorithm>(Algorithm::ALL.map(Algorithm::name)))]
+    algos: Vec<Algorithm>,
+    /// The shared colony options (`--seed` is the first seed).
+    #[command(flatten)]
+    aco: AcoArgs,
+    /// Seeded runs per algorithm (seeds seed..seed+N−1).
+    #[arg(long, default_value_t = 20)]
+    runs: usize,
+    #[command(flatten)]
+    batch: BatchArgs,
+    /// Run only share K of N (run indices K, K+N, …; K from 0); `acotc merge` joins the JSON outputs.
+    #[arg(long, value_parser = parse_shard)]
+    shard: Option<(usize, usize)>,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Also write every run as CSV to this file.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Also write a PNG of the mean best-so-far cost per epoch, one curve per algorithm.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+/// Runs `acotc compare`.
+///
+/// # Errors
+/// Bad input (exit 2), no route in any run (exit 1).
+pub fn compare(a: CompareArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    let map = a.map.load()?;
+    if a.runs == 0 {
+        return Err(bad(anyhow!("--runs 0: need at least one run")));
+    }
+    let mut algorithms = a.algos.clone();
+    algorithms.dedup();
+    let options = CompareOptions {
+        algorithms,
+        params: a.aco.params(),
+        runs: a.runs,
+        seed: a.aco.seed,
+        jobs: a.batch.jobs(),
+        shard: a.shard.unwrap_or((0, 1)),
+    };
+    let (k, n) = options.shard;
+    let bar = progress_bar(options.algorithms.len() * (k..a.runs).step_by(n).len(), a.batch.quiet, "compare");
+    let c = compare::compare(
+        &map,
+        &options,
+        |_, _, alg, r| {
+            bar.set_message(format!("{} seed {}", alg.name(), r.seed));
+            bar.inc(1);
+        },
+        || false,
+    )?;
+    bar.finish_and_clear();
+    if c.algorithms.iter().all(|r| r.success == 0) && !c.algorithms.iter().all(|r| r.runs == 0) {
+        return Err(Failure { code: 1, error: anyhow!("no route in any run of any algorithm") });
+    }
+    if let Some(p) = &a.csv {
+        crate::map::formats::write_atomic(p, to_csv(&c).as_bytes()).map_err(bad)?;
+    }
+    if let Some(p) = &a.plot {
+        plot_curves(&c, p).map_err(bad)?;
+    }
+    if a.json {
+        let mut v = serde_json::to_value(&c).map_err(|e| bad(anyhow!(e)))?;
+        v["kind"] = json!("compare");
+        v["shard"] = json!([k, n]);
+        writeln!(out, "{v}").map_err(io)?;
+    } else {
+        write!(out, "{}", table(&c)).map_err(io)?;
+    }
+    Ok(())
+}
+
+/// The comparison as a text table.
+pub fn table(c: &Comparison) -> String {
+    let opt = |v: Option<f64>, p: usize| v.map_or_else(|| "-".to_string(), |x| format!("{x:.p$}"));
+    let mut s = format!(
+        "{} from ({},{}) to ({},{}), optimum {:.3}, seeds {}..{}\n  {:<8} {:>7} {:>10} {:>11} {:>10} {:>10} {:>14}\n",
+        c.map,
+        c.start.0,
+        c.start.1,
+        c.target.0,
+        c.target.1,
+        c.optimal_length,
+        c.seed,
+        c.seed + c.runs_per_algorithm as u64 - 1,
+        "",
+        "runs",
+        "success",
+        "mean ratio",
+        "worst",
+        "mean ms",
+        "epochs to best"
+    );
+    for r in &c.algorithms {
+        s += &format!(
+            "  {:<8} {:>7} {:>10} {:>11} {:>10} {:>10.2} {:>14}\n",
+            r.algorithm,
+            r.runs,
+            format!("{}/{}", r.success, r.runs),
+            opt(r.mean_ratio, 4),
+            opt(r.worst_ratio, 4),
+            r.mean_ms,
+            opt(r.epochs_to_best, 1)
+        );
+    }
+    s
+}
+
+/// Every run as CSV.
+pub fn to_csv(c: &Comparison) -> String {
+    let f = |v: Option<f64>| v.map_or_else(String::new, |x| x.to_string());
+    let mut s = String::from("algorithm,seed,length,cost,ratio,elapsed_ms,epochs_run,epochs_to_best,error\n");
+    for a in &c.algorithms {
+        for r in &a.run_rows {
+            s += &format!(
+                "{},{},{},{},{},{},{},{},{}\n",
+                a.algorithm,
+                r.seed,
+                f(r.length),
+                f(r.cost),
+                f(r.ratio),
+                r.elapsed_ms,
+                r.epochs_run,
+                r.epochs_to_best,
+                r.error.as_deref().map_or(String::new(), |e| format!("\"{}\"", e.replace('"', "'")))
+            );
+        }
+    }
+    s
+}
+
+/// Writes a PNG of the mean best-so-far cost per epoch, one curve per algorithm.
+///
+/// # Errors
+/// A message naming the file when it cannot be drawn or written.
+pub fn plot_curves(c: &Comparison, path: &Path) -> anyhow::Result<()> {
+    use plotters::prelude::*;
+    let fail = |e: &dyn std::fmt::Display| anyhow!("{}: cannot draw the plot: {e}", path.display());
+    // An embedded font (the one egui ships), so no system font library is needed.
+    plotters::style::register_font("sans-serif", FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT)
+        .map_err(|_| anyhow!("the embedded font does not load"))?;
+    let curves: Vec<(&str, Vec<(f64, f64)>)> = c
+        .algorithms
+        .iter()
+        .map(|a| {
+            let pts =
+                a.mean_best_so_far.iter().enumerate().filter_map(|(e, v)| v.map(|v| ((e + 1) as f64, v))).collect();
+            (a.algorithm.as_str(), pts)
+        })
+        .collect();
+    let all = curves.iter().flat_map(|(_, p)| p.iter());
+    let (mut x1, mut y0, mut y1) = (1.0f64, f64::INFINITY, f64::NEG_INFINITY);
+    for &(x, y) in all {
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if !y0.is_finite() {
+        return Err(anyhow!("{}: no run found a route, nothing to plot", path.display()));
+    }
+    let pad = ((y1 - y0) * 0.05).max(0.5);
+    let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(&e))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(format!("{}: mean best-so-far cost per epoch", c.map), ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(1.0..x1.max(2.0), (y0 - pad)..(y1 + pad))
+        .map_err(|e| fail(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc("epoch")
+        .y_desc("cost")
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(|e| fail(&e))?;
+    for (i, (name, pts)) in curves.into_iter().enumerate() {
+        let colour = Palette99::pick(i).to_rgba();
+        chart
+            .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
+            .map_err(|e| fail(&e))?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()
+        .map_err(|e| fail(&e))?;
+    root.present().map_err(|e| fail(&e))?;
+    Ok(())
+}

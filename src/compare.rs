@@ -1,0 +1,303 @@
+//! Colonies side by side: every algorithm's seeded runs on the same map, beside the optimum.
+//!
+//! `acotc compare` prints this, and the window's Experiments tab can drive it from a worker
+//! thread: [`compare`] reports each finished run and polls a cancel flag, and each
+//! [`AlgorithmResult`] carries the mean best-so-far cost per epoch for a plot.
+//!
+//! Run `i` of every algorithm uses seed `seed + i`; all runs of all algorithms share one batch of
+//! `jobs` threads, and the results are the same for any number of jobs.
+
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use crate::aco::{self, Algorithm, Params, PlanError};
+use crate::baseline;
+use crate::experiment::{self, BesideOptimum, StopFlag};
+use crate::map::{CSpace, Cell, GridMap};
+
+/// What to compare.
+#[derive(Clone, Debug)]
+pub struct CompareOptions {
+    /// The algorithms, in this order; each runs with `Params { algorithm, ..params }`.
+    pub algorithms: Vec<Algorithm>,
+    /// The shared parameters.
+    pub params: Params,
+    /// Seeded runs per algorithm (seeds `seed..seed + runs`).
+    pub runs: usize,
+    /// First seed.
+    pub seed: u64,
+    /// Threads (at least 1).
+    pub jobs: usize,
+    /// Run only run indices `i` with `i % of == index` (`(0, 1)` runs all): one shard of a study.
+    pub shard: (usize, usize),
+}
+
+/// One seeded run of one algorithm.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CompareRun {
+    /// The run's index in the batch (its seed is `seed + index`).
+    pub index: usize,
+    /// Its seed.
+    pub seed: u64,
+    /// Route length (`None`: no route).
+    pub length: Option<f64>,
+    /// Route cost.
+    pub cost: Option<f64>,
+    /// Length over the optimal length.
+    pub ratio: Option<f64>,
+    /// Planning time measured inside the run, in ms.
+    pub elapsed_ms: f64,
+    /// Epochs run.
+    pub epochs_run: usize,
+    /// The epoch (1-based) in which the best route was found.
+    pub epochs_to_best: usize,
+    /// Best-so-far cost after each epoch (`None` before the first route).
+    pub best_so_far: Vec<Option<f64>>,
+    /// Why the run found no route.
+    pub error: Option<String>,
+}
+
+/// One algorithm's runs and their statistics.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AlgorithmResult {
+    /// Algorithm name (`saco`, `sacodm`, `mmas`, `acs`).
+    pub algorithm: String,
+    /// Runs done.
+    pub runs: usize,
+    /// Runs that found a route.
+    pub success: usize,
+    /// `success / runs`.
+    pub success_rate: f64,
+    /// Mean length ratio to the optimum over the successful runs.
+    pub mean_ratio: Option<f64>,
+    /// Worst (largest) length ratio.
+    pub worst_ratio: Option<f64>,
+    /// Runs whose route is as short as the optimum.
+    pub optimum_found: usize,
+    /// Mean planning time per run in ms.
+    pub mean_ms: f64,
+    /// Mean epoch (1-based) of the best route over the successful runs.
+    pub epochs_to_best: Option<f64>,
+    /// Mean best-so-far cost per epoch over the runs that have a route by then; a run that
+    /// stopped early keeps its last value.
+    pub mean_best_so_far: Vec<Option<f64>>,
+    /// Every run, in index order.
+    pub run_rows: Vec<CompareRun>,
+}
+
+/// The comparison.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Comparison {
+    /// Map name.
+    pub map: String,
+    /// Start cell.
+    pub start: Cell,
+    /// Target cell.
+    pub target: Cell,
+    /// The optimal length under the same rules.
+    pub optimal_length: f64,
+    /// First seed.
+    pub seed: u64,
+    /// Runs asked per algorithm (over all shards).
+    pub runs_per_algorithm: usize,
+    /// The shared parameters (the algorithm field is each result's).
+    pub params: Params,
+    /// One result per algorithm, in the order asked.
+    pub algorithms: Vec<AlgorithmResult>,
+}
+
+/// Runs the comparison.
+///
+/// - `on_run(done, total, algorithm, run)`: after each finished run, on the calling thread.
+/// - `cancelled()`: polled on the calling thread; `true` stops (finished runs are kept).
+///
+/// # Errors
+/// Bad parameters, blocked or unreachable ends: returned before any run.
+pub fn compare(
+    map: &GridMap,
+    options: &CompareOptions,
+    mut on_run: impl FnMut(usize, usize, Algorithm, &CompareRun),
+    cancelled: impl FnMut() -> bool,
+) -> Result<Comparison, PlanError> {
+    let (k, n) = options.shard;
+    if n == 0 || k >= n {
+        return Err(PlanError::BadParams(format!("shard {k}/{n}: need K < N")));
+    }
+    let mut colonies = Vec::new();
+    for &algorithm in &options.algorithms {
+        let params = Params { algorithm, keep_routes: false, ..options.params.clone() };
+        let mut c = aco::Colony::new(map, &params)?;
+        c.check_endpoints(map.start(), map.target())?;
+        colonies.push(c);
+    }
+    let optimal = baseline::optimal(&CSpace::new(map), map.start(), map.target())
+        .ok_or(PlanError::Unreachable { start: map.start(), target: map.target() })?;
+    let indices: Vec<usize> = (k..options.runs).step_by(n).collect();
+    let tasks: Vec<(usize, usize)> = (0..colonies.len()).flat_map(|a| indices.iter().map(move |&i| (a, i))).collect();
+    let total = tasks.len();
+    let work = |t: usize, stop: &AtomicBool| {
+        let (a, i) = tasks[t];
+        one_run(&colonies[a], map, options.seed, i, optimal.length, stop)
+    };
+    let mut done = 0;
+    let results = experiment::batch(
+        total,
+        options.jobs,
+        work,
+        |t, r: &Option<CompareRun>| {
+            if let Some(r) = r {
+                done += 1;
+                on_run(done, total, options.algorithms[tasks[t].0], r);
+            }
+        },
+        cancelled,
+    );
+    let mut rows: Vec<Vec<CompareRun>> = vec![Vec::new(); colonies.len()];
+    for (t, r) in results.into_iter().enumerate() {
+        if let Some(Some(r)) = r {
+            rows[tasks[t].0].push(r);
+        }
+    }
+    let algorithms = options.algorithms.iter().zip(rows).map(|(a, rows)| summarise(a.name(), rows)).collect();
+    Ok(Comparison {
+        map: map.name().to_string(),
+        start: map.start(),
+        target: map.target(),
+        optimal_length: optimal.length,
+        seed: options.seed,
+        runs_per_algorithm: options.runs,
+        params: options.params.clone(),
+        algorithms,
+    })
+}
+
+/// One run; `None` when it was cancelled.
+fn one_run(
+    colony: &aco::Colony,
+    map: &GridMap,
+    seed: u64,
+    i: usize,
+    optimal_length: f64,
+    stop: &AtomicBool,
+) -> Option<CompareRun> {
+    let s = seed + i as u64;
+    let t = Instant::now();
+    let result = colony.clone().run(map.start(), &mut experiment::rng(s), &mut StopFlag(stop));
+    let elapsed_ms = t.elapsed().as_secs_f64() * 1e3;
+    let mut row = CompareRun {
+        index: i,
+        seed: s,
+        length: None,
+        cost: None,
+        ratio: None,
+        elapsed_ms,
+        epochs_run: 0,
+        epochs_to_best: 0,
+        best_so_far: Vec::new(),
+        error: None,
+    };
+    match result {
+        Ok(r) if !r.path.is_empty() => {
+            row.length = Some(r.cost.length);
+            row.cost = Some(r.cost.cost);
+            row.ratio = Some(BesideOptimum::new(r.cost.length, optimal_length).ratio);
+            row.epochs_run = r.epochs_run;
+            row.epochs_to_best = r.best_epoch + 1;
+            row.best_so_far = r.history.iter().map(|h| h.best_so_far).collect();
+        }
+        Ok(r) => {
+            row.epochs_run = r.epochs_run;
+            row.error = Some("no ant reached the goal".into());
+        }
+        Err(PlanError::Cancelled) => return None,
+        Err(e) => row.error = Some(e.to_string()),
+    }
+    Some(row)
+}
+
+/// The statistics of one algorithm's runs (any order; they are sorted by index). Merging shards
+/// is concatenating their rows and calling this again.
+pub fn summarise(algorithm: &str, mut rows: Vec<CompareRun>) -> AlgorithmResult {
+    rows.sort_by_key(|r| r.index);
+    let ok: Vec<&CompareRun> = rows.iter().filter(|r| r.length.is_some()).collect();
+    let ratios: Vec<f64> = ok.iter().filter_map(|r| r.ratio).collect();
+    let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+    let epochs: Vec<f64> = ok.iter().map(|r| r.epochs_to_best as f64).collect();
+    let times: Vec<f64> = rows.iter().map(|r| r.elapsed_ms).collect();
+    AlgorithmResult {
+        algorithm: algorithm.to_string(),
+        runs: rows.len(),
+        success: ok.len(),
+        success_rate: if rows.is_empty() { 0.0 } else { ok.len() as f64 / rows.len() as f64 },
+        mean_ratio: mean(&ratios),
+        worst_ratio: ratios.iter().copied().reduce(f64::max),
+        optimum_found: ratios.iter().filter(|&&r| r <= 1.0 + 1e-9).count(),
+        mean_ms: mean(&times).unwrap_or(0.0),
+        epochs_to_best: mean(&epochs),
+        mean_best_so_far: mean_curve(&rows),
+        run_rows: rows,
+    }
+}
+
+/// The mean best-so-far cost per epoch over the runs that have a route by then.
+pub fn mean_curve(rows: &[CompareRun]) -> Vec<Option<f64>> {
+    let len = rows.iter().map(|r| r.best_so_far.len()).max().unwrap_or(0);
+    (0..len)
+        .map(|e| {
+            let vals: Vec<f64> =
+                rows.iter().filter_map(|r| r.best_so_far.get(e).or(r.best_so_far.last()).copied().flatten()).collect();
+            (!vals.is_empty()).then(|| vals.iter().sum::<f64>() / vals.len() as f64)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(index: usize, curve: &[Option<f64>]) -> CompareRun {
+        CompareRun {
+            index,
+            seed: index as u64,
+            length: curve.last().copied().flatten(),
+            cost: curve.last().copied().flatten(),
+            ratio: curve.last().copied().flatten().map(|c| c / 10.0),
+            elapsed_ms: 1.0,
+            epochs_run: curve.len(),
+            epochs_to_best: curve.len(),
+            best_so_far: curve.to_vec(),
+            error: None,
+        }
+    }
+
+    #[test]
+    fn the_mean_curve_carries_a_stopped_run_forward() {
+        let rows = [row(0, &[None, Some(14.0), Some(12.0)]), row(1, &[Some(10.0)])];
+        assert_eq!(mean_curve(&rows), vec![Some(10.0), Some(12.0), Some(11.0)]);
+    }
+
+    #[test]
+    fn summarise_sorts_rows_and_counts() {
+        let r = summarise("saco", vec![row(1, &[Some(12.0)]), row(0, &[Some(10.0)])]);
+        assert_eq!(r.run_rows.iter().map(|r| r.index).collect::<Vec<_>>(), vec![0, 1]);
+        assert_eq!((r.runs, r.success, r.optimum_found), (2, 2, 1));
+        assert_eq!(r.worst_ratio, Some(1.2));
+        assert_eq!(r.epochs_to_best, Some(1.0));
+    }
+
+    #[test]
+    fn a_bad_shard_is_refused() {
+        let map = GridMap::new(10, 10).expect("size");
+        let o = CompareOptions {
+            algorithms: vec![Algorithm::Saco],
+            params: Params::default(),
+            runs: 2,
+            seed: 1,
+            jobs: 1,
+            shard: (2, 2),
+        };
+        assert!(matches!(compare(&map, &o, |_, _, _, _| {}, || false), Err(PlanError::BadParams(_))));
+    }
+}
