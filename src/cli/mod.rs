@@ -341,7 +341,7 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let opt_len = optimal.as_ref().map(|o| o.length);
     let d0 = crate::fuzzy::straight_line(map.start(), map.target());
     let opt_cost = optimal.as_ref().map(|o| crate::fuzzy::PathCost::paper(params.k).evaluate(&o.path, d0));
-    let gap = opt_len.map(|o| 100.0 * (result.cost.length / o - 1.0));
+    let gap = opt_len.map(|o| experiment::BesideOptimum::new(result.cost.length, o).gap_percent);
     if a.json {
         let v = json!({
             "map": map.name(),
