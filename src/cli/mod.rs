@@ -198,6 +198,9 @@ pub struct BenchArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
+    /// No progress lines on stderr.
+    #[arg(long)]
+    quiet: bool,
 }
 
 /// An error with the exit code it maps to.
@@ -506,7 +509,12 @@ fn cmd_bench(a: BenchArgs, out: &mut dyn Write) -> Result<(), Failure> {
     if a.runs == 0 {
         return Err(bad(anyhow!("--runs 0: need at least one run")));
     }
-    let rows = crate::bench::paper_benchmarks(&a.maps, a.runs, &mut |msg: &str| eprintln!("{msg}")).map_err(bad)?;
+    let rows = crate::bench::paper_benchmarks(&a.maps, a.runs, &mut |msg: &str| {
+        if !a.quiet {
+            eprintln!("{msg}");
+        }
+    })
+    .map_err(bad)?;
     if a.json {
         writeln!(out, "{}", serde_json::to_string(&rows).map_err(|e| bad(anyhow!(e)))?).map_err(io)?;
     } else {
