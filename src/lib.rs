@@ -5,6 +5,7 @@
 //! - [`fuzzy`]: Mamdani fuzzy inference, the Simple Tuning Algorithm, the paper's route-cost FIS.
 //! - [`baseline`]: the exact optimal route under the same rules, for comparison.
 //! - [`error`]: the kind of a failure (bad input, no route, link failure, cancelled).
+//! - [`compare`]: algorithms side by side, seeded runs on every core.
 //! - [`robot`]: Mode II: robot link protocol, transports, simulated Boe-Bot, navigator with replanning.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -14,6 +15,7 @@ pub mod app;
 pub mod baseline;
 pub mod bench;
 pub mod cli;
+pub mod compare;
 pub mod error;
 pub mod experiment;
 pub mod fuzzy;

@@ -4,8 +4,10 @@
 //! 2 bad input (the message names the file, the line, the option and its accepted range), 3 a
 //! robot link failure, 4 the window cannot open, 130 cancelled.
 
+pub mod compare;
 pub mod interop;
 pub mod limits;
+pub mod merge;
 pub mod navigate;
 
 use std::io::Write;
@@ -50,6 +52,10 @@ pub enum Command {
     Navigate(navigate::NavigateArgs),
     /// A simulated Boe-Bot on a pseudo-terminal: prints its device path, then speaks the protocol.
     SimRobot(navigate::SimRobotArgs),
+    /// Algorithms side by side: seeded runs of each on one map, beside the optimum.
+    Compare(compare::CompareArgs),
+    /// Join the JSON outputs of `scen --shard` or `compare --shard` into one summary.
+    Merge(merge::MergeArgs),
 }
 
 /// The map and what overrides its start, target and robot size.
@@ -201,6 +207,11 @@ pub struct ExperimentArgs {
     /// Print one JSON object instead of text.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    batch: compare::BatchArgs,
+    /// Also write every run as CSV to this file.
+    #[arg(long)]
+    csv: Option<PathBuf>,
 }
 
 /// `acotc optimal`.
@@ -225,6 +236,9 @@ pub struct BenchArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
+    /// No progress lines on stderr.
+    #[arg(long)]
+    quiet: bool,
 }
 
 /// Exit code of a run that found a route (or a robot that arrived).
@@ -389,6 +403,8 @@ pub fn execute(command: Command, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Scen(a) => interop::scen(a, out),
         Command::Navigate(a) => navigate::navigate(a, out),
         Command::SimRobot(a) => navigate::sim_robot(a, out),
+        Command::Compare(a) => compare::compare(a, out),
+        Command::Merge(a) => merge::merge(a, out),
     }
 }
 
@@ -425,7 +441,7 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let opt_len = optimal.as_ref().map(|o| o.length);
     let d0 = map::distance(map.start(), map.target());
     let opt_cost = optimal.as_ref().map(|o| crate::fuzzy::PathCost::paper(params.k).evaluate(&o.path, d0));
-    let gap = opt_len.map(|o| 100.0 * (result.cost.length / o - 1.0));
+    let gap = opt_len.map(|o| experiment::BesideOptimum::new(result.cost.length, o).gap_percent);
     if a.json {
         let v = json!({
             "map": map.name(),
@@ -498,18 +514,14 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
     Ok(())
 }
 
-struct StderrProgress(bool);
-impl Progress for StderrProgress {
-    fn run_done(&mut self, done: usize, total: usize, run: Option<&RunSummary>) {
-        if self.0 {
-            match run {
-                Some(r) => eprintln!(
-                    "run {done}/{total}: seed {} cost {:.3} length {:.3} {:.1} ms",
-                    r.seed, r.cost, r.length, r.elapsed_ms
-                ),
-                None => eprintln!("run {done}/{total}: no route"),
-            }
+struct BarProgress(indicatif::ProgressBar);
+impl Progress for BarProgress {
+    fn run_done(&mut self, _done: usize, _total: usize, run: Option<&RunSummary>) {
+        match run {
+            Some(r) => self.0.set_message(format!("seed {} length {:.3}", r.seed, r.length)),
+            None => self.0.set_message("no route"),
         }
+        self.0.inc(1);
     }
 }
 
@@ -519,7 +531,12 @@ fn cmd_experiment(a: ExperimentArgs, out: &mut dyn Write) -> Result<(), Failure>
     if a.aco.seed.checked_add(a.runs as u64 - 1).is_none() {
         return Err(bad(anyhow!("--seed {} with --runs {}: the seeds would pass {}", a.aco.seed, a.runs, u64::MAX)));
     }
-    let e = experiment::run_experiment(&map, &params, a.aco.seed, a.runs, &mut StderrProgress(!a.json))?;
+    let mut bar = BarProgress(compare::progress_bar(a.runs, a.batch.quiet, "experiment"));
+    let e = experiment::run_experiment_jobs(&map, &params, a.aco.seed, a.runs, a.batch.jobs(), &mut bar)?;
+    bar.0.finish_and_clear();
+    if let Some(p) = &a.csv {
+        experiment::export(&[(params.algorithm, e.clone())], p).map_err(|e| bad(anyhow!(e)))?;
+    }
     if e.runs.is_empty() {
         let why = e.failures.first().map_or("no run finished", |f| f.1.as_str());
         return Err(no_route(anyhow!("no route in any of {} runs: {why}", a.runs)));
@@ -586,7 +603,12 @@ fn cmd_optimal(a: OptimalArgs, out: &mut dyn Write) -> Result<(), Failure> {
 }
 
 fn cmd_bench(a: BenchArgs, out: &mut dyn Write) -> Result<(), Failure> {
-    let rows = crate::bench::paper_benchmarks(&a.maps, a.runs, &mut |msg: &str| eprintln!("{msg}")).map_err(bad)?;
+    let rows = crate::bench::paper_benchmarks(&a.maps, a.runs, &mut |msg: &str| {
+        if !a.quiet {
+            eprintln!("{msg}");
+        }
+    })
+    .map_err(bad)?;
     if a.json {
         writeln!(out, "{}", serde_json::to_string(&rows).map_err(|e| bad(anyhow!(e)))?).map_err(io)?;
     } else {
