@@ -194,7 +194,7 @@ fn one_run(
     optimal_length: f64,
     stop: &AtomicBool,
 ) -> Option<CompareRun> {
-    let s = seed + i as u64;
+    let s = seed.wrapping_add(i as u64);
     let t = Instant::now();
     let result = colony.clone().run(map.start(), &mut experiment::rng(s), &mut StopFlag(stop));
     let elapsed_ms = t.elapsed().as_secs_f64() * 1e3;

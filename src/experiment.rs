@@ -292,7 +292,7 @@ pub fn run_experiment_jobs<P: Progress + ?Sized>(
     let optimal_ms = t0.elapsed().as_secs_f64() * 1e3;
     let colony = &colony;
     let work = |i: usize, stop: &AtomicBool| {
-        let s = seed + i as u64;
+        let s = seed.wrapping_add(i as u64);
         let t = Instant::now();
         let result = colony.clone().run(map.start(), &mut rng(s), &mut StopFlag(stop));
         let elapsed_ms = t.elapsed().as_secs_f64() * 1e3;
@@ -328,7 +328,7 @@ pub fn run_experiment_jobs<P: Progress + ?Sized>(
         match r {
             Some(Ok(summary)) => out.push(summary),
             Some(Err(PlanError::Cancelled)) | None => {}
-            Some(Err(e)) => failures.push((seed + i as u64, e.to_string())),
+            Some(Err(e)) => failures.push((seed.wrapping_add(i as u64), e.to_string())),
         }
     }
     let summary = summarise(&out, runs, optimal.length, optimal_ms);

@@ -125,6 +125,25 @@ pub enum StopReason {
     Cancelled,
 }
 
+impl StopReason {
+    /// Why the run ended, in words (the CLI's text output, the window's status).
+    pub fn describe(self) -> &'static str {
+        match self {
+            StopReason::MaxEpochs => "the last epoch ran",
+            StopReason::Acceptable => "a route cost less than ε",
+            StopReason::Converged => "the pheromone converged (all ants followed the same route)",
+            StopReason::Observer => "stopped by the caller",
+            StopReason::Cancelled => "cancelled",
+        }
+    }
+}
+
+impl std::fmt::Display for StopReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.describe())
+    }
+}
+
 /// One ant's walk in one epoch.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AntRecord {

@@ -18,7 +18,7 @@ use anyhow::anyhow;
 use clap::{Args, Parser, Subcommand};
 use serde_json::json;
 
-use crate::aco::{self, Algorithm, Convergence, DistanceForm, Params, PlanError, Preset, StopReason};
+use crate::aco::{self, Algorithm, Convergence, DistanceForm, Params, PlanError, Preset};
 use crate::baseline;
 use crate::error::{ErrorKind, Kind};
 use crate::experiment::{self, Progress, RunSummary};
@@ -310,17 +310,6 @@ impl From<PlanError> for Failure {
     }
 }
 
-/// Why a run ended, in words.
-pub fn stop_words(stop: StopReason) -> &'static str {
-    match stop {
-        StopReason::MaxEpochs => "the last epoch ran",
-        StopReason::Acceptable => "a route cost less than ε",
-        StopReason::Converged => "all ants followed the same route",
-        StopReason::Observer => "stopped by the caller",
-        StopReason::Cancelled => "cancelled",
-    }
-}
-
 /// Parses `X,Y` into a cell.
 ///
 /// # Errors
@@ -500,7 +489,7 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
             "  epochs {} (best in epoch {}, stopped: {}), {:.2} ms",
             result.epochs_run,
             result.best_epoch + 1,
-            stop_words(result.stop),
+            result.stop.describe(),
             elapsed_ms
         )
         .map_err(io)?;
