@@ -1,5 +1,6 @@
-//! The batch session: seeded experiment runs of one or more algorithms on a worker thread, with
-//! progress, cancel and one result per algorithm (the Experiments tab's compare view reads them).
+//! The batch session: seeded runs of one or more algorithms on a worker thread, with progress and
+//! cancel: a comparison of colonies ([`compare`](crate::compare)) or a batch with the paper's
+//! statistics (one [`Experiment`] per algorithm). The Experiments tab reads its state.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -9,6 +10,7 @@ use std::sync::mpsc::{Receiver, Sender, channel};
 use super::experiments::{self, BatchSettings, BatchState};
 use super::worker::{self, BatchJob, Msg};
 use crate::aco::{Algorithm, Params};
+use crate::compare::{CompareOptions, Comparison};
 use crate::experiment::Experiment;
 use crate::map::GridMap;
 
@@ -49,6 +51,49 @@ impl BatchSession {
         self.state.results.iter().find(|(a, _)| *a == algorithm).map(|(_, e)| e)
     }
 
+    /// The comparison of the last job, if it was one (with the finished runs when cancelled).
+    pub fn comparison(&self) -> Option<&Comparison> {
+        self.state.comparison.as_ref()
+    }
+
+    /// The convergence curves the Experiments tab plots for the comparison: per algorithm, the
+    /// points (epoch, mean best-so-far cost). Empty without a comparison.
+    pub fn curves(&self) -> Vec<(Algorithm, Vec<[f64; 2]>)> {
+        self.state.comparison.as_ref().map(experiments::curves).unwrap_or_default()
+    }
+
+    /// Starts a comparison of `settings.algorithms` on `settings.threads()` threads: each at its
+    /// recommended settings, or all at `params` (the Run panel's). Ignored while a job is on the
+    /// worker or when no algorithm is ticked.
+    pub fn start_compare(&mut self, ctx: &egui::Context, map: &GridMap, params: &Params, settings: &BatchSettings) {
+        let algorithms = settings.algorithms.clone();
+        if self.state.running || algorithms.is_empty() {
+            return;
+        }
+        let runs = settings.runs.max(1);
+        let params = if settings.recommended {
+            algorithms.iter().map(|&a| Params::recommended(a)).collect()
+        } else {
+            vec![params.clone()]
+        };
+        let options = CompareOptions {
+            algorithms: algorithms.clone(),
+            params,
+            runs,
+            seed: settings.seed,
+            jobs: settings.threads(),
+            shard: (0, 1),
+        };
+        self.begin(runs * algorithms.len(), algorithms);
+        worker::spawn_compare(ctx.clone(), map.clone(), options, self.tx.clone(), self.cancel.clone(), self.generation);
+    }
+
+    fn begin(&mut self, total: usize, algorithms: Vec<Algorithm>) {
+        self.state = BatchState { running: true, progress: (0, total), algorithms, ..BatchState::default() };
+        self.cancel = Arc::new(AtomicBool::new(false));
+        self.generation += 1;
+    }
+
     /// Starts `settings.runs` seeded runs of `params` for each of `algorithms` (the same seeds for
     /// each). Ignored while a batch is on the worker or when no algorithm is given.
     pub fn start(
@@ -63,14 +108,7 @@ impl BatchSession {
             return;
         }
         let runs = settings.runs.max(1);
-        self.state = BatchState {
-            running: true,
-            progress: (0, runs * algorithms.len()),
-            algorithms: algorithms.clone(),
-            ..BatchState::default()
-        };
-        self.cancel = Arc::new(AtomicBool::new(false));
-        self.generation += 1;
+        self.begin(runs * algorithms.len(), algorithms.clone());
         let job = BatchJob { map: map.clone(), params: params.clone(), algorithms, seed: settings.seed, runs };
         worker::spawn_batch(ctx.clone(), job, self.tx.clone(), self.cancel.clone(), self.generation);
     }
@@ -85,7 +123,7 @@ impl BatchSession {
     /// # Errors
     /// The file's name and the I/O problem.
     pub fn export(&self, path: &Path) -> Result<(), String> {
-        experiments::export(&self.state.results, path)
+        experiments::export(&self.state, path)
     }
 
     /// Takes every message the worker sent; true when something arrived.
@@ -100,6 +138,14 @@ impl BatchSession {
                     self.state.cancelled = self.cancel.load(Ordering::Relaxed);
                     match *result {
                         Ok(v) => self.state.results = v,
+                        Err(e) => self.state.error = Some(e),
+                    }
+                }
+                Msg::CompareDone(g, result) if g == self.generation => {
+                    self.state.running = false;
+                    self.state.cancelled = self.cancel.load(Ordering::Relaxed);
+                    match *result {
+                        Ok(c) => self.state.comparison = Some(c),
                         Err(e) => self.state.error = Some(e),
                     }
                 }
@@ -130,7 +176,7 @@ mod tests {
     fn a_compare_batch_keeps_one_result_per_algorithm_in_order() {
         let ctx = egui::Context::default();
         let map = GridMap::new(12, 12).expect("valid size");
-        let settings = BatchSettings { runs: 2, seed: 5 };
+        let settings = BatchSettings { runs: 2, seed: 5, ..BatchSettings::default() };
         let mut s = BatchSession::default();
         s.start(&ctx, &map, &Preset::Exp3c.params(), &settings, vec![Algorithm::Saco, Algorithm::Sacodm]);
         assert_eq!(s.state().progress, (0, 4));
@@ -140,6 +186,42 @@ mod tests {
         assert_eq!(s.result(Algorithm::Sacodm).expect("SACOdm ran").runs.len(), 2);
         assert_eq!(s.state().progress, (4, 4));
         assert!(!s.state().cancelled);
+    }
+
+    #[test]
+    fn a_comparison_keeps_one_curve_per_algorithm() {
+        let ctx = egui::Context::default();
+        let map = GridMap::new(12, 12).expect("valid size");
+        let settings = BatchSettings {
+            runs: 2,
+            seed: 3,
+            jobs: 2,
+            algorithms: vec![Algorithm::Mmas, Algorithm::Acs],
+            recommended: true,
+        };
+        let mut s = BatchSession::default();
+        s.start_compare(&ctx, &map, &Params::default(), &settings);
+        assert_eq!(s.state().progress, (0, 4));
+        wait(&mut s);
+        let c = s.comparison().expect("the comparison finished");
+        let names: Vec<&str> = c.algorithms.iter().map(|a| a.algorithm.as_str()).collect();
+        assert_eq!(names, ["mmas", "acs"]);
+        assert!(c.algorithms.iter().all(|a| a.runs == 2));
+        assert_eq!(c.params[1], Params::recommended(Algorithm::Acs));
+        let curves = s.curves();
+        assert_eq!(curves.iter().map(|(a, _)| *a).collect::<Vec<_>>(), [Algorithm::Mmas, Algorithm::Acs]);
+        assert!(curves.iter().all(|(_, p)| !p.is_empty() && p[0][0] == 1.0));
+        let dir = std::env::temp_dir().join(format!("acotc-compare-export-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        s.export(&dir.join("c.csv")).expect("CSV export");
+        let csv = std::fs::read_to_string(dir.join("c.csv")).expect("read back");
+        assert_eq!(csv.lines().count(), 1 + 4, "a header and one line per run");
+        assert!(csv.lines().nth(1).is_some_and(|l| l.starts_with("mmas,0,3,")));
+        s.export(&dir.join("c.json")).expect("JSON export");
+        let back: Comparison =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("c.json")).expect("read back")).expect("valid JSON");
+        assert_eq!(&back, c);
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

@@ -139,8 +139,13 @@ pub enum PlanCommand {
 pub enum BatchCommand {
     /// Set the runs per algorithm.
     Runs(usize),
-    /// Run an experiment batch for these algorithms (same seeds for each).
+    /// Run an experiment batch with the paper's statistics for these algorithms, at the Run
+    /// panel's parameters (same seeds for each).
     Run(Vec<Algorithm>),
+    /// Tick these algorithms for a comparison (in the order of [`Algorithm::ALL`]).
+    Algorithms(Vec<Algorithm>),
+    /// Compare the ticked algorithms with the Experiments tab's settings.
+    Compare,
     /// Cancel the batch.
     Cancel,
     /// Export the batch results with the file dialog.

@@ -1,15 +1,33 @@
-//! The experiments tab: N seeded runs, the paper's statistics table, SACO vs SACOdm, a cost
-//! histogram, export to CSV and JSON.
+//! The experiments tab: colonies compared side by side (success, length ratio to the optimum,
+//! time, epochs to best, and the mean convergence curve of each in one plot), the paper's
+//! statistics table for seeded batches, a cost histogram, export to CSV and JSON.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
-use egui_plot::{Bar, BarChart, Legend, Plot};
+use egui_plot::{Bar, BarChart, Legend, Line, Plot, PlotPoints};
 use serde::{Deserialize, Serialize};
 
 use super::commands::{BatchCommand, Command};
 use crate::aco::Algorithm;
+use crate::compare::Comparison;
 use crate::experiment::Experiment;
+
+/// One colour per algorithm, in the order of [`Algorithm::ALL`] (distinct also for colour-blind
+/// eyes: orange, blue, bluish green, reddish purple).
+pub fn colour(algorithm: Algorithm) -> egui::Color32 {
+    match algorithm {
+        Algorithm::Saco => egui::Color32::from_rgb(230, 97, 0),
+        Algorithm::Sacodm => egui::Color32::from_rgb(20, 110, 220),
+        Algorithm::Mmas => egui::Color32::from_rgb(0, 158, 115),
+        Algorithm::Acs => egui::Color32::from_rgb(204, 121, 167),
+    }
+}
+
+/// The threads a comparison uses when the setting is 0: every core.
+pub fn all_cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
 
 /// Batch settings that persist.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -19,11 +37,24 @@ pub struct BatchSettings {
     pub runs: usize,
     /// First seed.
     pub seed: u64,
+    /// Threads of a comparison; 0 = every core.
+    pub jobs: usize,
+    /// The algorithms ticked for a comparison or batch, in the order of [`Algorithm::ALL`].
+    pub algorithms: Vec<Algorithm>,
+    /// Compare each algorithm at its recommended settings (else at the Run panel's parameters).
+    pub recommended: bool,
 }
 
 impl Default for BatchSettings {
     fn default() -> Self {
-        Self { runs: 20, seed: 1 }
+        Self { runs: 20, seed: 1, jobs: 0, algorithms: Algorithm::ALL.to_vec(), recommended: true }
+    }
+}
+
+impl BatchSettings {
+    /// The threads to use: `jobs`, or every core when it is 0.
+    pub fn threads(&self) -> usize {
+        if self.jobs == 0 { all_cores() } else { self.jobs }
     }
 }
 
@@ -36,15 +67,16 @@ pub struct BatchState {
     pub progress: (usize, usize),
     /// The algorithms asked for, in order (each run with the same seeds).
     pub algorithms: Vec<Algorithm>,
-    /// One experiment per algorithm.
+    /// One experiment per algorithm (a batch with the paper's statistics).
     pub results: Vec<(Algorithm, Experiment)>,
+    /// The comparison of colonies (the last job was a comparison).
+    pub comparison: Option<Comparison>,
     /// The batch was cancelled.
     pub cancelled: bool,
     /// The error that ended the batch.
     pub error: Option<String>,
 }
 
-/// The algorithm as the paper writes it (SACO, SACOdm), for headings and legends.
 /// The results as CSV: one line per run.
 pub fn to_csv(results: &[(Algorithm, Experiment)]) -> String {
     let mut s = String::from("algorithm,seed,cost,length,effort,fuzzy_weight,epochs_run,elapsed_ms,optimal\n");
@@ -82,14 +114,58 @@ pub fn to_json(results: &[(Algorithm, Experiment)]) -> String {
     serde_json::to_string_pretty(&v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
 }
 
-/// Writes the CSV or JSON export, by extension.
+/// A comparison as CSV: one line per run of every algorithm.
+pub fn comparison_csv(c: &Comparison) -> String {
+    let mut s = String::from("algorithm,run,seed,length,cost,ratio,elapsed_ms,epochs_run,epochs_to_best,error\n");
+    let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
+    for a in &c.algorithms {
+        for r in &a.run_rows {
+            let error = r.error.as_ref().map(|e| format!("\"{}\"", e.replace('"', "'"))).unwrap_or_default();
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{},{},{},{error}",
+                a.algorithm,
+                r.index,
+                r.seed,
+                opt(r.length),
+                opt(r.cost),
+                opt(r.ratio),
+                r.elapsed_ms,
+                r.epochs_run,
+                r.epochs_to_best
+            );
+        }
+    }
+    s
+}
+
+/// Writes the CSV or JSON export of the comparison, else of the batch, by extension.
 ///
 /// # Errors
 /// The I/O error, naming the file.
-pub fn export(results: &[(Algorithm, Experiment)], path: &Path) -> Result<(), String> {
+pub fn export(state: &BatchState, path: &Path) -> Result<(), String> {
     let json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
-    let text = if json { to_json(results) } else { to_csv(results) };
+    let text = match (&state.comparison, json) {
+        (Some(c), true) => serde_json::to_string_pretty(c).map_err(|e| e.to_string())?,
+        (Some(c), false) => comparison_csv(c),
+        (None, true) => to_json(&state.results),
+        (None, false) => to_csv(&state.results),
+    };
     crate::map::formats::write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())
+}
+
+/// The convergence curves of a comparison as the plot draws them: per algorithm, the points
+/// (epoch, mean best-so-far cost) of the epochs in which at least one run had a route.
+pub fn curves(c: &Comparison) -> Vec<(Algorithm, Vec<[f64; 2]>)> {
+    c.algorithms
+        .iter()
+        .filter_map(|a| {
+            let alg: Algorithm = a.algorithm.parse().ok()?;
+            let points =
+                a.mean_best_so_far.iter().enumerate().filter_map(|(e, v)| v.map(|v| [(e + 1) as f64, v])).collect();
+            Some((alg, points))
+        })
+        .collect()
 }
 
 /// The experiments tab.
@@ -98,75 +174,155 @@ pub struct ExperimentsPanel;
 
 impl ExperimentsPanel {
     /// Draws the tab; returns the command the user asked for.
-    pub fn ui(
-        &mut self,
-        ui: &mut egui::Ui,
-        settings: &mut BatchSettings,
-        state: &BatchState,
-        algorithm: Algorithm,
-    ) -> Option<Command> {
+    pub fn ui(&mut self, ui: &mut egui::Ui, settings: &mut BatchSettings, state: &BatchState) -> Option<Command> {
         let mut cmd = None;
-        ui.label("Seeded runs of the current map and parameters, summarised as in the paper.");
-        ui.horizontal(|ui| {
-            ui.label("Runs");
-            ui.add_enabled(!state.running, egui::DragValue::new(&mut settings.runs).range(1..=10_000));
-            ui.label("First seed");
-            ui.add_enabled(!state.running, egui::DragValue::new(&mut settings.seed));
-        });
+        ui.label("Seeded runs of the current map: the ticked colonies side by side, beside the optimum.");
+        let idle = !state.running;
+        ui.add_enabled_ui(idle, |ui| Self::settings(ui, settings));
+        let any = !settings.algorithms.is_empty();
         ui.horizontal_wrapped(|ui| {
+            let compare = egui::Button::new(egui::RichText::new("Compare").strong());
             if ui
-                .add_enabled(!state.running, egui::Button::new("Run batch"))
-                .on_hover_text(format!(
-                    "Run {} times with the panel's algorithm ({})",
-                    settings.runs,
-                    algorithm.label()
-                ))
+                .add_enabled(idle && any, compare)
+                .on_hover_text("Run each ticked algorithm with the same seeds: success, length ratio to the optimum, time, and the mean convergence curves")
                 .clicked()
             {
-                cmd = Some(Command::Batch(BatchCommand::Run(vec![algorithm])));
+                cmd = Some(Command::Batch(BatchCommand::Compare));
             }
             if ui
-                .add_enabled(!state.running, egui::Button::new("SACO vs SACOdm"))
-                .on_hover_text("Run both algorithms with the same seeds, side by side")
+                .add_enabled(idle && any, egui::Button::new("Paper statistics"))
+                .on_hover_text("Run each ticked algorithm with the Run panel's parameters (one thread): the paper's statistics table and a cost histogram")
                 .clicked()
             {
-                cmd = Some(Command::Batch(BatchCommand::Run(vec![Algorithm::Saco, Algorithm::Sacodm])));
+                cmd = Some(Command::Batch(BatchCommand::Run(settings.algorithms.clone())));
             }
             if ui
                 .add_enabled(state.running, egui::Button::new("Cancel"))
-                .on_hover_text("Stop the batch; finished runs are kept")
+                .on_hover_text("Stop; the finished runs are kept")
                 .clicked()
             {
                 cmd = Some(Command::Batch(BatchCommand::Cancel));
             }
         });
+        if !any {
+            ui.weak("Tick at least one algorithm.");
+        }
         if state.running || state.progress.1 > 0 {
             let (d, t) = state.progress;
             let f = if t == 0 { 0.0 } else { d as f32 / t as f32 };
             ui.add(egui::ProgressBar::new(f).text(format!("{d} / {t} runs")));
         }
         if state.cancelled {
-            ui.label("Cancelled: the table shows the finished runs.");
+            ui.label("Cancelled: the results are those of the finished runs.");
         }
         if let Some(e) = &state.error {
             ui.colored_label(ui.visuals().error_fg_color, format!("Error: {e}"));
         }
-        if state.results.is_empty() {
+        if state.results.is_empty() && state.comparison.is_none() {
             return cmd;
         }
         ui.horizontal(|ui| {
             if ui.button("Export CSV…").on_hover_text("One line per run").clicked() {
                 cmd = Some(Command::Batch(BatchCommand::ExportDialog { json: false }));
             }
-            if ui.button("Export JSON…").on_hover_text("Runs and statistics").clicked() {
+            if ui.button("Export JSON…").on_hover_text("Runs, parameters and statistics").clicked() {
                 cmd = Some(Command::Batch(BatchCommand::ExportDialog { json: true }));
             }
         });
         ui.separator();
-        Self::table(ui, &state.results);
-        ui.separator();
-        Self::histogram(ui, &state.results);
+        if let Some(c) = &state.comparison {
+            Self::comparison_table(ui, c);
+            ui.separator();
+            Self::convergence(ui, c);
+        }
+        if !state.results.is_empty() {
+            Self::table(ui, &state.results);
+            ui.separator();
+            Self::histogram(ui, &state.results);
+        }
         cmd
+    }
+
+    fn settings(ui: &mut egui::Ui, settings: &mut BatchSettings) {
+        ui.horizontal_wrapped(|ui| {
+            ui.label("Algorithms");
+            for a in Algorithm::ALL {
+                let mut on = settings.algorithms.contains(&a);
+                let text = egui::RichText::new(a.label()).color(colour(a));
+                if ui.checkbox(&mut on, text).on_hover_text(a.describe()).changed() {
+                    settings.algorithms.retain(|&b| b != a);
+                    if on {
+                        settings.algorithms.push(a);
+                        settings.algorithms.sort_by_key(|b| Algorithm::ALL.iter().position(|c| c == b));
+                    }
+                }
+            }
+        });
+        ui.horizontal_wrapped(|ui| {
+            ui.label("Runs").on_hover_text("Seeded runs per algorithm");
+            ui.add(egui::DragValue::new(&mut settings.runs).range(1..=10_000));
+            ui.label("First seed").on_hover_text("Run i of every algorithm uses seed first + i");
+            ui.add(egui::DragValue::new(&mut settings.seed));
+            ui.label("Jobs").on_hover_text("Threads of a comparison; the results are the same for any number");
+            let cores = all_cores();
+            ui.add(
+                egui::DragValue::new(&mut settings.jobs)
+                    .range(0..=256)
+                    .custom_formatter(move |n, _| if n == 0.0 { format!("all {cores} cores") } else { format!("{n}") })
+                    .custom_parser(|t| if t.trim().starts_with("all") { Some(0.0) } else { t.trim().parse().ok() }),
+            );
+        });
+        ui.horizontal_wrapped(|ui| {
+            ui.label("Compare at");
+            ui.radio_value(&mut settings.recommended, true, "each one's recommended settings")
+                .on_hover_text("Every algorithm with its own recommended parameters (as `acotc compare`)");
+            ui.radio_value(&mut settings.recommended, false, "the Run panel's parameters")
+                .on_hover_text("One parameter set for all, the algorithm replaced by each");
+        });
+    }
+
+    fn comparison_table(ui: &mut egui::Ui, c: &Comparison) {
+        ui.label(format!(
+            "{}: {} runs per algorithm from seed {}; optimum {:.2} cells",
+            c.map, c.runs_per_algorithm, c.seed, c.optimal_length
+        ));
+        let ratio = |v: Option<f64>| v.map_or_else(|| "—".to_string(), |v| format!("{v:.4}"));
+        egui::Grid::new("comparison").striped(true).num_columns(6).show(ui, |ui| {
+            ui.strong("Algorithm");
+            ui.strong("Success").on_hover_text("Runs that found a route");
+            ui.strong("Mean ratio").on_hover_text("Mean route length over the optimal length (1 = optimal)");
+            ui.strong("Worst ratio").on_hover_text("The longest route over the optimal length");
+            ui.strong("Mean ms").on_hover_text("Planning time per run");
+            ui.strong("Epochs to best").on_hover_text("Mean epoch in which the best route was found");
+            ui.end_row();
+            for a in &c.algorithms {
+                let alg: Option<Algorithm> = a.algorithm.parse().ok();
+                let name = alg.map_or(a.algorithm.as_str(), |a| a.label());
+                let text = egui::RichText::new(name).strong();
+                ui.label(alg.map_or(text.clone(), |a| text.color(colour(a))));
+                ui.label(format!("{} / {}", a.success, a.runs));
+                ui.label(ratio(a.mean_ratio));
+                ui.label(ratio(a.worst_ratio));
+                ui.label(format!("{:.2}", a.mean_ms));
+                ui.label(a.epochs_to_best.map_or_else(|| "—".to_string(), |e| format!("{e:.1}")));
+                ui.end_row();
+            }
+        });
+    }
+
+    fn convergence(ui: &mut egui::Ui, c: &Comparison) {
+        ui.label("Mean best-so-far cost per epoch");
+        Plot::new("compare_convergence")
+            .height(220.0)
+            .legend(Legend::default())
+            .x_axis_label("epoch")
+            .y_axis_label("mean best-so-far cost")
+            .allow_scroll(false)
+            .show(ui, |p| {
+                for (alg, points) in curves(c) {
+                    p.line(Line::new(alg.label(), PlotPoints::from(points)).color(colour(alg)).width(2.0));
+                }
+            });
     }
 
     fn table(ui: &mut egui::Ui, results: &[(Algorithm, Experiment)]) {
@@ -211,7 +367,6 @@ impl ExperimentsPanel {
         let bins = 12usize;
         let width = ((hi - lo) / bins as f64).max(1e-3);
         ui.label("Histogram of route costs");
-        let colors = [egui::Color32::from_rgb(230, 97, 0), egui::Color32::from_rgb(20, 110, 220)];
         let mut charts = Vec::new();
         for (i, (alg, e)) in results.iter().enumerate() {
             let mut counts = vec![0usize; bins];
@@ -228,7 +383,7 @@ impl ExperimentsPanel {
                     Bar::new(x, n as f64).width(width / k * 0.9)
                 })
                 .collect();
-            charts.push(BarChart::new(alg.label(), bars).color(colors[i % 2]));
+            charts.push(BarChart::new(alg.label(), bars).color(colour(*alg)));
         }
         Plot::new("cost_histogram")
             .height(180.0)

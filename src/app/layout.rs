@@ -99,7 +99,7 @@ impl App {
             }
             Tab::Experiments => {
                 egui::ScrollArea::vertical().show(ui, |ui| {
-                    cmds.extend(r.panels.experiments.ui(ui, &mut s.batch, r.batch.state(), s.params.algorithm));
+                    cmds.extend(r.panels.experiments.ui(ui, &mut s.batch, r.batch.state()));
                 });
             }
             Tab::Robot => cmds.extend(r.nav.ui(ui).map(Command::Nav)),

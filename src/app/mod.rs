@@ -353,6 +353,12 @@ impl App {
         match cmd {
             BatchCommand::Runs(n) => s.batch.runs = n.max(1),
             BatchCommand::Run(algorithms) => r.batch.start(&r.ctx, r.doc.map(), &s.params, &s.batch, algorithms),
+            BatchCommand::Algorithms(mut algorithms) => {
+                algorithms.sort_by_key(|a| crate::aco::Algorithm::ALL.iter().position(|b| b == a));
+                algorithms.dedup();
+                s.batch.algorithms = algorithms;
+            }
+            BatchCommand::Compare => r.batch.start_compare(&r.ctx, r.doc.map(), &s.params, &s.batch),
             BatchCommand::Cancel => r.batch.cancel(),
             BatchCommand::ExportDialog { json } => {
                 let (name, filter, ext) =

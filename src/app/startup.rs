@@ -10,6 +10,7 @@
 //! | `ACOTC_AUTORUN=exp1\|exp2\|exp3a\|exp3b\|exp3c` | load that preset and run it |
 //! | `ACOTC_PLAY=1` | animate the ants once the run ends |
 //! | `ACOTC_BATCH=N` | run an N-run SACO vs SACOdm batch (shows the Experiments tab) |
+//! | `ACOTC_COMPARE=N` | compare all four algorithms, N runs each at their recommended settings (shows the Experiments tab) |
 //! | `ACOTC_AUTONAV=sim` | a simulated navigation at `ACOTC_NAV_SPEED`× real time (default 4), with an obstacle hidden half-way along the shortest route |
 //! | `ACOTC_FRAME_LOG=1` | redraw continuously, frame statistics on stderr (`=count`: without redrawing, to count the frames drawn) |
 
@@ -53,6 +54,12 @@ pub fn commands(var: impl Fn(&str) -> Option<String>) -> Vec<Command> {
     if let Some(runs) = var("ACOTC_BATCH").and_then(|n| n.parse::<usize>().ok()).filter(|&n| n > 0) {
         cmds.push(BatchCommand::Runs(runs).into());
         cmds.push(BatchCommand::Run(vec![Algorithm::Saco, Algorithm::Sacodm]).into());
+        cmds.push(ViewCommand::Tab(Tab::Experiments).into());
+    }
+    if let Some(runs) = var("ACOTC_COMPARE").and_then(|n| n.parse::<usize>().ok()).filter(|&n| n > 0) {
+        cmds.push(BatchCommand::Runs(runs).into());
+        cmds.push(BatchCommand::Algorithms(Algorithm::ALL.to_vec()).into());
+        cmds.push(BatchCommand::Compare.into());
         cmds.push(ViewCommand::Tab(Tab::Experiments).into());
     }
     if var("ACOTC_AUTONAV").as_deref() == Some("sim") {
@@ -115,5 +122,20 @@ mod tests {
         assert_eq!(cmds[0], Command::Batch(BatchCommand::Runs(5)));
         assert_eq!(cmds[1], Command::Batch(BatchCommand::Run(vec![Algorithm::Saco, Algorithm::Sacodm])));
         assert!(with(&[("ACOTC_BATCH", "0")]).is_empty());
+    }
+
+    #[test]
+    fn a_comparison_ticks_every_algorithm_then_runs() {
+        let cmds = with(&[("ACOTC_COMPARE", "4")]);
+        assert_eq!(
+            cmds,
+            vec![
+                Command::Batch(BatchCommand::Runs(4)),
+                Command::Batch(BatchCommand::Algorithms(Algorithm::ALL.to_vec())),
+                Command::Batch(BatchCommand::Compare),
+                Command::View(ViewCommand::Tab(Tab::Experiments)),
+            ]
+        );
+        assert!(with(&[("ACOTC_COMPARE", "x")]).is_empty());
     }
 }

@@ -17,6 +17,7 @@ pub const SNAPSHOT_PERIOD: Duration = Duration::from_millis(100);
 
 use crate::aco::{Algorithm, Colony, Control, EpochRecord, Observer, Params, PlanError, RunResult};
 use crate::baseline::{self, Optimal};
+use crate::compare::{self, CompareOptions, Comparison};
 use crate::experiment::{self, Experiment, Progress, RunSummary, SeededRng};
 use crate::map::{CSpace, GridMap};
 
@@ -54,6 +55,8 @@ pub enum Msg {
     ExpProgress(u64, usize, usize),
     /// The batch finished (possibly cancelled: then it holds the finished runs).
     ExpDone(u64, Box<Result<Vec<(Algorithm, Experiment)>, String>>),
+    /// The comparison finished (possibly cancelled: then it holds the finished runs).
+    CompareDone(u64, Box<Result<Comparison, String>>),
 }
 
 /// Sends every epoch and stops when asked.
@@ -244,6 +247,27 @@ pub fn spawn_batch(ctx: egui::Context, job: BatchJob, tx: Sender<Msg>, cancel: A
             None => Ok(out),
         };
         let _ = tx.send(Msg::ExpDone(generation, Box::new(result)));
+        ctx.request_repaint();
+    });
+}
+
+/// Starts a comparison of colonies on its own thread (which runs `options.jobs` threads of its
+/// own), reporting every finished run as progress.
+pub fn spawn_compare(
+    ctx: egui::Context,
+    map: GridMap,
+    options: CompareOptions,
+    tx: Sender<Msg>,
+    cancel: Arc<AtomicBool>,
+    generation: u64,
+) {
+    std::thread::spawn(move || {
+        let on_run = |done: usize, total: usize, _: Algorithm, _: &compare::CompareRun| {
+            let _ = tx.send(Msg::ExpProgress(generation, done, total));
+            ctx.request_repaint();
+        };
+        let result = compare::compare(&map, &options, on_run, || cancel.load(Ordering::Relaxed));
+        let _ = tx.send(Msg::CompareDone(generation, Box::new(result.map_err(|e| e.to_string()))));
         ctx.request_repaint();
     });
 }
