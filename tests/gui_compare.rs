@@ -1,0 +1,107 @@
+//! The Experiments tab's comparison of colonies, driven through egui_kittest: tick algorithms,
+//! compare on a small map, read the table and the curves, cancel a long comparison.
+
+use std::time::{Duration, Instant};
+
+use acotc::aco::Algorithm;
+use acotc::app::{App, BatchCommand, Command, FileCommand, Persisted};
+use egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+
+fn harness() -> Harness<'static, App> {
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 900.0))
+        .with_accessibility_check(false)
+        .with_max_steps(20)
+        .build_eframe(|cc| App::with_state(cc.egui_ctx.clone(), Persisted::default(), Vec::new()))
+}
+
+/// Steps until `done` holds (a hang guard, not a timing assertion).
+fn wait_until(h: &mut Harness<'static, App>, done: impl Fn(&App) -> bool) {
+    let t0 = Instant::now();
+    while !done(h.state()) {
+        assert!(t0.elapsed() < Duration::from_secs(120), "timed out");
+        h.step();
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    h.step();
+    h.step();
+}
+
+/// Text labels (not buttons, radios or check boxes) reading exactly `text`.
+fn labels(h: &Harness<'static, App>, text: &'static str) -> usize {
+    h.query_all_by_role_and_label(Role::Label, text).count()
+}
+
+fn open_experiments(h: &mut Harness<'static, App>) {
+    h.run_ok();
+    h.get_by_label("Experiments").click();
+    h.run_ok();
+}
+
+#[test]
+fn two_ticked_algorithms_give_two_table_rows_and_two_curves() {
+    let mut h = harness();
+    h.state_mut().apply(Command::File(FileCommand::New(16, 16)));
+    h.state_mut().apply(Command::Batch(BatchCommand::Runs(3)));
+    open_experiments(&mut h);
+    assert_eq!(h.state().state().batch.algorithms, Algorithm::ALL.to_vec(), "all four are ticked at first");
+    // Untick SACO and SACOdm: MMAS and ACS stay.
+    h.get_by_role_and_label(Role::CheckBox, "SACO").click();
+    h.run_ok();
+    h.get_by_role_and_label(Role::CheckBox, "SACOdm").click();
+    h.run_ok();
+    assert_eq!(h.state().state().batch.algorithms, [Algorithm::Mmas, Algorithm::Acs]);
+    let (mmas_before, acs_before) = (labels(&h, "MMAS"), labels(&h, "ACS"));
+
+    h.get_by_label("Compare").click();
+    h.step();
+    assert!(h.state().batch().is_running());
+    wait_until(&mut h, |a| !a.batch().is_running());
+    h.run_ok();
+
+    let c = h.state().batch().comparison().expect("the comparison finished");
+    let names: Vec<&str> = c.algorithms.iter().map(|a| a.algorithm.as_str()).collect();
+    assert_eq!(names, ["mmas", "acs"]);
+    assert!(c.algorithms.iter().all(|a| a.runs == 3 && a.success == 3), "free 16 × 16 map: every run arrives");
+    // The table: one row per algorithm, with its success count.
+    assert_eq!(labels(&h, "MMAS"), mmas_before + 1);
+    assert_eq!(labels(&h, "ACS"), acs_before + 1);
+    assert_eq!(labels(&h, "3 / 3"), 2);
+    assert!(h.query_by_label("Mean ratio").is_some() && h.query_by_label("Epochs to best").is_some());
+    assert!(h.query_by_label_contains("6 / 6 runs").is_some(), "the progress bar is full");
+    // The plot: two curves, one per algorithm, starting at epoch 1.
+    let curves = h.state().batch().curves();
+    assert_eq!(curves.iter().map(|(a, _)| *a).collect::<Vec<_>>(), [Algorithm::Mmas, Algorithm::Acs]);
+    for (a, points) in &curves {
+        assert!(!points.is_empty(), "{a}: an empty curve");
+        assert_eq!(points[0][0], 1.0);
+        assert!(points.windows(2).all(|w| w[1][1] <= w[0][1] + 1e-9), "{a}: a best-so-far mean rose");
+    }
+}
+
+#[test]
+fn cancel_keeps_the_finished_runs() {
+    let mut h = harness();
+    h.state_mut().apply(Command::Batch(BatchCommand::Runs(5000)));
+    h.state_mut().state_mut().batch.jobs = 1;
+    open_experiments(&mut h);
+    h.get_by_label("Compare").click();
+    h.step();
+    wait_until(&mut h, |a| a.batch().state().progress.0 >= 1);
+    assert!(h.state().batch().is_running(), "20 000 runs cannot all be done yet");
+    h.get_by_label("Cancel").click();
+    wait_until(&mut h, |a| !a.batch().is_running());
+    h.run_ok();
+
+    let state = h.state().batch().state();
+    assert!(state.cancelled);
+    assert!(state.error.is_none());
+    let c = h.state().batch().comparison().expect("the finished runs are kept");
+    let done: usize = c.algorithms.iter().map(|a| a.runs).sum();
+    assert!((1..4 * 5000).contains(&done), "{done} runs kept");
+    assert_eq!(c.algorithms.len(), 4, "every ticked algorithm has a row, even with no run");
+    assert!(h.query_by_label_contains("Cancelled").is_some());
+    assert!(h.query_by_label("Compare").is_some());
+}
