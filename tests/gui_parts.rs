@@ -152,3 +152,24 @@ fn ctrl_z_goes_through_the_document_and_a_step_colony_is_forgotten_on_an_edit() 
     h.run_ok();
     assert_eq!(h.state().status().message(), Some("nothing to undo"));
 }
+
+#[test]
+fn the_run_panel_shows_each_algorithms_own_parameters() {
+    use egui::accesskit::Role;
+    let mut h = harness(Vec::new());
+    h.run_ok();
+    let shown = |h: &Harness<'static, App>, name: &'static str| h.query_by_label(name).is_some();
+    h.get_by_role_and_label(Role::RadioButton, "MMAS").click();
+    h.run_ok();
+    assert_eq!(h.state().state().params.algorithm, Algorithm::Mmas);
+    assert!(shown(&h, "p_best") && shown(&h, "Restart after") && shown(&h, "β decay"));
+    assert!(!shown(&h, "q0") && !shown(&h, "Local ξ"));
+    assert!(shown(&h, "Local search"), "local search applies to every algorithm");
+    h.get_by_role_and_label(Role::RadioButton, "ACS").click();
+    h.run_ok();
+    assert_eq!(h.state().state().params.algorithm, Algorithm::Acs);
+    assert!(shown(&h, "q0") && shown(&h, "Local ξ") && !shown(&h, "p_best"));
+    h.get_by_role_and_label(Role::RadioButton, "SACO").click();
+    h.run_ok();
+    assert!(!shown(&h, "β decay") && !shown(&h, "q0") && !shown(&h, "p_best"), "SACO has no β to decay");
+}

@@ -1,7 +1,7 @@
 //! The run panel: algorithm, every parameter, presets, Run / Stop / Step, results and replay.
 
 use super::commands::{Command, PlanCommand};
-use crate::aco::{Algorithm, DistanceForm, EpochRecord, Params, Preset, RunResult, StopReason};
+use crate::aco::{Algorithm, DistanceForm, EpochRecord, MAX_LOCAL_SEARCH, Params, Preset, RunResult, StopReason};
 use crate::baseline::Optimal;
 
 /// A finished run as the window shows it.
@@ -59,17 +59,6 @@ fn stop_text(s: StopReason) -> &'static str {
     }
 }
 
-/// Tooltip for a preset.
-fn preset_tip(p: Preset) -> &'static str {
-    match p {
-        Preset::Exp1 => "Experiment 1: SACO in free space; 3 ants, 10 epochs, τ0 0.5, ρ 0.2, α 2",
-        Preset::Exp2 => "Experiment 2: SACOdm in free space; as Exp. 1 with β 1, γ 0",
-        Preset::Exp3a => "Experiment 3(a): SACO on the cluttered map; 3 ants, 20 epochs, ρ 0.2, α 2",
-        Preset::Exp3b => "Experiment 3(b): SACOdm; 3 ants, 15 epochs, ρ 0.2, α 2, β 1, γ 7",
-        Preset::Exp3c => "Experiment 3(c): SACOdm; 3 ants, 5 epochs, ρ 0.5, α 2, β 1, γ 1",
-    }
-}
-
 /// The button text of a preset.
 pub fn preset_label(p: Preset) -> &'static str {
     match p {
@@ -100,7 +89,7 @@ impl RunPanel {
         ui.heading("Planner");
         ui.horizontal_wrapped(|ui| {
             for p in Preset::ALL {
-                if ui.button(preset_label(p)).on_hover_text(preset_tip(p)).clicked() {
+                if ui.button(preset_label(p)).on_hover_text(p.describe()).clicked() {
                     cmd = Some(Command::Plan(PlanCommand::Preset(p)));
                 }
             }
@@ -204,6 +193,7 @@ impl RunPanel {
                     }
                 });
                 let sacodm = params.algorithm != Algorithm::Saco;
+                let (mmas, acs) = (params.algorithm == Algorithm::Mmas, params.algorithm == Algorithm::Acs);
                 egui::Grid::new("params").num_columns(2).spacing([8.0, 4.0]).show(ui, |ui| {
                     ui.label("Ants").on_hover_text("Ants per epoch");
                     ui.add(egui::DragValue::new(&mut params.ants).range(1..=10_000));
@@ -220,12 +210,39 @@ impl RunPanel {
                     ui.label("α").on_hover_text("Pheromone gain (eq. 7)");
                     ui.add(egui::DragValue::new(&mut params.alpha).range(0.0..=20.0).speed(0.05));
                     ui.end_row();
-                    ui.label("β").on_hover_text("Distance influence (eq. 10); SACOdm only");
+                    ui.label("β").on_hover_text("Distance influence (eq. 10); not in SACO");
                     ui.add_enabled(sacodm, egui::DragValue::new(&mut params.beta).range(0.0..=20.0).speed(0.05));
                     ui.end_row();
-                    ui.label("γ").on_hover_text("Memory: visited nodes kept as obstacles; SACOdm only");
+                    if sacodm {
+                        ui.label("β decay").on_hover_text(
+                            "The paper's proposal (§6): β shrinks by this share every epoch, β·(1 − decay)^epoch; 0 keeps β",
+                        );
+                        ui.add(egui::DragValue::new(&mut params.beta_decay).range(0.0..=0.99).speed(0.005));
+                        ui.end_row();
+                    }
+                    ui.label("γ").on_hover_text("Memory: visited nodes kept as obstacles; not in SACO");
                     ui.add_enabled(sacodm, egui::DragValue::new(&mut params.gamma).range(0..=1000));
                     ui.end_row();
+                    if mmas {
+                        ui.label("p_best").on_hover_text(
+                            "MMAS: chance that an ant rebuilds the best route when its pheromone is at τmax; sets τmin",
+                        );
+                        ui.add(egui::DragValue::new(&mut params.p_best).range(0.001..=0.999).speed(0.005));
+                        ui.end_row();
+                        ui.label("Restart after").on_hover_text(
+                            "MMAS: reset the pheromone to τmax after this many epochs without a better route (0 = only when converged)",
+                        );
+                        ui.add(egui::DragValue::new(&mut params.restart_after).range(0..=1_000_000).suffix(" epochs"));
+                        ui.end_row();
+                    }
+                    if acs {
+                        ui.label("q0").on_hover_text("ACS: probability of the greedy choice (the best τ^α·η move) at each step");
+                        ui.add(egui::Slider::new(&mut params.q0, 0.0..=1.0));
+                        ui.end_row();
+                        ui.label("Local ξ").on_hover_text("ACS: local evaporation while walking, τ ← (1 − ξ)·τ + ξ·τ0");
+                        ui.add(egui::Slider::new(&mut params.local_rho, 0.0..=1.0));
+                        ui.end_row();
+                    }
                     ui.label("STA k").on_hover_text("Tuning factor of the fuzzy cost's input MFs");
                     ui.add(egui::Slider::new(&mut params.k, 0.0..=1.0));
                     ui.end_row();
@@ -246,6 +263,16 @@ impl RunPanel {
                     ui.end_row();
                     ui.label("Seed").on_hover_text("The same seed gives the same run");
                     ui.add(egui::DragValue::new(seed));
+                    ui.end_row();
+                    ui.label("Local search").on_hover_text(
+                        "Straighten every route that arrived: the shortest route in a corridor of this radius around it (0 = off, as in the paper)",
+                    );
+                    ui.add(
+                        egui::DragValue::new(&mut params.local_search)
+                            .range(0..=MAX_LOCAL_SEARCH)
+                            .custom_formatter(|n, _| if n == 0.0 { "off".into() } else { format!("{n} cells") })
+                            .custom_parser(|t| if t.trim() == "off" { Some(0.0) } else { t.trim().trim_end_matches("cells").trim().parse().ok() }),
+                    );
                     ui.end_row();
                     ui.label("Max steps").on_hover_text("Step budget per ant; 0 = automatic");
                     ui.add(egui::DragValue::new(&mut params.max_steps).range(0..=100_000_000));
