@@ -12,7 +12,8 @@ use std::time::{Duration, Instant};
 use serde::{Deserialize, Serialize};
 
 use crate::aco::Params;
-use crate::map::{Cell, GridMap};
+use crate::map::{Cell, GridMap, cell_of_cm};
+use crate::robot::connect::{self, LinkSpec};
 use crate::robot::link::{Framed, RobotLink, mem_pair};
 use crate::robot::navigator::{NavConfig, NavEvent, NavReport, Navigator, Outcome};
 use crate::robot::serial::{self, PortInfo};
@@ -196,10 +197,6 @@ pub enum NavCommand {
     HideOnShortestRoute,
 }
 
-fn cell_of(x_cm: f64, y_cm: f64, cell_cm: f64) -> Cell {
-    ((x_cm / cell_cm).floor() as i32, (y_cm / cell_cm).floor() as i32)
-}
-
 impl NavPanel {
     fn push_log(&mut self, line: String) {
         let t = self.run.as_ref().map(|r| r.started.elapsed().as_secs_f64());
@@ -292,22 +289,12 @@ impl NavPanel {
                 (LinkKind::Serial, _) if path.is_empty() => (Err("no serial port chosen".into()), None),
                 (LinkKind::Serial, _) => {
                     send(NavMsg::Connecting(format!("opening {path} at {baud} baud…")));
-                    (
-                        serial::SerialTransport::open(&path, baud)
-                            .map(|t| Box::new(Framed::new(Box::new(t))) as Box<dyn RobotLink>)
-                            .map_err(|e| e.to_string()),
-                        None,
-                    )
+                    (connect::open(&LinkSpec::Serial { path, baud }).map_err(|e| e.to_string()), None)
                 }
                 (LinkKind::Ble, _) if name.is_empty() => (Err("no Bluetooth LE device chosen".into()), None),
                 (LinkKind::Ble, _) => {
                     send(NavMsg::Connecting(format!("connecting to {name} over Bluetooth LE…")));
-                    (
-                        ble::BleTransport::connect(&name)
-                            .map(|t| Box::new(Framed::new(Box::new(t))) as Box<dyn RobotLink>)
-                            .map_err(|e| e.to_string()),
-                        None,
-                    )
+                    (connect::open(&LinkSpec::Ble { name }).map_err(|e| e.to_string()), None)
                 }
                 (LinkKind::Simulated, None) => (Err("the simulated robot did not start".into()), None),
             };
@@ -504,7 +491,7 @@ impl NavPanel {
 
     /// The robot's cell, from its last pose.
     pub fn robot_cell(&self, cell_cm: f64) -> Option<Cell> {
-        self.run.as_ref()?.pose.map(|(x, y, _)| cell_of(x, y, cell_cm))
+        self.run.as_ref()?.pose.map(|(x, y, _)| cell_of_cm(x, y, cell_cm))
     }
 
     /// The current or last navigation's outcome, once it ended.
