@@ -5,10 +5,11 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use egui_plot::{Bar, BarChart, Legend, Line, Plot, PlotPoints};
+use egui_plot::{Bar, BarChart, GridInput, Legend, Line, Plot, PlotPoints};
 use serde::{Deserialize, Serialize};
 
 use super::commands::{BatchCommand, Command};
+use super::plots;
 use crate::aco::Algorithm;
 use crate::compare::Comparison;
 use crate::experiment::Experiment;
@@ -272,12 +273,14 @@ impl ExperimentsPanel {
                     .custom_parser(|t| if t.trim().starts_with("all") { Some(0.0) } else { t.trim().parse().ok() }),
             );
         });
-        ui.horizontal_wrapped(|ui| {
-            ui.label("Compare at");
-            ui.radio_value(&mut settings.recommended, true, "each one's recommended settings")
-                .on_hover_text("Every algorithm with its own recommended parameters (as `acotc compare`)");
-            ui.radio_value(&mut settings.recommended, false, "the Run panel's parameters")
-                .on_hover_text("One parameter set for all, the algorithm replaced by each");
+        ui.horizontal(|ui| {
+            ui.label("Compare with");
+            ui.vertical(|ui| {
+                ui.radio_value(&mut settings.recommended, true, "each one's recommended settings")
+                    .on_hover_text("Every algorithm with its own recommended parameters (as `acotc compare`)");
+                ui.radio_value(&mut settings.recommended, false, "the Run panel's parameters")
+                    .on_hover_text("One parameter set for all, the algorithm replaced by each");
+            });
         });
     }
 
@@ -311,15 +314,25 @@ impl ExperimentsPanel {
     }
 
     fn convergence(ui: &mut egui::Ui, c: &Comparison) {
-        ui.label("Mean best-so-far cost per epoch");
+        ui.label("Mean best-so-far cost per epoch (lower is better)");
+        let curves = curves(c);
+        let last = curves.iter().flat_map(|(_, p)| p.last()).map(|p| p[0]).fold(2.0, f64::max);
+        let height = 240.0;
+        // egui_plot fades out tick labels closer than about 60 px, so ask for fewer marks than fit.
+        let x_ticks = (ui.available_width() / 75.0).floor().max(2.0) as usize;
+        let y_ticks = (height / 45.0) as usize;
         Plot::new("compare_convergence")
-            .height(220.0)
-            .legend(Legend::default())
+            .height(height)
+            .legend(Legend::default().follow_insertion_order(true))
             .x_axis_label("epoch")
             .y_axis_label("mean best-so-far cost")
+            .include_x(1.0)
+            .include_x(last)
+            .x_grid_spacer(move |input: GridInput| plots::epoch_marks(input.bounds, x_ticks))
+            .y_grid_spacer(move |input: GridInput| plots::nice_marks(input.bounds, y_ticks, 1e-3))
             .allow_scroll(false)
             .show(ui, |p| {
-                for (alg, points) in curves(c) {
+                for (alg, points) in curves {
                     p.line(Line::new(alg.label(), PlotPoints::from(points)).color(colour(alg)).width(2.0));
                 }
             });
