@@ -240,7 +240,12 @@ fn experiment_batch_fills_the_table() {
     }
     h.get_by_label("Experiments").click();
     h.run_ok();
-    h.get_by_label("SACO vs SACOdm").click();
+    // SACO vs SACOdm: untick MMAS and ACS, then the paper's statistics of the two.
+    h.get_by_role_and_label(egui::accesskit::Role::CheckBox, "MMAS").click();
+    h.run_ok();
+    h.get_by_role_and_label(egui::accesskit::Role::CheckBox, "ACS").click();
+    h.run_ok();
+    h.get_by_label("Paper statistics").click();
     h.step();
     wait_until(&mut h, Duration::from_secs(60), |a| !a.batch().is_running());
     h.run_ok();
@@ -248,6 +253,7 @@ fn experiment_batch_fills_the_table() {
     assert!(h.query_by_label("Mean gap to optimum").is_some());
     assert!(h.query_by_label_contains("6 / 6 runs").is_some());
     assert!(h.query_all_by_label("3 / 3").count() == 2);
+    assert_eq!(h.state().batch().algorithms(), &[acotc::aco::Algorithm::Saco, acotc::aco::Algorithm::Sacodm]);
 
     let dir = tempfile::tempdir().expect("temp dir");
     let csv = dir.path().join("runs.csv");
