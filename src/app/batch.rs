@@ -109,7 +109,14 @@ impl BatchSession {
         }
         let runs = settings.runs.max(1);
         self.begin(runs * algorithms.len(), algorithms.clone());
-        let job = BatchJob { map: map.clone(), params: params.clone(), algorithms, seed: settings.seed, runs };
+        let job = BatchJob {
+            map: map.clone(),
+            params: params.clone(),
+            algorithms,
+            seed: settings.seed,
+            runs,
+            jobs: settings.threads(),
+        };
         worker::spawn_batch(ctx.clone(), job, self.tx.clone(), self.cancel.clone(), self.generation);
     }
 

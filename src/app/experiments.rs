@@ -12,7 +12,7 @@ use super::commands::{BatchCommand, Command};
 use super::plots;
 use crate::aco::Algorithm;
 use crate::compare::Comparison;
-use crate::experiment::Experiment;
+use crate::experiment::{self, Experiment};
 
 /// One colour per algorithm, in the order of [`Algorithm::ALL`] (distinct also for colour-blind
 /// eyes: orange, blue, bluish green, reddish purple).
@@ -25,9 +25,9 @@ pub fn colour(algorithm: Algorithm) -> egui::Color32 {
     }
 }
 
-/// The threads a comparison uses when the setting is 0: every core.
+/// The threads a job uses when the setting is 0: every core.
 pub fn all_cores() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
+    experiment::all_cores()
 }
 
 /// Batch settings that persist.
@@ -38,7 +38,7 @@ pub struct BatchSettings {
     pub runs: usize,
     /// First seed.
     pub seed: u64,
-    /// Threads of a comparison; 0 = every core.
+    /// Threads of a comparison or batch; 0 = every core.
     pub jobs: usize,
     /// The algorithms ticked for a comparison or batch, in the order of [`Algorithm::ALL`].
     pub algorithms: Vec<Algorithm>,
@@ -78,43 +78,6 @@ pub struct BatchState {
     pub error: Option<String>,
 }
 
-/// The results as CSV: one line per run.
-pub fn to_csv(results: &[(Algorithm, Experiment)]) -> String {
-    let mut s = String::from("algorithm,seed,cost,length,effort,fuzzy_weight,epochs_run,elapsed_ms,optimal\n");
-    for (alg, e) in results {
-        for r in &e.runs {
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{},{},{}",
-                alg.name(),
-                r.seed,
-                r.cost,
-                r.length,
-                r.effort,
-                r.fuzzy_weight,
-                r.epochs_run,
-                r.elapsed_ms,
-                r.optimal
-            );
-        }
-        for (seed, why) in &e.failures {
-            let _ = writeln!(s, "{},{seed},,,,,,,\"failed: {}\"", alg.name(), why.replace('"', "'"));
-        }
-    }
-    s
-}
-
-/// The results as JSON: `[{"algorithm": …, "experiment": …}, …]`.
-pub fn to_json(results: &[(Algorithm, Experiment)]) -> String {
-    #[derive(Serialize)]
-    struct Entry<'a> {
-        algorithm: Algorithm,
-        experiment: &'a Experiment,
-    }
-    let v: Vec<Entry<'_>> = results.iter().map(|(a, e)| Entry { algorithm: *a, experiment: e }).collect();
-    serde_json::to_string_pretty(&v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
-}
-
 /// A comparison as CSV: one line per run of every algorithm.
 pub fn comparison_csv(c: &Comparison) -> String {
     let mut s = String::from("algorithm,run,seed,length,cost,ratio,elapsed_ms,epochs_run,epochs_to_best,error\n");
@@ -149,8 +112,8 @@ pub fn export(state: &BatchState, path: &Path) -> Result<(), String> {
     let text = match (&state.comparison, json) {
         (Some(c), true) => serde_json::to_string_pretty(c).map_err(|e| e.to_string())?,
         (Some(c), false) => comparison_csv(c),
-        (None, true) => to_json(&state.results),
-        (None, false) => to_csv(&state.results),
+        (None, true) => experiment::to_json(&state.results),
+        (None, false) => experiment::to_csv(&state.results),
     };
     crate::map::formats::write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())
 }
@@ -192,7 +155,7 @@ impl ExperimentsPanel {
             }
             if ui
                 .add_enabled(idle && any, egui::Button::new("Paper statistics"))
-                .on_hover_text("Run each ticked algorithm with the Run panel's parameters (one thread): the paper's statistics table and a cost histogram")
+                .on_hover_text("Run each ticked algorithm with the Run panel's parameters: the paper's statistics table and a cost histogram")
                 .clicked()
             {
                 cmd = Some(Command::Batch(BatchCommand::Run(settings.algorithms.clone())));
@@ -264,7 +227,7 @@ impl ExperimentsPanel {
             ui.add(egui::DragValue::new(&mut settings.runs).range(1..=10_000));
             ui.label("First seed").on_hover_text("Run i of every algorithm uses seed first + i");
             ui.add(egui::DragValue::new(&mut settings.seed));
-            ui.label("Jobs").on_hover_text("Threads of a comparison; the results are the same for any number");
+            ui.label("Jobs").on_hover_text("Threads; the results (not the times) are the same for any number");
             let cores = all_cores();
             ui.add(
                 egui::DragValue::new(&mut settings.jobs)

@@ -211,6 +211,8 @@ pub struct BatchJob {
     pub seed: u64,
     /// Runs per algorithm.
     pub runs: usize,
+    /// Threads.
+    pub jobs: usize,
 }
 
 /// Starts an experiment batch on its own thread.
@@ -234,7 +236,7 @@ pub fn spawn_batch(ctx: egui::Context, job: BatchJob, tx: Sender<Msg>, cancel: A
                 offset: i * job.runs,
                 total,
             };
-            match experiment::run_experiment(&job.map, &params, job.seed, job.runs, &mut progress) {
+            match experiment::run_experiment_jobs(&job.map, &params, job.seed, job.runs, job.jobs, &mut progress) {
                 Ok(e) => out.push((alg, e)),
                 Err(e) => {
                     error = Some(format!("{}: {e}", alg.name()));
