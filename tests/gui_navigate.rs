@@ -106,3 +106,26 @@ fn an_obstacle_dropped_during_navigation_forces_a_replan() {
     wait_until(&mut h, Duration::from_secs(20), "the end", |a| a.robot().outcome().is_some());
     assert!(matches!(h.state().robot().outcome(), Some(Outcome::Cancelled | Outcome::Reached)));
 }
+
+#[test]
+fn a_fault_chosen_in_the_chooser_reaches_the_simulated_robot_and_the_host_recovers() {
+    let mut h = harness(20.0);
+    h.get_by_label("Navigate…").click();
+    h.run_ok();
+    h.get_by_label("Simulated").click();
+    h.run_ok();
+    assert!(h.query_by_label("Fault").is_some());
+    h.get_by_value("none").click();
+    h.run_ok();
+    h.get_by_label("reset").click();
+    h.run_ok();
+    let faults = &h.state().state().nav.faults;
+    assert_eq!(faults.kind, Some(acotc::robot::sim::FaultKind::Reset));
+    assert!(h.query_by_label(acotc::robot::sim::FaultKind::Reset.describe()).is_some(), "the fault is described");
+    h.get_by_label("Connect and navigate").click();
+    h.step();
+    wait_until(&mut h, Duration::from_secs(120), "the navigation to end", |a| a.robot().outcome().is_some());
+    let log = h.state().robot().log.join("\n");
+    assert!(log.contains("the robot reset"), "the simulated robot reset after 2 waypoints; log:\n{log}");
+    assert_eq!(h.state().robot().outcome(), Some(&Outcome::Reached), "log:\n{log}");
+}

@@ -17,7 +17,7 @@ use crate::robot::connect::{self, LinkSpec};
 use crate::robot::link::{Framed, RobotLink, mem_pair};
 use crate::robot::navigator::{NavConfig, NavEvent, NavReport, Navigator, Outcome};
 use crate::robot::serial::{self, PortInfo};
-use crate::robot::sim::{self, SimConfig, SimHandle};
+use crate::robot::sim::{self, FaultKind, FaultPlan, SimConfig, SimHandle};
 use crate::robot::{ble, protocol::RobotState};
 
 /// How long a BLE scan listens (the start-up has its own 3 s deadline).
@@ -53,6 +53,9 @@ pub struct NavSettings {
     pub ble_name: String,
     /// Simulated seconds per real second.
     pub time_scale: f64,
+    /// The simulated robot's fault injection (for this session only: not remembered).
+    #[serde(skip)]
+    pub faults: FaultPlan,
 }
 
 impl Default for NavSettings {
@@ -63,6 +66,7 @@ impl Default for NavSettings {
             baud: serial::DEFAULT_BAUD,
             ble_name: String::new(),
             time_scale: 1.0,
+            faults: FaultPlan::default(),
         }
     }
 }
@@ -197,6 +201,43 @@ pub enum NavCommand {
     HideOnShortestRoute,
 }
 
+/// The simulated robot's fault: which one (each described in its tool tip) and its numbers.
+fn fault_menu(ui: &mut egui::Ui, f: &mut FaultPlan) {
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Fault").on_hover_text("Inject a link or robot fault, to watch the host recover");
+        egui::ComboBox::from_id_salt("sim_fault").selected_text(f.kind.map_or("none", FaultKind::name)).show_ui(
+            ui,
+            |ui| {
+                ui.selectable_value(&mut f.kind, None, "none").on_hover_text("A faultless robot and radio");
+                for k in FaultKind::ALL {
+                    ui.selectable_value(&mut f.kind, Some(k), k.name()).on_hover_text(k.describe());
+                }
+            },
+        );
+        match f.kind {
+            None => {}
+            Some(FaultKind::Corrupt | FaultKind::Drop | FaultKind::Garbage) => {
+                ui.add(egui::Slider::new(&mut f.rate, 0.0..=1.0).text("rate"));
+            }
+            Some(k) => {
+                ui.add(egui::DragValue::new(&mut f.after).range(0..=1000).prefix("after ").suffix(" waypoints"));
+                if k == FaultKind::Disconnect {
+                    ui.add(
+                        egui::DragValue::new(&mut f.duration_s)
+                            .range(0.0..=60.0)
+                            .speed(0.1)
+                            .prefix("for ")
+                            .suffix(" s"),
+                    );
+                }
+            }
+        }
+    });
+    if let Some(k) = f.kind {
+        ui.weak(k.describe());
+    }
+}
+
 impl NavPanel {
     fn push_log(&mut self, line: String) {
         let t = self.run.as_ref().map(|r| r.started.elapsed().as_secs_f64());
@@ -268,6 +309,7 @@ impl NavPanel {
             cfg.start = map.start();
             cfg.time_scale = s.time_scale.clamp(0.1, 100.0);
             cfg.seed = seed;
+            cfg.faults = s.faults.clone();
             let (host, robot) = mem_pair();
             let (handle, _join) = sim::spawn(cfg, Box::new(robot));
             sim_handle = Some(handle.clone());
@@ -548,6 +590,7 @@ impl NavPanel {
                             ui.label("Speed");
                             ui.add(egui::Slider::new(&mut s.time_scale, 0.5..=20.0).logarithmic(true).suffix("× real time"));
                         });
+                        fault_menu(ui, &mut s.faults);
                         ui.label(format!(
                             "Hidden obstacles: {} (in the robot's world, not on the planner's map). Click the map to place or remove one.",
                             self.hidden.len()
