@@ -25,11 +25,6 @@ pub fn colour(algorithm: Algorithm) -> egui::Color32 {
     }
 }
 
-/// The threads a job uses when the setting is 0: every core.
-pub fn all_cores() -> usize {
-    experiment::all_cores()
-}
-
 /// Batch settings that persist.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(default)]
@@ -55,7 +50,7 @@ impl Default for BatchSettings {
 impl BatchSettings {
     /// The threads to use: `jobs`, or every core when it is 0.
     pub fn threads(&self) -> usize {
-        if self.jobs == 0 { all_cores() } else { self.jobs }
+        if self.jobs == 0 { experiment::all_cores() } else { self.jobs }
     }
 }
 
@@ -228,7 +223,7 @@ impl ExperimentsPanel {
             ui.label("First seed").on_hover_text("Run i of every algorithm uses seed first + i");
             ui.add(egui::DragValue::new(&mut settings.seed));
             ui.label("Jobs").on_hover_text("Threads; the results (not the times) are the same for any number");
-            let cores = all_cores();
+            let cores = experiment::all_cores();
             ui.add(
                 egui::DragValue::new(&mut settings.jobs)
                     .range(0..=256)

@@ -4,7 +4,7 @@
 //! [`App`] keeps what persists between sessions ([`Persisted`]) apart from what lives only while
 //! the window is open ([`Runtime`]). That is split by responsibility: the map [`Document`] (map,
 //! C-space, undo/redo, unsaved changes, saving), the [`PlanningSession`] (run, stop, step, replay,
-//! animation), the [`BatchSession`] (experiment batches, one result per algorithm), the robot's
+//! animation), the [`BatchSession`] (comparisons of colonies and experiment batches), the robot's
 //! [`NavPanel`], the [`Canvas`] and the [`StatusBar`]. Panels draw themselves and return a
 //! [`Command`]; keyboard input ([`input`]) and start-up hooks ([`startup`]) produce the same
 //! commands, which the app routes to those parts after layout.
