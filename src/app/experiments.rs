@@ -5,13 +5,14 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use egui_plot::{Bar, BarChart, Legend, Line, Plot, PlotPoints};
+use egui_plot::{Bar, BarChart, GridInput, Legend, Line, Plot, PlotPoints};
 use serde::{Deserialize, Serialize};
 
 use super::commands::{BatchCommand, Command};
+use super::plots;
 use crate::aco::Algorithm;
 use crate::compare::Comparison;
-use crate::experiment::Experiment;
+use crate::experiment::{self, Experiment};
 
 /// One colour per algorithm, in the order of [`Algorithm::ALL`] (distinct also for colour-blind
 /// eyes: orange, blue, bluish green, reddish purple).
@@ -24,11 +25,6 @@ pub fn colour(algorithm: Algorithm) -> egui::Color32 {
     }
 }
 
-/// The threads a comparison uses when the setting is 0: every core.
-pub fn all_cores() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
-}
-
 /// Batch settings that persist.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(default)]
@@ -37,7 +33,7 @@ pub struct BatchSettings {
     pub runs: usize,
     /// First seed.
     pub seed: u64,
-    /// Threads of a comparison; 0 = every core.
+    /// Threads of a comparison or batch; 0 = every core.
     pub jobs: usize,
     /// The algorithms ticked for a comparison or batch, in the order of [`Algorithm::ALL`].
     pub algorithms: Vec<Algorithm>,
@@ -54,7 +50,7 @@ impl Default for BatchSettings {
 impl BatchSettings {
     /// The threads to use: `jobs`, or every core when it is 0.
     pub fn threads(&self) -> usize {
-        if self.jobs == 0 { all_cores() } else { self.jobs }
+        if self.jobs == 0 { experiment::all_cores() } else { self.jobs }
     }
 }
 
@@ -75,43 +71,6 @@ pub struct BatchState {
     pub cancelled: bool,
     /// The error that ended the batch.
     pub error: Option<String>,
-}
-
-/// The results as CSV: one line per run.
-pub fn to_csv(results: &[(Algorithm, Experiment)]) -> String {
-    let mut s = String::from("algorithm,seed,cost,length,effort,fuzzy_weight,epochs_run,elapsed_ms,optimal\n");
-    for (alg, e) in results {
-        for r in &e.runs {
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{},{},{}",
-                alg.name(),
-                r.seed,
-                r.cost,
-                r.length,
-                r.effort,
-                r.fuzzy_weight,
-                r.epochs_run,
-                r.elapsed_ms,
-                r.optimal
-            );
-        }
-        for (seed, why) in &e.failures {
-            let _ = writeln!(s, "{},{seed},,,,,,,\"failed: {}\"", alg.name(), why.replace('"', "'"));
-        }
-    }
-    s
-}
-
-/// The results as JSON: `[{"algorithm": …, "experiment": …}, …]`.
-pub fn to_json(results: &[(Algorithm, Experiment)]) -> String {
-    #[derive(Serialize)]
-    struct Entry<'a> {
-        algorithm: Algorithm,
-        experiment: &'a Experiment,
-    }
-    let v: Vec<Entry<'_>> = results.iter().map(|(a, e)| Entry { algorithm: *a, experiment: e }).collect();
-    serde_json::to_string_pretty(&v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
 }
 
 /// A comparison as CSV: one line per run of every algorithm.
@@ -148,8 +107,8 @@ pub fn export(state: &BatchState, path: &Path) -> Result<(), String> {
     let text = match (&state.comparison, json) {
         (Some(c), true) => serde_json::to_string_pretty(c).map_err(|e| e.to_string())?,
         (Some(c), false) => comparison_csv(c),
-        (None, true) => to_json(&state.results),
-        (None, false) => to_csv(&state.results),
+        (None, true) => experiment::to_json(&state.results),
+        (None, false) => experiment::to_csv(&state.results),
     };
     crate::map::formats::write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())
 }
@@ -191,7 +150,7 @@ impl ExperimentsPanel {
             }
             if ui
                 .add_enabled(idle && any, egui::Button::new("Paper statistics"))
-                .on_hover_text("Run each ticked algorithm with the Run panel's parameters (one thread): the paper's statistics table and a cost histogram")
+                .on_hover_text("Run each ticked algorithm with the Run panel's parameters: the paper's statistics table and a cost histogram")
                 .clicked()
             {
                 cmd = Some(Command::Batch(BatchCommand::Run(settings.algorithms.clone())));
@@ -263,8 +222,8 @@ impl ExperimentsPanel {
             ui.add(egui::DragValue::new(&mut settings.runs).range(1..=10_000));
             ui.label("First seed").on_hover_text("Run i of every algorithm uses seed first + i");
             ui.add(egui::DragValue::new(&mut settings.seed));
-            ui.label("Jobs").on_hover_text("Threads of a comparison; the results are the same for any number");
-            let cores = all_cores();
+            ui.label("Jobs").on_hover_text("Threads; the results (not the times) are the same for any number");
+            let cores = experiment::all_cores();
             ui.add(
                 egui::DragValue::new(&mut settings.jobs)
                     .range(0..=256)
@@ -272,12 +231,14 @@ impl ExperimentsPanel {
                     .custom_parser(|t| if t.trim().starts_with("all") { Some(0.0) } else { t.trim().parse().ok() }),
             );
         });
-        ui.horizontal_wrapped(|ui| {
-            ui.label("Compare at");
-            ui.radio_value(&mut settings.recommended, true, "each one's recommended settings")
-                .on_hover_text("Every algorithm with its own recommended parameters (as `acotc compare`)");
-            ui.radio_value(&mut settings.recommended, false, "the Run panel's parameters")
-                .on_hover_text("One parameter set for all, the algorithm replaced by each");
+        ui.horizontal(|ui| {
+            ui.label("Compare with");
+            ui.vertical(|ui| {
+                ui.radio_value(&mut settings.recommended, true, "each one's recommended settings")
+                    .on_hover_text("Every algorithm with its own recommended parameters (as `acotc compare`)");
+                ui.radio_value(&mut settings.recommended, false, "the Run panel's parameters")
+                    .on_hover_text("One parameter set for all, the algorithm replaced by each");
+            });
         });
     }
 
@@ -311,15 +272,25 @@ impl ExperimentsPanel {
     }
 
     fn convergence(ui: &mut egui::Ui, c: &Comparison) {
-        ui.label("Mean best-so-far cost per epoch");
+        ui.label("Mean best-so-far cost per epoch (lower is better)");
+        let curves = curves(c);
+        let last = curves.iter().flat_map(|(_, p)| p.last()).map(|p| p[0]).fold(2.0, f64::max);
+        let height = 240.0;
+        // egui_plot fades out tick labels closer than about 60 px, so ask for fewer marks than fit.
+        let x_ticks = (ui.available_width() / 75.0).floor().max(2.0) as usize;
+        let y_ticks = (height / 45.0) as usize;
         Plot::new("compare_convergence")
-            .height(220.0)
-            .legend(Legend::default())
+            .height(height)
+            .legend(Legend::default().follow_insertion_order(true))
             .x_axis_label("epoch")
             .y_axis_label("mean best-so-far cost")
+            .include_x(1.0)
+            .include_x(last)
+            .x_grid_spacer(move |input: GridInput| plots::epoch_marks(input.bounds, x_ticks))
+            .y_grid_spacer(move |input: GridInput| plots::nice_marks(input.bounds, y_ticks, 1e-3))
             .allow_scroll(false)
             .show(ui, |p| {
-                for (alg, points) in curves(c) {
+                for (alg, points) in curves {
                     p.line(Line::new(alg.label(), PlotPoints::from(points)).color(colour(alg)).width(2.0));
                 }
             });
