@@ -36,8 +36,15 @@ echo "|---|---|---|---|---|---|---|---|"
 for c in $CONFIGS; do
   for s in "${SETS[@]}"; do
     IFS='|' read -r name scen map extra <<<"$s"
+    if [ "$c" = saco ] && [ -n "$extra" ]; then
+      # SACO's pheromone-only random walk needs ~10^7 steps per ant on the 256²/512² maps.
+      echo "| $c | $name | — | not run: a pheromone-only random walk on this map size takes minutes per query | | | | |"
+      continue
+    fi
     # shellcheck disable=SC2086
-    $B scen "$scen" --map "$map" --json --quiet --jobs 1 $(opts "$c") $extra | python3 -c "
+    # One thread, so that the times are per query; the large budget's times are not a target.
+    jobs=1; [ "$c" = large ] && jobs=2
+    $B scen "$scen" --map "$map" --json --quiet --jobs $jobs $(opts "$c") $extra | python3 -c "
 import json, sys
 d = json.load(sys.stdin)
 med = d.get('median_query_ms', float('nan'))
