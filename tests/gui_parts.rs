@@ -173,3 +173,18 @@ fn the_run_panel_shows_each_algorithms_own_parameters() {
     h.run_ok();
     assert!(!shown(&h, "β decay") && !shown(&h, "q0") && !shown(&h, "p_best"), "SACO has no β to decay");
 }
+
+#[test]
+fn a_fresh_window_runs_the_recommended_colony_and_the_button_restores_it() {
+    let mut h = harness(Vec::new());
+    h.run_ok();
+    assert_eq!(h.state().state().params, acotc::aco::Params::default(), "Run uses the defaults on a fresh start");
+    assert_eq!(h.state().state().params.algorithm, Algorithm::Mmas);
+    h.get_by_label("Exp 1").click();
+    h.run_ok();
+    assert_eq!(h.state().state().params, Preset::Exp1.params());
+    h.get_by_label("Recommended").click();
+    h.run_ok();
+    // Exp. 1 chose SACO: its recommended settings now.
+    assert_eq!(h.state().state().params, acotc::aco::Params::recommended(Algorithm::Saco));
+}

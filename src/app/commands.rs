@@ -117,6 +117,8 @@ pub enum FileCommand {
 pub enum PlanCommand {
     /// Load one of the paper's parameter presets.
     Preset(Preset),
+    /// Load the recommended settings of the chosen algorithm (`Params::recommended`).
+    Recommended,
     /// Start a run.
     Run,
     /// Stop the run.

@@ -327,6 +327,12 @@ impl App {
                 r.planning.forget_steps();
                 r.status.info(format!("preset {} loaded", run_panel::preset_label(p)));
             }
+            PlanCommand::Recommended => {
+                let algorithm = s.params.algorithm;
+                s.params = crate::aco::Params::recommended(algorithm);
+                r.planning.forget_steps();
+                r.status.info(format!("recommended settings of {} loaded", algorithm.label()));
+            }
             PlanCommand::Run | PlanCommand::Step => {
                 if !r.planning.is_running() {
                     r.status.clear();

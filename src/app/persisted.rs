@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 
 use super::{BatchSettings, EditorSettings, Layers, NavSettings};
-use crate::aco::{Params, Preset};
+use crate::aco::Params;
 
 /// The right-hand tabs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -61,7 +61,7 @@ impl Default for Persisted {
             map_text: String::new(),
             map_path: None,
             dirty: false,
-            params: Preset::Exp3b.params(),
+            params: Params::default(),
             seed: 1,
             layers: Layers::default(),
             editor: EditorSettings::default(),

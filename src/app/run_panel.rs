@@ -93,6 +93,13 @@ impl RunPanel {
                     cmd = Some(Command::Plan(PlanCommand::Preset(p)));
                 }
             }
+            if ui
+                .button("Recommended")
+                .on_hover_text("The chosen algorithm's recommended settings (what Run uses on a fresh start)")
+                .clicked()
+            {
+                cmd = Some(Command::Plan(PlanCommand::Recommended));
+            }
         });
         ui.add_space(6.0);
         ui.horizontal(|ui| {
