@@ -24,6 +24,18 @@ fn brute_free(m: &GridMap, r: f64) -> Vec<bool> {
         .collect()
 }
 
+#[test]
+fn distance_transform_inflation_matches_brute_force_at_the_awkward_radii() {
+    for (seed, (w, h)) in [(1u64, (9usize, 7usize)), (2, (13, 13)), (3, (20, 6)), (4, (5, 17))] {
+        let mut m = GridMap::new(w, h).expect("size");
+        m.randomize(0.15, seed);
+        for r in [0.0, 0.5, 1.0, 1.42, 2.0, 2.5, 2.9999, 3.0, 3.61, 4.5] {
+            let cs = CSpace::with_radius(&m, r);
+            assert_eq!(cs.free_mask(), brute_free(&m, r).as_slice(), "{w}×{h} seed {seed} radius {r}");
+        }
+    }
+}
+
 fn arb_map() -> impl Strategy<Value = GridMap> {
     (2usize..14, 2usize..14, 0.0f64..0.3, any::<u64>()).prop_map(|(w, h, density, seed)| {
         let mut m = GridMap::new(w, h).expect("size");

@@ -344,37 +344,6 @@ mod tests {
         assert!(!CSpace::with_radius(&m, 1.0).is_free((5, 5)));
     }
 
-    /// The inflation by brute force: every obstacle's disc and every off-map cell within the radius.
-    fn brute_free(m: &GridMap, r: f64) -> Vec<bool> {
-        let (w, h) = (m.width() as i32, m.height() as i32);
-        let k = r.floor() as i32;
-        (0..m.len())
-            .map(|i| {
-                let (x, y) = m.cell(i);
-                (-k..=k).all(|dy| {
-                    (-k..=k).all(|dx| {
-                        let inside = f64::from(dx * dx + dy * dy) <= r * r + 1e-9;
-                        let (nx, ny) = (x + dx, y + dy);
-                        let on = nx >= 0 && ny >= 0 && nx < w && ny < h;
-                        !inside || (on && !m.is_obstacle((nx, ny)))
-                    })
-                })
-            })
-            .collect()
-    }
-
-    #[test]
-    fn distance_transform_inflation_matches_brute_force() {
-        for (seed, (w, h)) in [(1u64, (9usize, 7usize)), (2, (13, 13)), (3, (20, 6)), (4, (5, 17))] {
-            let mut m = GridMap::new(w, h).expect("size");
-            m.randomize(0.15, seed);
-            for r in [0.0, 0.5, 1.0, 1.42, 2.0, 2.5, 2.9999, 3.0, 3.61, 4.5] {
-                let cs = CSpace::with_radius(&m, r);
-                assert_eq!(cs.free_mask(), brute_free(&m, r).as_slice(), "{w}×{h} seed {seed} radius {r}");
-            }
-        }
-    }
-
     #[test]
     fn huge_radius_blocks_everything_without_looping() {
         let mut m = GridMap::new(50, 50).expect("size");
