@@ -208,11 +208,7 @@ impl Colony {
         let gamma = p.effective_gamma();
         let free_cells = self.cs.free_mask().iter().filter(|&&f| f).count();
         let budget = if p.max_steps > 0 { p.max_steps } else { (100 * free_cells).max(10_000) };
-        let d0 = {
-            // Kept as sqrt(dx² + dy²) (exact for cells), so the paper presets' runs do not move.
-            let (dx, dy) = (f64::from(start.0 - target.0), f64::from(start.1 - target.1));
-            (dx * dx + dy * dy).sqrt()
-        };
+        let d0 = crate::map::distance(start, target);
         let (s, t) = (self.map.index(start), self.map.index(target));
         self.paths.resize_with(p.ants, Vec::new);
 
