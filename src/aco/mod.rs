@@ -27,7 +27,8 @@ mod walk;
 
 pub use colony::{Colony, TAU_FLOOR};
 pub use params::{
-    Algorithm, CONVERGED_SHARE, Convergence, DETOUR_SIGMA, DistanceForm, MAX_LOCAL_SEARCH, Params, Preset,
+    Algorithm, CONVERGED_SHARE, Convergence, DETOUR_SIGMA, DistanceForm, MAX_ESCAPE_SCALE, MAX_LOCAL_SEARCH, Params,
+    Preset,
 };
 
 use rand::Rng;

@@ -186,10 +186,14 @@ pub struct Params {
     /// visited nodes stay marked, dead ends step back); an ant over budget fails.
     pub max_steps: usize,
     /// Steps after which a walk that has not reached the target continues as a depth-first search
-    /// (the stagnation escape). 0 chooses: with a distance influence (β > 0), 20 × (W + H) steps,
-    /// since a goal-directed ant that has not arrived by then is trapped in a pocket; without
-    /// one (SACO's random walk), half the step budget.
+    /// (the stagnation escape). 0 chooses: with a distance influence (β > 0),
+    /// [`Params::escape_scale`] × (W + H) steps, since a goal-directed ant that has not arrived by
+    /// then is trapped in a pocket; without one (SACO's random walk), half the step budget.
     pub escape_after: usize,
+    /// With `escape_after` = 0 and β > 0: the escape comes after `escape_scale × (W + H)` steps
+    /// (20 in the paper's presets; 8 in the recommended settings, measured faster at about the same
+    /// route quality: docs/BENCHMARKS.md). At least 1.
+    pub escape_scale: usize,
     /// Keep every ant's route in the per-epoch history (for replay and animation).
     pub keep_routes: bool,
     /// The paper's proposal (§6): the distance influence shrinks over the epochs,
@@ -245,6 +249,7 @@ impl Params {
             smooth: false,
             local_search: 4,
             convergence: Convergence::Pheromone,
+            escape_scale: 8,
             ..Preset::Exp3b.params()
         };
         match algorithm {
@@ -306,6 +311,9 @@ impl Params {
         {
             return bad("acceptable_cost", e.to_string(), "must be a number");
         }
+        if !(1..=MAX_ESCAPE_SCALE).contains(&self.escape_scale) {
+            return bad("escape_scale", self.escape_scale.to_string(), &format!("must lie in [1, {MAX_ESCAPE_SCALE}]"));
+        }
         if !(0.0..1.0).contains(&self.beta_decay) {
             return bad("beta_decay", self.beta_decay.to_string(), "must lie in [0, 1)");
         }
@@ -324,6 +332,9 @@ impl Params {
         Ok(())
     }
 }
+
+/// The largest [`Params::escape_scale`].
+pub const MAX_ESCAPE_SCALE: usize = 1000;
 
 /// The widest corridor [`Params::local_search`] accepts.
 pub const MAX_LOCAL_SEARCH: usize = 16;
@@ -404,6 +415,7 @@ impl Preset {
             restart_after: 0,
             local_search: 0,
             convergence: Convergence::SameRoute,
+            escape_scale: 20,
         }
     }
 }

@@ -45,7 +45,9 @@ impl Colony {
         let acs = self.params.algorithm == Algorithm::Acs;
         let mut result = Walk { reached: false, cancelled: false, escaped: false, steps: 0 };
         let escape_at = match self.params.escape_after {
-            0 if self.params.effective_beta() > 0.0 => (20 * (self.map.width() + self.map.height())).min(budget / 2),
+            0 if self.params.effective_beta() > 0.0 => {
+                (self.params.escape_scale * (self.map.width() + self.map.height())).min(budget / 2)
+            }
             0 => budget / 2,
             n => n.min(budget),
         };

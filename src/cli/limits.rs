@@ -104,6 +104,8 @@ pub const LOCAL_RHO: Limit = Limit::closed(0.0, 1.0, "");
 pub const P_BEST: Limit = Limit::closed(0.001, 0.999, "");
 /// MMAS restart patience (`--restart-after`).
 pub const RESTART_AFTER: Limit = Limit::closed(0.0, 100_000.0, "epochs");
+/// Escape after this many × (W + H) steps (`--escape-scale`).
+pub const ESCAPE_SCALE: Limit = Limit::closed(1.0, crate::aco::MAX_ESCAPE_SCALE as f64, "");
 /// Corridor local search radius (`--local-search`).
 pub const LOCAL_SEARCH: Limit = Limit::closed(0.0, crate::aco::MAX_LOCAL_SEARCH as f64, "cells");
 /// Seeded runs of `experiment` and `bench`.
@@ -180,7 +182,7 @@ parsers!(
     local_rho: LOCAL_RHO as f64, p_best: P_BEST as f64;
     ants: ANTS as usize, epochs: EPOCHS as usize, gamma: GAMMA as usize, max_steps: MAX_STEPS as usize,
     escape_after: ESCAPE_AFTER as usize, runs: RUNS as usize, restart_after: RESTART_AFTER as usize,
-    local_search: LOCAL_SEARCH as usize
+    local_search: LOCAL_SEARCH as usize, escape_scale: ESCAPE_SCALE as usize
 );
 
 #[cfg(test)]

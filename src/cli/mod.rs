@@ -168,6 +168,9 @@ pub struct AcoArgs {
     #[arg(long, value_parser = limits::restart_after, help = limits::RESTART_AFTER.help("MMAS: re-initialise the pheromone after this many epochs without a better route (0 = on convergence only)."))]
     /// MMAS restart patience.
     pub restart_after: Option<usize>,
+    /// Escape scale.
+    #[arg(long, value_parser = limits::escape_scale, help = limits::ESCAPE_SCALE.help("With --escape-after 0 and β > 0: a stuck ant finishes as a depth-first search after this many × (W + H) steps."))]
+    pub escape_scale: Option<usize>,
     #[arg(long, value_parser = limits::local_search, help = limits::LOCAL_SEARCH.help("Corridor local search radius (0 = off): each route is replaced by the shortest one within this distance of it (not in the paper)."))]
     /// Corridor local search radius.
     pub local_search: Option<usize>,
@@ -362,7 +365,7 @@ impl AcoArgs {
         }
         set!(ants => ants, epochs => epochs, tau0 => tau0, rho => rho, alpha => alpha, beta => beta,
              gamma => gamma, k => k, deposit => deposit, distance => distance, max_steps => max_steps,
-             escape_after => escape_after, beta_decay => beta_decay, q0 => q0, local_rho => local_rho,
+             escape_after => escape_after, escape_scale => escape_scale, beta_decay => beta_decay, q0 => q0, local_rho => local_rho,
              p_best => p_best, restart_after => restart_after, local_search => local_search,
              convergence => convergence);
         if self.epsilon.is_some() {
