@@ -2,7 +2,8 @@
 
 use std::io::Write;
 use std::path::PathBuf;
-use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Duration;
 
 use anyhow::anyhow;
@@ -103,8 +104,29 @@ pub struct SimRobotArgs {
     /// Seed for noise and faults.
     #[arg(long, default_value_t = 1, value_parser = limits::seed, help = format!("Seed for noise and faults. Accepted: {}.", limits::SEED_RANGE))]
     seed: u64,
+    /// Log every line received and sent on stderr.
+    #[arg(long)]
+    verbose: bool,
     #[command(flatten)]
     sim: SimOptions,
+}
+
+/// Ctrl-C (SIGINT, or Ctrl-C/Ctrl-Break on Windows) sets `cancel`: the navigator then answers the
+/// robot's next request with `STOP`, waits for it to confirm, and the command exits 130. A second
+/// Ctrl-C exits at once (130) without waiting for the robot.
+fn on_ctrl_c(cancel: Arc<AtomicBool>) {
+    let presses = AtomicUsize::new(0);
+    let installed = ctrlc::set_handler(move || {
+        if presses.fetch_add(1, Ordering::SeqCst) == 0 {
+            eprintln!("navigate: Ctrl-C: telling the robot to stop (press again to quit at once)");
+            cancel.store(true, Ordering::SeqCst);
+        } else {
+            std::process::exit(i32::from(crate::cli::exit_code(crate::error::ErrorKind::Cancelled)));
+        }
+    });
+    if let Err(e) = installed {
+        eprintln!("navigate: Ctrl-C will not stop the robot first: {e}");
+    }
 }
 
 fn open_link(spec: &str) -> Result<Box<dyn RobotLink>, Failure> {
@@ -135,6 +157,7 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
     };
     let navigator = Navigator::new(&map, &params, a.aco.seed, cfg).map_err(|e| Failure::new(e.kind(), e))?;
     let mut sim_thread = None;
+    let mut optimum_cm = None;
     let mut link: Box<dyn RobotLink> = if a.robot == "sim" {
         let world = match &a.world {
             Some(p) => {
@@ -155,6 +178,12 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
             }
             None => map.clone(),
         };
+        // The shortest route on the true world, for the robot's radius on the planner's map.
+        let mut truth = world.clone();
+        if truth.set_robot_radius(map.robot_radius()).is_ok() {
+            let best = crate::baseline::optimal(&crate::map::CSpace::new(&truth), map.start(), map.target());
+            optimum_cm = best.map(|b| b.length * map.cell_size_cm());
+        }
         let scfg = a.sim.config(world, map.start(), a.aco.seed, 20.0)?;
         let (host, robot) = mem_pair();
         sim_thread = Some(sim::spawn(scfg, Box::new(robot)));
@@ -165,9 +194,10 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
         }
         open_link(&a.robot)?
     };
-    let cancel = AtomicBool::new(false);
+    let cancel = Arc::new(AtomicBool::new(false));
+    on_ctrl_c(Arc::clone(&cancel));
     let mut poses = 0usize;
-    let report = navigator.run(link.as_mut(), &cancel, &mut |e| {
+    let report = navigator.run(link.as_mut(), cancel.as_ref(), &mut |e| {
         if let NavEvent::Pose { x_cm, y_cm, heading_deg, state } = e {
             poses += 1;
             if poses % 20 == 1 {
@@ -178,10 +208,11 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
         }
     });
     drop(link);
-    if let Some((h, j)) = sim_thread {
-        h.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    let sim_status = sim_thread.map(|(h, j)| {
+        h.stop.store(true, Ordering::Relaxed);
         let _ = j.join();
-    }
+        h.snapshot()
+    });
     if a.json {
         let mut v = serde_json::to_value(&report).map_err(|e| bad(anyhow!(e)))?;
         if let Some(o) = v.as_object_mut() {
@@ -191,6 +222,12 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
             o.insert("cell_size_cm".into(), json!(map.cell_size_cm()));
             o.insert("start".into(), json!(map.start()));
             o.insert("target".into(), json!(map.target()));
+            // What only the simulated world knows: real contacts and the distance truly driven.
+            if let Some(st) = &sim_status {
+                o.insert("collisions".into(), json!(st.collisions));
+                o.insert("true_distance_cm".into(), json!(st.distance_cm));
+            }
+            o.insert("optimum_cm".into(), json!(optimum_cm));
         }
         writeln!(out, "{v}").map_err(io)?;
     } else {
@@ -206,6 +243,15 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
             report.elapsed_s
         )
         .map_err(io)?;
+        if let Some(st) = &sim_status {
+            let best = optimum_cm.map_or_else(|| "no route on the world".into(), |c| format!("{c:.1} cm"));
+            writeln!(
+                out,
+                "simulated robot: {} collisions, {:.1} cm truly driven (shortest route on the world: {best}), {} pose corrections",
+                st.collisions, st.distance_cm, report.pose_corrections
+            )
+            .map_err(io)?;
+        }
     }
     let Some(kind) = report.outcome.failure_kind() else { return Ok(()) };
     let error = match &report.outcome {
@@ -227,7 +273,8 @@ pub fn sim_robot(a: SimRobotArgs, out: &mut dyn Write) -> Result<(), Failure> {
         None => GridMap::new(50, 50).map_err(bad)?,
     };
     let start = a.start.unwrap_or_else(|| world.start());
-    let cfg = a.sim.config(world, start, a.seed, 1.0)?;
+    let mut cfg = a.sim.config(world, start, a.seed, 1.0)?;
+    cfg.verbose = a.verbose;
     let (master, slave) = pty_pair()?;
     let path = slave.name().ok_or_else(|| link_failure(anyhow!("the pseudo-terminal has no path")))?;
     writeln!(out, "{path}").map_err(io)?;

@@ -6,11 +6,17 @@
 //! - [`serial`]: serial ports (Bluetooth SPP `/dev/rfcomm*`, USB serial, pseudo-terminals).
 //! - [`ble`]: Bluetooth LE serial services (Nordic UART, HM-10), started with a deadline.
 //! - [`sim`]: the simulated Boe-Bot, the executable specification of `firmware/`.
+//! - [`events`]: navigation events and outcomes, described in words.
+//! - [`faults`]: the link faults the simulated robot injects.
+//! - [`localize`]: correcting the pose estimate from IR readings against the known map.
 //! - [`navigator`]: the navigation state machine with replanning.
 
 pub mod ble;
 pub mod connect;
+pub mod events;
+pub mod faults;
 pub mod link;
+pub mod localize;
 pub mod navigator;
 pub mod protocol;
 pub mod serial;

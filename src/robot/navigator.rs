@@ -19,6 +19,7 @@ use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
+pub use super::events::{NavEvent, Outcome, TimedEvent};
 use super::link::{LinkError, RobotLink};
 use super::protocol::{Frame, FromRobot, RobotState, ToRobot, VERSION};
 use crate::aco::{Colony, Observer, Params, PlanError};
@@ -46,6 +47,9 @@ pub struct NavConfig {
     pub max_replans: usize,
     /// Give up after this long in all.
     pub deadline: Duration,
+    /// How much the robot's odometry may drift, relative to the distance driven (0.05: 5 %): it
+    /// bounds the pose corrections from its readings ([`super::localize::plausible_error`]).
+    pub drift: f64,
 }
 
 impl Default for NavConfig {
@@ -56,157 +60,9 @@ impl Default for NavConfig {
             stop_timeout: Duration::from_secs(2),
             max_replans: 200,
             deadline: Duration::from_secs(600),
+            drift: 0.05,
         }
     }
-}
-
-/// Something that happened during a navigation.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum NavEvent {
-    /// A route was planned.
-    Planned {
-        /// Its id on the wire.
-        route: u8,
-        /// Its cells, from the robot's cell to the target.
-        cells: Vec<Cell>,
-        /// The waypoints sent (corners), cm.
-        waypoints: Vec<[i32; 2]>,
-        /// Its length in cells.
-        length: f64,
-        /// Whether it replaces a route (after an obstacle or a reset).
-        replan: bool,
-    },
-    /// The handshake succeeded.
-    Connected {
-        /// The link.
-        link: String,
-        /// The robot's name.
-        robot: String,
-        /// Its protocol version.
-        version: u16,
-    },
-    /// A pose report.
-    Pose {
-        /// x in cm.
-        x_cm: f64,
-        /// y in cm.
-        y_cm: f64,
-        /// Heading in degrees.
-        heading_deg: f64,
-        /// The robot's state.
-        state: RobotState,
-    },
-    /// A waypoint reached.
-    Reached {
-        /// Its index.
-        index: u16,
-    },
-    /// An obstacle reported.
-    Obstacle {
-        /// Its cell.
-        cell: Cell,
-        /// False when the planner already knew it.
-        new: bool,
-    },
-    /// Replanning from the robot's cell.
-    Replanning {
-        /// The cell planned from.
-        from: Cell,
-        /// Cells that became blocked for the robot.
-        blocked: usize,
-    },
-    /// The robot stopped by itself (heartbeat lost) and is told to resume.
-    Resumed {
-        /// Why it had stopped.
-        why: String,
-    },
-    /// The robot said `HELLO` again mid-route: it reset; it gets its pose and route again.
-    RobotReset,
-    /// The robot reported an error.
-    RobotError {
-        /// Its code.
-        code: u8,
-    },
-    /// The link stopped answering.
-    LinkTrouble {
-        /// Why.
-        why: String,
-    },
-    /// The link works again.
-    LinkRecovered,
-    /// The navigation ended.
-    Finished {
-        /// How.
-        outcome: Outcome,
-    },
-}
-
-/// How a navigation ended.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(tag = "result", content = "why", rename_all = "snake_case")]
-pub enum Outcome {
-    /// The robot reached the target.
-    Reached,
-    /// No route is left (or the planner gave up); the robot was told to stop.
-    NoRoute(String),
-    /// The link failed and did not come back.
-    LinkFailure(String),
-    /// Cancelled by the user; the robot was told to stop.
-    Cancelled,
-}
-
-impl std::fmt::Display for Outcome {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Outcome::Reached => write!(f, "the robot reached the target"),
-            Outcome::NoRoute(why) => write!(f, "no route left ({why}); the robot was told to stop"),
-            Outcome::LinkFailure(why) => write!(f, "link failure: {why}"),
-            Outcome::Cancelled => write!(f, "stopped by the user; the robot was told to halt"),
-        }
-    }
-}
-
-impl NavEvent {
-    /// One line for a log (the CLI's progress lines and the window's message log), or `None` for
-    /// the frequent pose updates.
-    pub fn describe(&self) -> Option<String> {
-        Some(match self {
-            NavEvent::Planned { route, cells, waypoints, length, replan } => format!(
-                "{} route {route}: {} cells, {} waypoints, length {length:.1}",
-                if *replan { "replanned" } else { "planned" },
-                cells.len(),
-                waypoints.len()
-            ),
-            NavEvent::Connected { link, robot, version } => {
-                format!("connected to {robot} over {link} (protocol v{version})")
-            }
-            NavEvent::Pose { .. } => return None,
-            NavEvent::Reached { index } => format!("waypoint {index} reached"),
-            NavEvent::Obstacle { cell, new } => {
-                format!("obstacle reported at ({}, {}){}", cell.0, cell.1, if *new { "" } else { " (already known)" })
-            }
-            NavEvent::Replanning { from, blocked } => {
-                format!("replanning from ({}, {}); {blocked} cells blocked for the robot", from.0, from.1)
-            }
-            NavEvent::Resumed { why } => format!("robot resumed (it had stopped: {why})"),
-            NavEvent::RobotReset => "the robot reset; sending its pose and route again".into(),
-            NavEvent::RobotError { code } => format!("the robot reported error {code}"),
-            NavEvent::LinkTrouble { why } => format!("link trouble: {why}"),
-            NavEvent::LinkRecovered => "link recovered".into(),
-            NavEvent::Finished { outcome } => format!("finished: {outcome}"),
-        })
-    }
-}
-
-/// An event with the time it happened, seconds since the start.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct TimedEvent {
-    /// Seconds since the navigation started.
-    pub t_s: f64,
-    /// The event.
-    #[serde(flatten)]
-    pub event: NavEvent,
 }
 
 /// The result of a navigation.
@@ -234,6 +90,8 @@ pub struct NavReport {
     pub repeated_requests: u64,
     /// Route re-sends after a robot reset.
     pub recoveries: usize,
+    /// Pose corrections from the robot's readings against the map.
+    pub pose_corrections: usize,
     /// Seconds the navigation took.
     pub elapsed_s: f64,
     /// The planner's map with every reported obstacle.
@@ -262,6 +120,8 @@ pub struct Navigator {
     pending: VecDeque<ToRobot>,
     replan_needed: bool,
     new_obstacles: Vec<Cell>,
+    readings: Vec<[f64; 2]>,
+    driven_at_fix: f64,
     last: Option<(Frame<FromRobot>, Frame<ToRobot>)>,
     pose: Option<[f64; 2]>,
     heading: f64,
@@ -304,6 +164,8 @@ impl Navigator {
             pending: VecDeque::new(),
             replan_needed: false,
             new_obstacles: Vec::new(),
+            readings: Vec::new(),
+            driven_at_fix: 0.0,
             last: None,
             pose: None,
             heading: 0.0,
@@ -323,6 +185,7 @@ impl Navigator {
                 rejected_lines: 0,
                 repeated_requests: 0,
                 recoveries: 0,
+                pose_corrections: 0,
                 elapsed_s: 0.0,
                 map: map.clone(),
             },
@@ -437,7 +300,7 @@ impl Navigator {
     fn drive(&mut self, link: &mut dyn RobotLink, cancel: &AtomicBool, on_event: &mut dyn FnMut(&NavEvent)) -> Outcome {
         let start = self.colony.map().start();
         if let Err(why) = self.plan(start, false, cancel, on_event) {
-            return Outcome::NoRoute(why);
+            return if cancel.load(Ordering::Relaxed) { Outcome::Cancelled } else { Outcome::NoRoute(why) };
         }
         let mut last_rx = Instant::now();
         let mut last_reopen = Instant::now();
@@ -573,6 +436,61 @@ impl Navigator {
         (outcome, Instant::now() + self.cfg.stop_timeout)
     }
 
+    /// Matches the readings of a stop against the map; when they show the pose estimate is off,
+    /// queues `SETPOSE` with the corrected pose (before the new route) and moves the readings
+    /// with it. Then files every reading on a cell the map lacks as a new obstacle. Returns
+    /// whether the pose was corrected.
+    fn correct_pose(&mut self, at: [f64; 2], on_event: &mut dyn FnMut(&NavEvent)) -> bool {
+        let mut readings = std::mem::take(&mut self.readings);
+        let bound = super::localize::plausible_error(self.report.distance_cm - self.driven_at_fix, self.cfg.drift);
+        // Only after a stop for obstacles the map already held: readings that mix known and
+        // new cells are explained by the new cells unless the pose is already in doubt.
+        let k = if self.stale_reports > 0 {
+            super::localize::match_scan(self.colony.map(), &readings, at, bound)
+        } else {
+            None
+        };
+        if let Some(k) = &k {
+            let to = k.apply(at);
+            let heading = (self.heading + k.dtheta.to_degrees()).rem_euclid(360.0);
+            let from = [at[0], at[1], self.heading];
+            self.pending.retain(|m| !matches!(m, ToRobot::SetPose { .. }));
+            self.pending.push_front(ToRobot::SetPose {
+                x_cm: to[0].round() as i32,
+                y_cm: to[1].round() as i32,
+                heading_deg: heading.round() as i32,
+            });
+            // The estimate jumps: no distance is driven by it.
+            self.pose = Some([to[0].round(), to[1].round()]);
+            self.heading = heading.round();
+            self.report.pose_corrections += 1;
+            self.driven_at_fix = self.report.distance_cm;
+            let e = NavEvent::PoseCorrected {
+                from,
+                to: [to[0].round(), to[1].round(), self.heading],
+                matched: k.matched,
+                readings: k.points,
+            };
+            self.emit(on_event, e);
+            for r in &mut readings {
+                *r = k.apply(*r);
+            }
+        } else {
+            self.record_pose(at[0], at[1]);
+        }
+        for [x, y] in readings {
+            let cell = self.cell_of(x, y);
+            let map = self.colony.map();
+            let new = map.contains(cell) && !map.is_obstacle(cell) && !self.new_obstacles.contains(&cell);
+            if new {
+                self.new_obstacles.push(cell);
+                self.report.obstacles_reported += 1;
+            }
+            self.emit(on_event, NavEvent::Obstacle { cell, new });
+        }
+        k.is_some()
+    }
+
     fn next_pending(&mut self) -> ToRobot {
         self.pending.pop_front().unwrap_or(ToRobot::Ok)
     }
@@ -585,12 +503,18 @@ impl Navigator {
         cancel: &AtomicBool,
         on_event: &mut dyn FnMut(&NavEvent),
     ) -> (ToRobot, Option<(Outcome, bool)>) {
-        if self.replan_needed && !matches!(msg, FromRobot::Obstacle { .. } | FromRobot::Hello { .. }) {
+        // The readings of one stop are complete at the robot's next pose report (it is standing
+        // still, so that pose is where it took them).
+        if self.replan_needed
+            && let FromRobot::Pose { x_cm, y_cm, heading_deg, .. } = msg
+        {
             self.replan_needed = false;
+            self.heading = f64::from(*heading_deg);
+            let corrected = self.correct_pose([f64::from(*x_cm), f64::from(*y_cm)], on_event);
             let cells = std::mem::take(&mut self.new_obstacles);
             let blocked = self.colony.add_obstacles(&cells).len();
             self.report.replans += 1;
-            self.stale_reports = if cells.is_empty() { self.stale_reports + 1 } else { 0 };
+            self.stale_reports = if cells.is_empty() && !corrected { self.stale_reports + 1 } else { 0 };
             if self.stale_reports >= STALE_LIMIT {
                 let why = format!(
                     "the robot stopped {STALE_LIMIT} times in a row for obstacles the map already holds (is its pose estimate off?)"
@@ -620,6 +544,7 @@ impl Navigator {
                     self.emit(on_event, NavEvent::RobotReset);
                     self.report.recoveries += 1;
                     self.pending.clear();
+                    self.readings.clear();
                     let [x, y] = self.pose.map_or_else(
                         || self.centre_cm(self.colony.map().start()),
                         |[x, y]| [x.round() as i32, y.round() as i32],
@@ -646,8 +571,8 @@ impl Navigator {
             }
             FromRobot::Pose { x_cm, y_cm, heading_deg, state } => {
                 let (x, y) = (f64::from(*x_cm), f64::from(*y_cm));
-                self.heading = f64::from(*heading_deg);
                 if self.welcomed && !self.pending.iter().any(|m| matches!(m, ToRobot::SetPose { .. })) {
+                    self.heading = f64::from(*heading_deg);
                     self.record_pose(x, y);
                 }
                 self.emit(on_event, NavEvent::Pose { x_cm: x, y_cm: y, heading_deg: self.heading, state: *state });
@@ -682,14 +607,7 @@ impl Navigator {
                 (self.next_pending(), None)
             }
             FromRobot::Obstacle { x_cm, y_cm } => {
-                let cell = self.cell_of(f64::from(*x_cm), f64::from(*y_cm));
-                let map = self.colony.map();
-                let new = map.contains(cell) && !map.is_obstacle(cell) && !self.new_obstacles.contains(&cell);
-                if new {
-                    self.new_obstacles.push(cell);
-                    self.report.obstacles_reported += 1;
-                }
-                self.emit(on_event, NavEvent::Obstacle { cell, new });
+                self.readings.push([f64::from(*x_cm), f64::from(*y_cm)]);
                 self.replan_needed = true;
                 self.pending.retain(|m| !matches!(m, ToRobot::Go { .. }));
                 (ToRobot::Ok, None)

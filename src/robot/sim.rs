@@ -16,6 +16,7 @@ use std::time::{Duration, Instant};
 use rand::RngExt;
 use serde::Serialize;
 
+pub use super::faults::{FaultKind, FaultPlan};
 use super::link::{Framed, LinkError, Transport};
 use super::protocol::{self, Frame, FromRobot, RobotState, ToRobot, VERSION};
 use crate::experiment::SeededRng;
@@ -40,80 +41,6 @@ pub const MAX_TIME_SCALE: f64 = 10_000.0;
 /// Longest disconnect fault accepted (s).
 pub const MAX_FAULT_DURATION_S: f64 = 3600.0;
 
-/// A fault the simulated robot injects on its side of the link.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum FaultKind {
-    /// Flips a byte in lines, both directions, with probability `rate` per line.
-    Corrupt,
-    /// Loses lines, both directions, with probability `rate` per line.
-    Drop,
-    /// The radio goes silent after `after` waypoints, for `duration_s` (0 = for good).
-    Disconnect,
-    /// The robot resets (power glitch) after `after` waypoints: forgets its route and pose.
-    Reset,
-    /// Bursts of random bytes with probability `rate` per 20 ms tick.
-    Garbage,
-}
-
-impl FaultKind {
-    /// Every fault, in the order menus list them.
-    pub const ALL: [FaultKind; 5] =
-        [FaultKind::Corrupt, FaultKind::Drop, FaultKind::Disconnect, FaultKind::Reset, FaultKind::Garbage];
-
-    /// The lowercase name used by the CLI and in JSON.
-    pub fn name(self) -> &'static str {
-        match self {
-            FaultKind::Corrupt => "corrupt",
-            FaultKind::Drop => "drop",
-            FaultKind::Disconnect => "disconnect",
-            FaultKind::Reset => "reset",
-            FaultKind::Garbage => "garbage",
-        }
-    }
-
-    /// One line on what the fault does (for `--help`, menus and tool tips).
-    pub fn describe(self) -> &'static str {
-        match self {
-            FaultKind::Corrupt => "flips a byte in lines, both directions, with probability rate per line",
-            FaultKind::Drop => "loses lines, both directions, with probability rate per line",
-            FaultKind::Disconnect => "the radio goes silent after some waypoints, for a while (0 s = for good)",
-            FaultKind::Reset => "the robot resets after some waypoints: forgets its route and pose",
-            FaultKind::Garbage => "bursts of random bytes with probability rate per 20 ms tick",
-        }
-    }
-}
-
-impl std::str::FromStr for FaultKind {
-    type Err = String;
-    /// Parses a [`FaultKind::name`].
-    fn from_str(s: &str) -> Result<Self, String> {
-        Self::ALL.into_iter().find(|k| k.name() == s).ok_or_else(|| {
-            let names: Vec<&str> = Self::ALL.iter().map(|k| k.name()).collect();
-            format!("unknown fault '{s}' (expected one of {})", names.join(", "))
-        })
-    }
-}
-
-/// Which fault, how often, when.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FaultPlan {
-    /// The fault, if any.
-    pub kind: Option<FaultKind>,
-    /// Probability per line (corrupt, drop) or per tick (garbage).
-    pub rate: f64,
-    /// Waypoints reached before a one-shot fault (disconnect, reset).
-    pub after: u16,
-    /// How long the radio stays silent (real seconds); 0 = for good (the link is closed).
-    pub duration_s: f64,
-}
-
-impl Default for FaultPlan {
-    fn default() -> Self {
-        Self { kind: None, rate: 0.1, after: 2, duration_s: 1.0 }
-    }
-}
-
 /// The simulated robot's settings.
 #[derive(Clone, Debug)]
 pub struct SimConfig {
@@ -134,6 +61,8 @@ pub struct SimConfig {
     pub faults: FaultPlan,
     /// The name sent in `HELLO`.
     pub name: String,
+    /// Log every line received and sent on stderr (`sim-robot --verbose`).
+    pub verbose: bool,
 }
 
 impl SimConfig {
@@ -180,6 +109,7 @@ impl SimConfig {
             seed: 1,
             faults: FaultPlan::default(),
             name: "SIMBOT".into(),
+            verbose: false,
         }
     }
 }
@@ -212,6 +142,10 @@ pub struct SimStatus {
     pub retransmissions: u32,
     /// Lines it rejected.
     pub rejected: u64,
+    /// Times its body touched an obstacle of the world (the whiskers closed).
+    pub collisions: u32,
+    /// Distance its body truly drove, cm.
+    pub distance_cm: f64,
     /// Set when its loop ended, with why.
     pub ended: Option<String>,
 }
@@ -429,9 +363,20 @@ impl SimRobot {
                 bytes[i] ^= 0x04;
             }
         }
+        let rejected = link.decoder().rejected();
         link.feed(&bytes);
+        if self.cfg.verbose && link.decoder().rejected() > rejected {
+            let why = link.decoder().last_error().map_or_else(String::new, |e| e.to_string());
+            eprintln!("sim-robot: <- rejected a line: {why}");
+        }
         while let Some(f) = link.pop_frame() {
-            if self.cfg.faults.kind == Some(FaultKind::Drop) && self.rng.random::<f64>() < self.cfg.faults.rate {
+            let dropped =
+                self.cfg.faults.kind == Some(FaultKind::Drop) && self.rng.random::<f64>() < self.cfg.faults.rate;
+            if self.cfg.verbose {
+                let line = protocol::encode(&f);
+                eprintln!("sim-robot: <- {}{}", line.trim_end(), if dropped { " (lost: drop fault)" } else { "" });
+            }
+            if dropped {
                 continue;
             }
             let Some(out) = &self.outstanding else { continue };
@@ -602,6 +547,9 @@ impl SimRobot {
             }
             _ => {}
         }
+        if self.cfg.verbose {
+            eprintln!("sim-robot: -> {}", String::from_utf8_lossy(&line).trim_end());
+        }
         link.send_raw(&line)
     }
 
@@ -634,11 +582,12 @@ impl SimRobot {
             return;
         }
         let bearing = dy.atan2(dx);
-        // Sense: is an obstacle on the way to the waypoint, within range?
-        if self.sense_ahead(bearing, dist) {
+        let err = wrap(bearing - self.odo.theta);
+        // Sense: is an obstacle on the way to the waypoint, within range? The IR LEDs sit on the
+        // body, so they look at the waypoint's bearing relative to the body's true heading.
+        if self.sense_ahead(wrap(self.truth.theta + err), dist) {
             return;
         }
-        let err = wrap(bearing - self.odo.theta);
         // Turn on the spot first, then drive with a proportional heading correction.
         let (v, w) = if err.abs() > 8f64.to_radians() {
             (0.0, err.signum() * (TOP_SPEED_CM_S / TRACK_CM).min(6.0 * err.abs()))
@@ -662,6 +611,15 @@ impl SimRobot {
         integrate(&mut self.truth, tl, tr);
         if self.world_blocked(self.truth.x, self.truth.y) {
             // Whiskers: contact. Back to where it was and report the contact point.
+            if let Ok(mut s) = self.handle.status.lock() {
+                s.collisions += 1;
+            }
+            if self.cfg.verbose {
+                eprintln!(
+                    "sim-robot: collision: the body touched an obstacle at ({:.0}, {:.0}) cm",
+                    self.truth.x, self.truth.y
+                );
+            }
             let c = self.cfg.world.cell_size_cm();
             let (cx, cy) = cell_centre_cm(cell_of_cm(self.truth.x, self.truth.y, c), c);
             self.truth = before;
@@ -670,6 +628,8 @@ impl SimRobot {
                 .push_back(FromRobot::Obstacle { x_cm: (cx + ox).round() as i32, y_cm: (cy + oy).round() as i32 });
             self.go = false;
             self.state = RobotState::Waiting;
+        } else if let Ok(mut s) = self.handle.status.lock() {
+            s.distance_cm += (self.truth.x - before.x).hypot(self.truth.y - before.y);
         }
     }
 

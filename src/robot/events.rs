@@ -1,0 +1,171 @@
+//! What happens during a Mode II navigation ([`NavEvent`]) and how it ends ([`Outcome`]), with
+//! one wording shared by the CLI and the window.
+
+use serde::Serialize;
+
+use super::protocol::RobotState;
+use crate::map::Cell;
+
+/// Something that happened during a navigation.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum NavEvent {
+    /// A route was planned.
+    Planned {
+        /// Its id on the wire.
+        route: u8,
+        /// Its cells, from the robot's cell to the target.
+        cells: Vec<Cell>,
+        /// The waypoints sent (corners), cm.
+        waypoints: Vec<[i32; 2]>,
+        /// Its length in cells.
+        length: f64,
+        /// Whether it replaces a route (after an obstacle or a reset).
+        replan: bool,
+    },
+    /// The handshake succeeded.
+    Connected {
+        /// The link.
+        link: String,
+        /// The robot's name.
+        robot: String,
+        /// Its protocol version.
+        version: u16,
+    },
+    /// A pose report.
+    Pose {
+        /// x in cm.
+        x_cm: f64,
+        /// y in cm.
+        y_cm: f64,
+        /// Heading in degrees.
+        heading_deg: f64,
+        /// The robot's state.
+        state: RobotState,
+    },
+    /// A waypoint reached.
+    Reached {
+        /// Its index.
+        index: u16,
+    },
+    /// An obstacle reported.
+    Obstacle {
+        /// Its cell.
+        cell: Cell,
+        /// False when the planner already knew it.
+        new: bool,
+    },
+    /// Replanning from the robot's cell.
+    Replanning {
+        /// The cell planned from.
+        from: Cell,
+        /// Cells that became blocked for the robot.
+        blocked: usize,
+    },
+    /// The robot's pose estimate was corrected from its readings against the map (scan match).
+    PoseCorrected {
+        /// The estimate before, `[x_cm, y_cm, heading_deg]`.
+        from: [f64; 3],
+        /// The corrected pose sent with `SETPOSE`.
+        to: [f64; 3],
+        /// Readings that fit known obstacles after the correction.
+        matched: usize,
+        /// Of how many readings.
+        readings: usize,
+    },
+    /// The robot stopped by itself (heartbeat lost) and is told to resume.
+    Resumed {
+        /// Why it had stopped.
+        why: String,
+    },
+    /// The robot said `HELLO` again mid-route: it reset; it gets its pose and route again.
+    RobotReset,
+    /// The robot reported an error.
+    RobotError {
+        /// Its code.
+        code: u8,
+    },
+    /// The link stopped answering.
+    LinkTrouble {
+        /// Why.
+        why: String,
+    },
+    /// The link works again.
+    LinkRecovered,
+    /// The navigation ended.
+    Finished {
+        /// How.
+        outcome: Outcome,
+    },
+}
+
+/// How a navigation ended.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "result", content = "why", rename_all = "snake_case")]
+pub enum Outcome {
+    /// The robot reached the target.
+    Reached,
+    /// No route is left (or the planner gave up); the robot was told to stop.
+    NoRoute(String),
+    /// The link failed and did not come back.
+    LinkFailure(String),
+    /// Cancelled by the user; the robot was told to stop.
+    Cancelled,
+}
+
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Outcome::Reached => write!(f, "the robot reached the target"),
+            Outcome::NoRoute(why) => write!(f, "no route left ({why}); the robot was told to stop"),
+            Outcome::LinkFailure(why) => write!(f, "link failure: {why}"),
+            Outcome::Cancelled => write!(f, "stopped by the user; the robot was told to halt"),
+        }
+    }
+}
+
+impl NavEvent {
+    /// One line for a log (the CLI's progress lines and the window's message log), or `None` for
+    /// the frequent pose updates.
+    pub fn describe(&self) -> Option<String> {
+        Some(match self {
+            NavEvent::Planned { route, cells, waypoints, length, replan } => format!(
+                "{} route {route}: {} cells, {} waypoints, length {length:.1}",
+                if *replan { "replanned" } else { "planned" },
+                cells.len(),
+                waypoints.len()
+            ),
+            NavEvent::Connected { link, robot, version } => {
+                format!("connected to {robot} over {link} (protocol v{version})")
+            }
+            NavEvent::Pose { .. } => return None,
+            NavEvent::Reached { index } => format!("waypoint {index} reached"),
+            NavEvent::Obstacle { cell, new } => {
+                format!("obstacle reported at ({}, {}){}", cell.0, cell.1, if *new { "" } else { " (already known)" })
+            }
+            NavEvent::Replanning { from, blocked } => {
+                format!("replanning from ({}, {}); {blocked} cells blocked for the robot", from.0, from.1)
+            }
+            NavEvent::PoseCorrected { from, to, matched, readings } => format!(
+                "pose corrected from ({:.0}, {:.0}) cm, {:.0}° to ({:.0}, {:.0}) cm, {:.0}°: {matched} of {readings} readings fit the map",
+                from[0], from[1], from[2], to[0], to[1], to[2]
+            ),
+            NavEvent::Resumed { why } => format!("robot resumed (it had stopped: {why})"),
+            NavEvent::RobotReset => "the robot reset; sending its pose and route again".into(),
+            NavEvent::RobotError { code } => format!("the robot reported error {code}"),
+            NavEvent::LinkTrouble { why } => format!("link trouble: {why}"),
+            NavEvent::LinkRecovered => "link recovered".into(),
+            NavEvent::Finished { outcome } => format!("finished: {outcome}"),
+        })
+    }
+}
+
+/// An event with the time it happened, seconds since the start.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TimedEvent {
+    /// Seconds since the navigation started.
+    pub t_s: f64,
+    /// The event.
+    #[serde(flatten)]
+    pub event: NavEvent,
+}
