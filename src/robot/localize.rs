@@ -1,12 +1,11 @@
 //! Correcting the robot's pose estimate from what it senses against the known map (issue 10).
 //!
 //! The robot reports the obstacle cells its IR fan and whiskers see as points in its *odometry*
-//! frame (`OBST x,y`: the centre of the cell seen, shifted by the robot's odometry error). When the
+//! frame (`OBST x,y`: where the beam or whisker met the obstacle, as seen from the odometry pose). When the
 //! odometry drifted, known obstacles come back displaced: next to where the map holds them, or on
 //! them while the robot believes it is elsewhere. [`match_scan`] searches the small rigid
 //! transforms of the odometry frame (a rotation about the robot's estimated position and a
-//! translation) for the one that lays the reported points best onto the centres of the map's
-//! obstacle cells: a scan match against the map. It uses only the map, the robot's pose estimate
+//! translation) for the one that lays the reported points best onto the map's obstacle cells: a scan match against the map. It uses only the map, the robot's pose estimate
 //! and its readings, never the simulator's true pose.
 
 use crate::map::{GridMap, cell_centre_cm, cell_of_cm};
@@ -57,8 +56,9 @@ impl Correction {
     }
 }
 
-/// Distance (cm) from `p` to the centre of the nearest obstacle cell of `map` within one cell of
-/// the cell `p` lies in, capped at `cap`.
+/// Distance (cm) from `p` to the nearest obstacle cell of `map` (0 inside one) within one cell
+/// of the cell `p` lies in, capped at `cap`. A reading is where the IR beam or the whisker met an
+/// obstacle: on an obstacle cell's face.
 fn residual(map: &GridMap, p: [f64; 2], cap: f64) -> f64 {
     let s = map.cell_size_cm();
     let (cx, cy) = cell_of_cm(p[0], p[1], s);
@@ -68,7 +68,9 @@ fn residual(map: &GridMap, p: [f64; 2], cap: f64) -> f64 {
             let c = (cx + dx, cy + dy);
             if map.contains(c) && map.is_obstacle(c) {
                 let (ox, oy) = cell_centre_cm(c, s);
-                best = best.min((p[0] - ox).hypot(p[1] - oy));
+                let ex = ((p[0] - ox).abs() - s / 2.0).max(0.0);
+                let ey = ((p[1] - oy).abs() - s / 2.0).max(0.0);
+                best = best.min(ex.hypot(ey));
             }
         }
     }
@@ -88,7 +90,7 @@ fn score(map: &GridMap, pts: &[[f64; 2]], k: &Correction, cap: f64) -> f64 {
 /// `pts` (odometry frame, cm) onto the known obstacles of `map`, rotating about the robot's
 /// estimated position `pivot`. Returns it when it explains the readings clearly better than the
 /// estimate does: at least two points (and at least three quarters of them) land within a quarter cell of
-/// an obstacle cell's centre, more than without the correction or clearly closer to their
+/// an obstacle cell, more than without the correction or clearly closer to their
 /// centres. `None` when the readings say
 /// nothing about the pose (too few points, only unknown obstacles, or the estimate already fits).
 ///
@@ -177,10 +179,10 @@ mod tests {
         let s = map.cell_size_cm();
         // True robot at (70, 90) cm; the cells it sees on the wall, as their centres.
         let truth = [70.0, 90.0];
+        // Where the beams meet the faces of the wall: x = 80 cm (column 20) and y = 100 cm (row 25).
         let seen: Vec<[f64; 2]> = (18..24)
-            .map(|y| cell_centre_cm((20, y), s))
-            .chain((15..19).map(|x| cell_centre_cm((x, 25), s)))
-            .map(|(x, y)| [x, y])
+            .map(|y| [20.0 * s + 0.5, cell_centre_cm((20, y), s).1 + 0.7])
+            .chain((15..19).map(|x| [cell_centre_cm((x, 25), s).0 - 0.9, 25.0 * s + 0.5]))
             .collect();
         // The odometry believes the robot is 6 cm left, 3 cm up and turned by -3°: every reading
         // comes back through the inverse of that error.
@@ -198,7 +200,7 @@ mod tests {
     fn an_implausibly_large_correction_is_not_searched() {
         let map = wall_map();
         let s = map.cell_size_cm();
-        let seen: Vec<[f64; 2]> = (10..14).map(|y| cell_centre_cm((20, y), s)).map(|(x, y)| [x + 8.0, y]).collect();
+        let seen: Vec<[f64; 2]> = (10..14).map(|y| [20.0 * s + 0.5 + 8.0, cell_centre_cm((20, y), s).1]).collect();
         // 8 cm off: found when the bound allows it, not after 20 cm of driving at 5 % drift.
         assert!(match_scan(&map, &seen, [70.0, 46.0], (MAX_SHIFT_CM, MAX_TURN_DEG)).is_some());
         assert_eq!(match_scan(&map, &seen, [70.0, 46.0], plausible_error(20.0, 0.05)), None);

@@ -92,6 +92,9 @@ pub struct NavReport {
     pub recoveries: usize,
     /// Pose corrections from the robot's readings against the map.
     pub pose_corrections: usize,
+    /// Free cells given up as too tight for the robot: route cells next to known obstacles it
+    /// stopped for twice in a row (they are on the planner's map from then on).
+    pub tight_cells: Vec<Cell>,
     /// Seconds the navigation took.
     pub elapsed_s: f64,
     /// The planner's map with every reported obstacle.
@@ -127,6 +130,8 @@ pub struct Navigator {
     heading: f64,
     welcomed: bool,
     stale_reports: usize,
+    route_cells: Vec<Cell>,
+    seen_known: Vec<Cell>,
     link_name: String,
     t0: Instant,
     report: NavReport,
@@ -142,6 +147,29 @@ pub fn corners(path: &[Cell]) -> Vec<Cell> {
         if keep {
             out.push(c);
         }
+    }
+    out
+}
+
+/// The route with every diagonal step that grazes an obstacle's corner replaced by the two
+/// straight steps around it (through the free side cell). The straight line between two cell
+/// centres of a diagonal step passes exactly through the corner it cuts, so a robot that drifts
+/// by a millimetre meets the obstacle there; along straight steps it keeps half a cell clear.
+pub fn around_corners(path: &[Cell], free: impl Fn(Cell) -> bool) -> Vec<Cell> {
+    let mut out = Vec::with_capacity(path.len());
+    for (i, &c) in path.iter().enumerate() {
+        if let Some(&p) = i.checked_sub(1).and_then(|j| path.get(j))
+            && p.0 != c.0
+            && p.1 != c.1
+        {
+            let (a, b) = ((c.0, p.1), (p.0, c.1));
+            match (free(a), free(b)) {
+                (true, false) => out.push(a),
+                (false, true) => out.push(b),
+                _ => {}
+            }
+        }
+        out.push(c);
     }
     out
 }
@@ -171,6 +199,8 @@ impl Navigator {
             heading: 0.0,
             welcomed: false,
             stale_reports: 0,
+            route_cells: Vec::new(),
+            seen_known: Vec::new(),
             link_name: String::new(),
             t0: Instant::now(),
             report: NavReport {
@@ -186,6 +216,7 @@ impl Navigator {
                 repeated_requests: 0,
                 recoveries: 0,
                 pose_corrections: 0,
+                tight_cells: Vec::new(),
                 elapsed_s: 0.0,
                 map: map.clone(),
             },
@@ -260,15 +291,16 @@ impl Navigator {
     ) -> Result<(), String> {
         let r = self.colony.run(from, &mut self.rng, &mut CancelObserver(cancel)).map_err(|e| e.to_string())?;
         self.route_id = self.route_id.wrapping_add(1);
-        let cells = corners(&r.path);
+        let cells = corners(&around_corners(&r.path, |c| self.colony.cspace().is_free(c)));
         self.waypoints = cells.iter().map(|&c| self.centre_cm(c)).collect();
+        self.route_cells = r.path.clone();
         self.pending.retain(|m| !matches!(m, ToRobot::Route { .. } | ToRobot::Go { .. }));
         self.pending.push_back(ToRobot::Route { route: self.route_id, count: self.waypoints.len() as u16 });
         self.pending.push_back(ToRobot::Go { route: self.route_id });
         self.route_active = true;
         let e = NavEvent::Planned {
             route: self.route_id,
-            cells: r.path,
+            cells: r.path.clone(),
             waypoints: self.waypoints.clone(),
             length: r.cost.length,
             replan,
@@ -442,6 +474,7 @@ impl Navigator {
     /// whether the pose was corrected.
     fn correct_pose(&mut self, at: [f64; 2], on_event: &mut dyn FnMut(&NavEvent)) -> bool {
         let mut readings = std::mem::take(&mut self.readings);
+        self.seen_known.clear();
         let bound = super::localize::plausible_error(self.report.distance_cm - self.driven_at_fix, self.cfg.drift);
         // Only after a stop for obstacles the map already held: readings that mix known and
         // new cells are explained by the new cells unless the pose is already in doubt.
@@ -478,9 +511,23 @@ impl Navigator {
         } else {
             self.record_pose(at[0], at[1]);
         }
+        // A reading lies on the face of what was seen: its cell is a little further along the
+        // line of sight from the robot.
+        let eye = k.as_ref().map_or(at, |k| k.apply(at));
         for [x, y] in readings {
-            let cell = self.cell_of(x, y);
+            let (dx, dy) = (x - eye[0], y - eye[1]);
+            let d = dx.hypot(dy).max(1e-9);
+            let deeper = 0.25 * self.cell_cm();
+            let cell = self.cell_of(x + deeper * dx / d, y + deeper * dy / d);
+            // The target is free by definition and the robot stands on its own cell: a reading
+            // there is misplaced by the pose error, not an obstacle.
+            if cell == self.colony.map().target() || cell == self.cell_of(eye[0], eye[1]) {
+                continue;
+            }
             let map = self.colony.map();
+            if map.contains(cell) && map.is_obstacle(cell) && !self.seen_known.contains(&cell) {
+                self.seen_known.push(cell);
+            }
             let new = map.contains(cell) && !map.is_obstacle(cell) && !self.new_obstacles.contains(&cell);
             if new {
                 self.new_obstacles.push(cell);
@@ -511,10 +558,27 @@ impl Navigator {
             self.replan_needed = false;
             self.heading = f64::from(*heading_deg);
             let corrected = self.correct_pose([f64::from(*x_cm), f64::from(*y_cm)], on_event);
-            let cells = std::mem::take(&mut self.new_obstacles);
+            let mut cells = std::mem::take(&mut self.new_obstacles);
+            let stale = cells.is_empty() && !corrected;
+            if stale && self.stale_reports >= 1 {
+                // Back off from a squeeze: the second stop in a row for known obstacles with the
+                // pose as good as the readings tell. The route cells beside what it saw are too
+                // tight for this robot's drift; plan without them.
+                let (from, target) = (self.plan_from(), self.colony.map().target());
+                let seen = &self.seen_known;
+                let tight: Vec<Cell> = self
+                    .route_cells
+                    .iter()
+                    .copied()
+                    .filter(|&c| c != from && c != target)
+                    .filter(|c| seen.iter().any(|k| (k.0 - c.0).abs() <= 1 && (k.1 - c.1).abs() <= 1))
+                    .collect();
+                self.report.tight_cells.extend(&tight);
+                cells = tight;
+            }
             let blocked = self.colony.add_obstacles(&cells).len();
             self.report.replans += 1;
-            self.stale_reports = if cells.is_empty() && !corrected { self.stale_reports + 1 } else { 0 };
+            self.stale_reports = if stale { self.stale_reports + 1 } else { 0 };
             if self.stale_reports >= STALE_LIMIT {
                 let why = format!(
                     "the robot stopped {STALE_LIMIT} times in a row for obstacles the map already holds (is its pose estimate off?)"
@@ -651,5 +715,15 @@ mod tests {
         let p = vec![(0, 0), (1, 0), (2, 0), (3, 1), (4, 2), (4, 3)];
         assert_eq!(corners(&p), vec![(0, 0), (2, 0), (4, 2), (4, 3)]);
         assert_eq!(corners(&[(1, 1)]), vec![(1, 1)]);
+    }
+
+    #[test]
+    fn diagonal_steps_past_an_obstacle_corner_go_around_it() {
+        let blocked = [(1, 0)];
+        let free = |c: Cell| !blocked.contains(&c);
+        // (0,0) → (1,1) cuts the corner of (1,0): it goes through (0,1) instead.
+        assert_eq!(around_corners(&[(0, 0), (1, 1), (2, 2)], free), vec![(0, 0), (0, 1), (1, 1), (2, 2)]);
+        // Diagonal steps in the open stay diagonal.
+        assert_eq!(around_corners(&[(3, 3), (4, 4)], free), vec![(3, 3), (4, 4)]);
     }
 }

@@ -607,6 +607,7 @@ impl SimRobot {
             (vl, vr)
         };
         let before = self.truth;
+        let odo_before = self.odo;
         integrate(&mut self.odo, vl, vr);
         integrate(&mut self.truth, tl, tr);
         if self.world_blocked(self.truth.x, self.truth.y) {
@@ -620,12 +621,12 @@ impl SimRobot {
                     self.truth.x, self.truth.y
                 );
             }
-            let c = self.cfg.world.cell_size_cm();
-            let (cx, cy) = cell_centre_cm(cell_of_cm(self.truth.x, self.truth.y, c), c);
+            let contact = (self.truth.x, self.truth.y);
             self.truth = before;
-            let (ox, oy) = (self.odo.x - self.truth.x, self.odo.y - self.truth.y);
-            self.events
-                .push_back(FromRobot::Obstacle { x_cm: (cx + ox).round() as i32, y_cm: (cy + oy).round() as i32 });
+            self.odo = odo_before;
+            let c = self.cfg.world.cell_size_cm();
+            let (x, y) = self.to_odo(inside(cell_of_cm(contact.0, contact.1, c), contact, c));
+            self.events.push_back(FromRobot::Obstacle { x_cm: x.round() as i32, y_cm: y.round() as i32 });
             self.go = false;
             self.state = RobotState::Waiting;
         } else if let Ok(mut s) = self.handle.status.lock() {
@@ -652,8 +653,8 @@ impl SimRobot {
             return false;
         }
         let c = self.cfg.world.cell_size_cm();
-        let (ox, oy) = (self.odo.x - self.truth.x, self.odo.y - self.truth.y);
         let mut cells: Vec<(i32, i32)> = Vec::new();
+        let mut points = Vec::new();
         for k in -6..=6 {
             let a = bearing + f64::from(k) * 7.5f64.to_radians();
             let mut s = step;
@@ -663,20 +664,27 @@ impl SimRobot {
                     let cell = cell_of_cm(x, y, c);
                     if !cells.contains(&cell) {
                         cells.push(cell);
+                        points.push(self.to_odo(inside(cell, (x, y), c)));
                     }
                     break;
                 }
                 s += step;
             }
         }
-        for cell in cells.into_iter().take(12) {
-            let (cx, cy) = cell_centre_cm(cell, c);
-            self.events
-                .push_back(FromRobot::Obstacle { x_cm: (cx + ox).round() as i32, y_cm: (cy + oy).round() as i32 });
+        for (x, y) in points.into_iter().take(12) {
+            self.events.push_back(FromRobot::Obstacle { x_cm: x.round() as i32, y_cm: y.round() as i32 });
         }
         self.go = false;
         self.state = RobotState::Waiting;
         true
+    }
+
+    /// Where a point of the world appears to the robot: the same offset from its body, seen from
+    /// its odometry pose (what it reports; it cannot know where it truly is).
+    fn to_odo(&self, (x, y): (f64, f64)) -> (f64, f64) {
+        let (rx, ry) = (x - self.truth.x, y - self.truth.y);
+        let (s, c) = wrap(self.odo.theta - self.truth.theta).sin_cos();
+        (self.odo.x + c * rx - s * ry, self.odo.y + s * rx + c * ry)
     }
 
     fn gauss(&mut self) -> f64 {
@@ -684,6 +692,14 @@ impl SimRobot {
         let u2: f64 = self.rng.random();
         (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
     }
+}
+
+/// The point where a beam or whisker met `cell`, kept 0.6 cm inside the cell's faces (the
+/// sensor's resolution), so that rounding the report to whole cm never moves it to a neighbour.
+fn inside(cell: Cell, (x, y): (f64, f64), c: f64) -> (f64, f64) {
+    let m = (0.6f64).min(c / 4.0);
+    let (x0, y0) = (f64::from(cell.0) * c, f64::from(cell.1) * c);
+    (x.clamp(x0 + m, x0 + c - m), y.clamp(y0 + m, y0 + c - m))
 }
 
 fn integrate(p: &mut Pose, vl: f64, vr: f64) {
