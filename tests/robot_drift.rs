@@ -92,10 +92,8 @@ fn a_drifting_robot_reaches_the_target() {
     assert!(log.iter().any(|l| l.contains("-> $") && l.contains(",OBST,")), "no obstacle reported");
 }
 
-/// Issue 10's target of no contact in any run is not met yet (docs/BENCHMARKS.md, "Mode II under
-/// drift": one contact in 20 runs at noise 0.05, and this seed touches once over the pty).
+/// Issue 10's target: no contact in any run (docs/BENCHMARKS.md, "Mode II under drift").
 #[test]
-#[ignore = "issue 10 target not met yet: the drifting robot still touches an obstacle now and then"]
 fn a_drifting_robot_never_touches_an_obstacle() {
     let (code, _, stderr, log) = drifting_run("1");
     assert_eq!(code, Some(0), "{stderr}");
