@@ -343,6 +343,11 @@ impl Navigator {
             if let Some((o, until)) = &finishing
                 && Instant::now() > *until
             {
+                // The robot did not confirm: best effort, an unsolicited STOP in case it listens.
+                if !self.last.as_ref().is_some_and(|(_, r)| r.msg == ToRobot::Stop) {
+                    let seq = self.last.as_ref().map_or(0, |(r, _)| r.seq.wrapping_add(1));
+                    let _ = link.send(&Frame { seq, msg: ToRobot::Stop });
+                }
                 return o.clone();
             }
             if finishing.is_none() {
@@ -444,6 +449,8 @@ impl Navigator {
     ) -> Option<Outcome> {
         if let Some((o, _)) = finishing {
             if silent > self.cfg.stop_timeout {
+                let seq = self.last.as_ref().map_or(0, |(r, _)| r.seq.wrapping_add(1));
+                let _ = link.send(&Frame { seq, msg: ToRobot::Stop });
                 return Some(o.clone());
             }
             return None;
