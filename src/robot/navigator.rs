@@ -19,6 +19,7 @@ use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
+pub use super::events::{NavEvent, Outcome, TimedEvent};
 use super::link::{LinkError, RobotLink};
 use super::protocol::{Frame, FromRobot, RobotState, ToRobot, VERSION};
 use crate::aco::{Colony, Observer, Params, PlanError};
@@ -46,6 +47,9 @@ pub struct NavConfig {
     pub max_replans: usize,
     /// Give up after this long in all.
     pub deadline: Duration,
+    /// How much the robot's odometry may drift, relative to the distance driven (0.05: 5 %): it
+    /// bounds the pose corrections from its readings ([`super::localize::plausible_error`]).
+    pub drift: f64,
 }
 
 impl Default for NavConfig {
@@ -56,157 +60,9 @@ impl Default for NavConfig {
             stop_timeout: Duration::from_secs(2),
             max_replans: 200,
             deadline: Duration::from_secs(600),
+            drift: 0.05,
         }
     }
-}
-
-/// Something that happened during a navigation.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum NavEvent {
-    /// A route was planned.
-    Planned {
-        /// Its id on the wire.
-        route: u8,
-        /// Its cells, from the robot's cell to the target.
-        cells: Vec<Cell>,
-        /// The waypoints sent (corners), cm.
-        waypoints: Vec<[i32; 2]>,
-        /// Its length in cells.
-        length: f64,
-        /// Whether it replaces a route (after an obstacle or a reset).
-        replan: bool,
-    },
-    /// The handshake succeeded.
-    Connected {
-        /// The link.
-        link: String,
-        /// The robot's name.
-        robot: String,
-        /// Its protocol version.
-        version: u16,
-    },
-    /// A pose report.
-    Pose {
-        /// x in cm.
-        x_cm: f64,
-        /// y in cm.
-        y_cm: f64,
-        /// Heading in degrees.
-        heading_deg: f64,
-        /// The robot's state.
-        state: RobotState,
-    },
-    /// A waypoint reached.
-    Reached {
-        /// Its index.
-        index: u16,
-    },
-    /// An obstacle reported.
-    Obstacle {
-        /// Its cell.
-        cell: Cell,
-        /// False when the planner already knew it.
-        new: bool,
-    },
-    /// Replanning from the robot's cell.
-    Replanning {
-        /// The cell planned from.
-        from: Cell,
-        /// Cells that became blocked for the robot.
-        blocked: usize,
-    },
-    /// The robot stopped by itself (heartbeat lost) and is told to resume.
-    Resumed {
-        /// Why it had stopped.
-        why: String,
-    },
-    /// The robot said `HELLO` again mid-route: it reset; it gets its pose and route again.
-    RobotReset,
-    /// The robot reported an error.
-    RobotError {
-        /// Its code.
-        code: u8,
-    },
-    /// The link stopped answering.
-    LinkTrouble {
-        /// Why.
-        why: String,
-    },
-    /// The link works again.
-    LinkRecovered,
-    /// The navigation ended.
-    Finished {
-        /// How.
-        outcome: Outcome,
-    },
-}
-
-/// How a navigation ended.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(tag = "result", content = "why", rename_all = "snake_case")]
-pub enum Outcome {
-    /// The robot reached the target.
-    Reached,
-    /// No route is left (or the planner gave up); the robot was told to stop.
-    NoRoute(String),
-    /// The link failed and did not come back.
-    LinkFailure(String),
-    /// Cancelled by the user; the robot was told to stop.
-    Cancelled,
-}
-
-impl std::fmt::Display for Outcome {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Outcome::Reached => write!(f, "the robot reached the target"),
-            Outcome::NoRoute(why) => write!(f, "no route left ({why}); the robot was told to stop"),
-            Outcome::LinkFailure(why) => write!(f, "link failure: {why}"),
-            Outcome::Cancelled => write!(f, "stopped by the user; the robot was told to halt"),
-        }
-    }
-}
-
-impl NavEvent {
-    /// One line for a log (the CLI's progress lines and the window's message log), or `None` for
-    /// the frequent pose updates.
-    pub fn describe(&self) -> Option<String> {
-        Some(match self {
-            NavEvent::Planned { route, cells, waypoints, length, replan } => format!(
-                "{} route {route}: {} cells, {} waypoints, length {length:.1}",
-                if *replan { "replanned" } else { "planned" },
-                cells.len(),
-                waypoints.len()
-            ),
-            NavEvent::Connected { link, robot, version } => {
-                format!("connected to {robot} over {link} (protocol v{version})")
-            }
-            NavEvent::Pose { .. } => return None,
-            NavEvent::Reached { index } => format!("waypoint {index} reached"),
-            NavEvent::Obstacle { cell, new } => {
-                format!("obstacle reported at ({}, {}){}", cell.0, cell.1, if *new { "" } else { " (already known)" })
-            }
-            NavEvent::Replanning { from, blocked } => {
-                format!("replanning from ({}, {}); {blocked} cells blocked for the robot", from.0, from.1)
-            }
-            NavEvent::Resumed { why } => format!("robot resumed (it had stopped: {why})"),
-            NavEvent::RobotReset => "the robot reset; sending its pose and route again".into(),
-            NavEvent::RobotError { code } => format!("the robot reported error {code}"),
-            NavEvent::LinkTrouble { why } => format!("link trouble: {why}"),
-            NavEvent::LinkRecovered => "link recovered".into(),
-            NavEvent::Finished { outcome } => format!("finished: {outcome}"),
-        })
-    }
-}
-
-/// An event with the time it happened, seconds since the start.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct TimedEvent {
-    /// Seconds since the navigation started.
-    pub t_s: f64,
-    /// The event.
-    #[serde(flatten)]
-    pub event: NavEvent,
 }
 
 /// The result of a navigation.
@@ -234,6 +90,11 @@ pub struct NavReport {
     pub repeated_requests: u64,
     /// Route re-sends after a robot reset.
     pub recoveries: usize,
+    /// Pose corrections from the robot's readings against the map.
+    pub pose_corrections: usize,
+    /// Free cells given up as too tight for the robot: route cells next to known obstacles it
+    /// stopped for twice in a row (they are on the planner's map from then on).
+    pub tight_cells: Vec<Cell>,
     /// Seconds the navigation took.
     pub elapsed_s: f64,
     /// The planner's map with every reported obstacle.
@@ -262,11 +123,15 @@ pub struct Navigator {
     pending: VecDeque<ToRobot>,
     replan_needed: bool,
     new_obstacles: Vec<Cell>,
+    readings: Vec<[f64; 2]>,
+    driven_at_fix: f64,
     last: Option<(Frame<FromRobot>, Frame<ToRobot>)>,
     pose: Option<[f64; 2]>,
     heading: f64,
     welcomed: bool,
     stale_reports: usize,
+    route_cells: Vec<Cell>,
+    seen_known: Vec<Cell>,
     link_name: String,
     t0: Instant,
     report: NavReport,
@@ -282,6 +147,29 @@ pub fn corners(path: &[Cell]) -> Vec<Cell> {
         if keep {
             out.push(c);
         }
+    }
+    out
+}
+
+/// The route with every diagonal step that grazes an obstacle's corner replaced by the two
+/// straight steps around it (through the free side cell). The straight line between two cell
+/// centres of a diagonal step passes exactly through the corner it cuts, so a robot that drifts
+/// by a millimetre meets the obstacle there; along straight steps it keeps half a cell clear.
+pub fn around_corners(path: &[Cell], free: impl Fn(Cell) -> bool) -> Vec<Cell> {
+    let mut out = Vec::with_capacity(path.len());
+    for (i, &c) in path.iter().enumerate() {
+        if let Some(&p) = i.checked_sub(1).and_then(|j| path.get(j))
+            && p.0 != c.0
+            && p.1 != c.1
+        {
+            let (a, b) = ((c.0, p.1), (p.0, c.1));
+            match (free(a), free(b)) {
+                (true, false) => out.push(a),
+                (false, true) => out.push(b),
+                _ => {}
+            }
+        }
+        out.push(c);
     }
     out
 }
@@ -304,11 +192,15 @@ impl Navigator {
             pending: VecDeque::new(),
             replan_needed: false,
             new_obstacles: Vec::new(),
+            readings: Vec::new(),
+            driven_at_fix: 0.0,
             last: None,
             pose: None,
             heading: 0.0,
             welcomed: false,
             stale_reports: 0,
+            route_cells: Vec::new(),
+            seen_known: Vec::new(),
             link_name: String::new(),
             t0: Instant::now(),
             report: NavReport {
@@ -323,6 +215,8 @@ impl Navigator {
                 rejected_lines: 0,
                 repeated_requests: 0,
                 recoveries: 0,
+                pose_corrections: 0,
+                tight_cells: Vec::new(),
                 elapsed_s: 0.0,
                 map: map.clone(),
             },
@@ -397,15 +291,16 @@ impl Navigator {
     ) -> Result<(), String> {
         let r = self.colony.run(from, &mut self.rng, &mut CancelObserver(cancel)).map_err(|e| e.to_string())?;
         self.route_id = self.route_id.wrapping_add(1);
-        let cells = corners(&r.path);
+        let cells = corners(&around_corners(&r.path, |c| self.colony.cspace().is_free(c)));
         self.waypoints = cells.iter().map(|&c| self.centre_cm(c)).collect();
+        self.route_cells = r.path.clone();
         self.pending.retain(|m| !matches!(m, ToRobot::Route { .. } | ToRobot::Go { .. }));
         self.pending.push_back(ToRobot::Route { route: self.route_id, count: self.waypoints.len() as u16 });
         self.pending.push_back(ToRobot::Go { route: self.route_id });
         self.route_active = true;
         let e = NavEvent::Planned {
             route: self.route_id,
-            cells: r.path,
+            cells: r.path.clone(),
             waypoints: self.waypoints.clone(),
             length: r.cost.length,
             replan,
@@ -437,7 +332,7 @@ impl Navigator {
     fn drive(&mut self, link: &mut dyn RobotLink, cancel: &AtomicBool, on_event: &mut dyn FnMut(&NavEvent)) -> Outcome {
         let start = self.colony.map().start();
         if let Err(why) = self.plan(start, false, cancel, on_event) {
-            return Outcome::NoRoute(why);
+            return if cancel.load(Ordering::Relaxed) { Outcome::Cancelled } else { Outcome::NoRoute(why) };
         }
         let mut last_rx = Instant::now();
         let mut last_reopen = Instant::now();
@@ -448,6 +343,11 @@ impl Navigator {
             if let Some((o, until)) = &finishing
                 && Instant::now() > *until
             {
+                // The robot did not confirm: best effort, an unsolicited STOP in case it listens.
+                if !self.last.as_ref().is_some_and(|(_, r)| r.msg == ToRobot::Stop) {
+                    let seq = self.last.as_ref().map_or(0, |(r, _)| r.seq.wrapping_add(1));
+                    let _ = link.send(&Frame { seq, msg: ToRobot::Stop });
+                }
                 return o.clone();
             }
             if finishing.is_none() {
@@ -549,6 +449,8 @@ impl Navigator {
     ) -> Option<Outcome> {
         if let Some((o, _)) = finishing {
             if silent > self.cfg.stop_timeout {
+                let seq = self.last.as_ref().map_or(0, |(r, _)| r.seq.wrapping_add(1));
+                let _ = link.send(&Frame { seq, msg: ToRobot::Stop });
                 return Some(o.clone());
             }
             return None;
@@ -573,6 +475,76 @@ impl Navigator {
         (outcome, Instant::now() + self.cfg.stop_timeout)
     }
 
+    /// Matches the readings of a stop against the map; when they show the pose estimate is off,
+    /// queues `SETPOSE` with the corrected pose (before the new route) and moves the readings
+    /// with it. Then files every reading on a cell the map lacks as a new obstacle. Returns
+    /// whether the pose was corrected.
+    fn correct_pose(&mut self, at: [f64; 2], on_event: &mut dyn FnMut(&NavEvent)) -> bool {
+        let mut readings = std::mem::take(&mut self.readings);
+        self.seen_known.clear();
+        let bound = super::localize::plausible_error(self.report.distance_cm - self.driven_at_fix, self.cfg.drift);
+        // Only after a stop for obstacles the map already held: readings that mix known and
+        // new cells are explained by the new cells unless the pose is already in doubt.
+        let k = if self.stale_reports > 0 {
+            super::localize::match_scan(self.colony.map(), &readings, at, bound)
+        } else {
+            None
+        };
+        if let Some(k) = &k {
+            let to = k.apply(at);
+            let heading = (self.heading + k.dtheta.to_degrees()).rem_euclid(360.0);
+            let from = [at[0], at[1], self.heading];
+            self.pending.retain(|m| !matches!(m, ToRobot::SetPose { .. }));
+            self.pending.push_front(ToRobot::SetPose {
+                x_cm: to[0].round() as i32,
+                y_cm: to[1].round() as i32,
+                heading_deg: heading.round() as i32,
+            });
+            // The estimate jumps: no distance is driven by it.
+            self.pose = Some([to[0].round(), to[1].round()]);
+            self.heading = heading.round();
+            self.report.pose_corrections += 1;
+            self.driven_at_fix = self.report.distance_cm;
+            let e = NavEvent::PoseCorrected {
+                from,
+                to: [to[0].round(), to[1].round(), self.heading],
+                matched: k.matched,
+                readings: k.points,
+            };
+            self.emit(on_event, e);
+            for r in &mut readings {
+                *r = k.apply(*r);
+            }
+        } else {
+            self.record_pose(at[0], at[1]);
+        }
+        // A reading lies on the face of what was seen: its cell is a little further along the
+        // line of sight from the robot.
+        let eye = k.as_ref().map_or(at, |k| k.apply(at));
+        for [x, y] in readings {
+            let (dx, dy) = (x - eye[0], y - eye[1]);
+            let d = dx.hypot(dy).max(1e-9);
+            let deeper = 0.25 * self.cell_cm();
+            let cell = self.cell_of(x + deeper * dx / d, y + deeper * dy / d);
+            // The target is free by definition and the robot stands on its own cell: a reading
+            // there is misplaced by the pose error, not an obstacle.
+            if cell == self.colony.map().target() || cell == self.cell_of(eye[0], eye[1]) {
+                continue;
+            }
+            let map = self.colony.map();
+            if map.contains(cell) && map.is_obstacle(cell) && !self.seen_known.contains(&cell) {
+                self.seen_known.push(cell);
+            }
+            let new = map.contains(cell) && !map.is_obstacle(cell) && !self.new_obstacles.contains(&cell);
+            if new {
+                self.new_obstacles.push(cell);
+                self.report.obstacles_reported += 1;
+            }
+            self.emit(on_event, NavEvent::Obstacle { cell, new });
+        }
+        k.is_some()
+    }
+
     fn next_pending(&mut self) -> ToRobot {
         self.pending.pop_front().unwrap_or(ToRobot::Ok)
     }
@@ -585,12 +557,35 @@ impl Navigator {
         cancel: &AtomicBool,
         on_event: &mut dyn FnMut(&NavEvent),
     ) -> (ToRobot, Option<(Outcome, bool)>) {
-        if self.replan_needed && !matches!(msg, FromRobot::Obstacle { .. } | FromRobot::Hello { .. }) {
+        // The readings of one stop are complete at the robot's next pose report (it is standing
+        // still, so that pose is where it took them).
+        if self.replan_needed
+            && let FromRobot::Pose { x_cm, y_cm, heading_deg, .. } = msg
+        {
             self.replan_needed = false;
-            let cells = std::mem::take(&mut self.new_obstacles);
+            self.heading = f64::from(*heading_deg);
+            let corrected = self.correct_pose([f64::from(*x_cm), f64::from(*y_cm)], on_event);
+            let mut cells = std::mem::take(&mut self.new_obstacles);
+            let stale = cells.is_empty() && !corrected;
+            if stale && self.stale_reports >= 1 {
+                // Back off from a squeeze: the second stop in a row for known obstacles with the
+                // pose as good as the readings tell. The route cells beside what it saw are too
+                // tight for this robot's drift; plan without them.
+                let (from, target) = (self.plan_from(), self.colony.map().target());
+                let seen = &self.seen_known;
+                let tight: Vec<Cell> = self
+                    .route_cells
+                    .iter()
+                    .copied()
+                    .filter(|&c| c != from && c != target)
+                    .filter(|c| seen.iter().any(|k| (k.0 - c.0).abs() <= 1 && (k.1 - c.1).abs() <= 1))
+                    .collect();
+                self.report.tight_cells.extend(&tight);
+                cells = tight;
+            }
             let blocked = self.colony.add_obstacles(&cells).len();
             self.report.replans += 1;
-            self.stale_reports = if cells.is_empty() { self.stale_reports + 1 } else { 0 };
+            self.stale_reports = if stale { self.stale_reports + 1 } else { 0 };
             if self.stale_reports >= STALE_LIMIT {
                 let why = format!(
                     "the robot stopped {STALE_LIMIT} times in a row for obstacles the map already holds (is its pose estimate off?)"
@@ -620,6 +615,7 @@ impl Navigator {
                     self.emit(on_event, NavEvent::RobotReset);
                     self.report.recoveries += 1;
                     self.pending.clear();
+                    self.readings.clear();
                     let [x, y] = self.pose.map_or_else(
                         || self.centre_cm(self.colony.map().start()),
                         |[x, y]| [x.round() as i32, y.round() as i32],
@@ -646,8 +642,8 @@ impl Navigator {
             }
             FromRobot::Pose { x_cm, y_cm, heading_deg, state } => {
                 let (x, y) = (f64::from(*x_cm), f64::from(*y_cm));
-                self.heading = f64::from(*heading_deg);
                 if self.welcomed && !self.pending.iter().any(|m| matches!(m, ToRobot::SetPose { .. })) {
+                    self.heading = f64::from(*heading_deg);
                     self.record_pose(x, y);
                 }
                 self.emit(on_event, NavEvent::Pose { x_cm: x, y_cm: y, heading_deg: self.heading, state: *state });
@@ -682,14 +678,7 @@ impl Navigator {
                 (self.next_pending(), None)
             }
             FromRobot::Obstacle { x_cm, y_cm } => {
-                let cell = self.cell_of(f64::from(*x_cm), f64::from(*y_cm));
-                let map = self.colony.map();
-                let new = map.contains(cell) && !map.is_obstacle(cell) && !self.new_obstacles.contains(&cell);
-                if new {
-                    self.new_obstacles.push(cell);
-                    self.report.obstacles_reported += 1;
-                }
-                self.emit(on_event, NavEvent::Obstacle { cell, new });
+                self.readings.push([f64::from(*x_cm), f64::from(*y_cm)]);
                 self.replan_needed = true;
                 self.pending.retain(|m| !matches!(m, ToRobot::Go { .. }));
                 (ToRobot::Ok, None)
@@ -733,5 +722,15 @@ mod tests {
         let p = vec![(0, 0), (1, 0), (2, 0), (3, 1), (4, 2), (4, 3)];
         assert_eq!(corners(&p), vec![(0, 0), (2, 0), (4, 2), (4, 3)]);
         assert_eq!(corners(&[(1, 1)]), vec![(1, 1)]);
+    }
+
+    #[test]
+    fn diagonal_steps_past_an_obstacle_corner_go_around_it() {
+        let blocked = [(1, 0)];
+        let free = |c: Cell| !blocked.contains(&c);
+        // (0,0) → (1,1) cuts the corner of (1,0): it goes through (0,1) instead.
+        assert_eq!(around_corners(&[(0, 0), (1, 1), (2, 2)], free), vec![(0, 0), (0, 1), (1, 1), (2, 2)]);
+        // Diagonal steps in the open stay diagonal.
+        assert_eq!(around_corners(&[(3, 3), (4, 4)], free), vec![(3, 3), (4, 4)]);
     }
 }
