@@ -259,6 +259,16 @@ impl Params {
         }
     }
 
+    /// The recommended settings for a route a robot drives (`acotc navigate`): as
+    /// [`Params::recommended`], with a narrower corridor (radius 2), the octile shortcut and the
+    /// paper's escape scale (20). Such routes lie less tightly against obstacle corners; with the
+    /// simulated Boe-Bot under odometry drift they reached the target more often and touched nothing
+    /// (docs/BENCHMARKS.md, "Mode II under drift": 75 % against 55 % at noise 0.05, 0 against 8
+    /// collisions in 20 runs).
+    pub fn recommended_for_robot(algorithm: Algorithm) -> Params {
+        Params { local_search: 2, smooth: true, escape_scale: 20, ..Params::recommended(algorithm) }
+    }
+
     /// β as used: 0 for SACO.
     pub fn effective_beta(&self) -> f64 {
         match self.algorithm {

@@ -356,9 +356,15 @@ impl AcoArgs {
     /// paper's setting (and the algorithm only swaps in it); without one, each algorithm starts
     /// from its own recommended settings ([`Params::recommended`]); then every option given.
     pub fn params_for(&self, algo: Option<Algorithm>) -> Params {
+        self.params_with(algo, Params::recommended)
+    }
+
+    /// As [`AcoArgs::params_for`], with `recommended(algo)` as the base when no preset is given
+    /// (`navigate` plans with [`Params::recommended_for_robot`]).
+    pub fn params_with(&self, algo: Option<Algorithm>, recommended: fn(Algorithm) -> Params) -> Params {
         let mut p = match (self.preset, algo) {
             (Some(preset), algo) => Params { algorithm: algo.unwrap_or(preset.params().algorithm), ..preset.params() },
-            (None, algo) => Params::recommended(algo.unwrap_or_default()),
+            (None, algo) => recommended(algo.unwrap_or_default()),
         };
         macro_rules! set {
             ($($f:ident => $g:ident),*) => { $(if let Some(v) = self.$f { p.$g = v; })* };

@@ -143,7 +143,7 @@ fn open_link(spec: &str) -> Result<Box<dyn RobotLink>, Failure> {
 /// A [`Failure`]: 1 when no route is left, 2 on bad input, 3 on a link failure.
 pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let map = a.map.load()?;
-    let params = a.aco.params();
+    let params = a.aco.params_with(a.aco.algo, crate::aco::Params::recommended_for_robot);
     params.validate().map_err(Failure::from)?;
     // The parsers bound both (at most a day), so the conversions cannot fail; a bad value is still
     // an error, never a panic.
