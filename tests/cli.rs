@@ -171,3 +171,15 @@ fn start_on_an_obstacle_means_no_route() {
     assert_eq!(out.status.code(), Some(1));
     assert!(stderr(&out).contains("start (9,10) is blocked: it is an obstacle"), "{}", stderr(&out));
 }
+
+#[test]
+fn quiet_navigation_prints_only_its_result() {
+    let (map, world) = (root("maps/free50.json"), root("maps/cluttered50.json"));
+    let loud = acotc(&["navigate", &map, "--robot", "sim", "--world", &world, "--json"]);
+    assert!(loud.status.success(), "{}", stderr(&loud));
+    assert!(stderr(&loud).contains("navigate: "), "events are logged by default");
+    let quiet = acotc(&["navigate", &map, "--robot", "sim", "--world", &world, "--json", "--quiet"]);
+    assert!(quiet.status.success(), "{}", stderr(&quiet));
+    assert_eq!(stderr(&quiet), "", "--quiet: nothing on stderr");
+    assert_eq!(json(&quiet)["reached"], true);
+}

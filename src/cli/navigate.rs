@@ -82,6 +82,9 @@ pub struct NavigateArgs {
     /// Print one JSON object at the end.
     #[arg(long)]
     json: bool,
+    /// No progress on stderr (the navigation's events and poses); errors still print.
+    #[arg(long)]
+    quiet: bool,
     /// Seconds without a valid line before the link counts as lost.
     #[arg(long, default_value_t = 2.0, value_parser = limits::link_timeout, help = limits::LINK_TIMEOUT.help("Seconds without a valid line before the link counts as lost."))]
     link_timeout: f64,
@@ -198,6 +201,9 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
     on_ctrl_c(Arc::clone(&cancel));
     let mut poses = 0usize;
     let report = navigator.run(link.as_mut(), cancel.as_ref(), &mut |e| {
+        if a.quiet {
+            return;
+        }
         if let NavEvent::Pose { x_cm, y_cm, heading_deg, state } = e {
             poses += 1;
             if poses % 20 == 1 {
