@@ -7,22 +7,14 @@ use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-const EXE: &str = env!("CARGO_BIN_EXE_acotc");
+mod common;
+use common::EXE;
 
 /// Starts `acotc sim-robot --verbose` with `args`; returns the child, its pty path and a channel
 /// with every stderr line it writes.
 fn sim_robot(args: &[&str]) -> (Child, String, mpsc::Receiver<String>) {
-    let mut sim = Command::new(EXE)
-        .args(["sim-robot", "--verbose"])
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("sim-robot starts");
-    let mut first = String::new();
-    BufReader::new(sim.stdout.take().expect("piped")).read_line(&mut first).expect("a first line");
-    let dev = first.trim().to_string();
-    assert!(dev.starts_with("/dev/pts/"), "first line {first:?}");
+    let verbose: Vec<&str> = std::iter::once("--verbose").chain(args.iter().copied()).collect();
+    let (mut sim, dev) = common::sim_robot(&verbose, Stdio::piped());
     let log = lines(sim.stderr.take().expect("piped"));
     (sim, dev, log)
 }

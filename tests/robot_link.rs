@@ -1,10 +1,11 @@
 //! Mode II end to end over a real pseudo-terminal: the navigator with the serial transport on one
 //! side, the simulated Boe-Bot on the other, with hidden obstacles and every injected fault.
 
-use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
+
+mod common;
 
 use acotc::aco::Preset;
 use acotc::map::GridMap;
@@ -189,19 +190,10 @@ fn the_sim_robot_binary_on_a_pty_and_the_navigate_command() {
     let world_path = dir.path().join("world.json");
     acotc::map::formats::save(&map, &map_path).expect("saves");
     acotc::map::formats::save(&world, &world_path).expect("saves");
-    let exe = env!("CARGO_BIN_EXE_acotc");
-    let mut sim = Command::new(exe)
-        .args(["sim-robot", "--world"])
-        .arg(&world_path)
-        .args(["--start", "2,2", "--time-scale", "40"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("sim-robot starts");
-    let mut first = String::new();
-    BufReader::new(sim.stdout.take().expect("piped")).read_line(&mut first).expect("a first line");
-    let dev = first.trim().to_string();
-    assert!(dev.starts_with("/dev/pts/"), "first line {first:?}");
+    let exe = common::EXE;
+    let world_arg = world_path.display().to_string();
+    let (mut sim, dev) =
+        common::sim_robot(&["--world", &world_arg, "--start", "2,2", "--time-scale", "40"], Stdio::null());
     let out = Command::new(exe)
         .arg("navigate")
         .arg(&map_path)
