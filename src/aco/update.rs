@@ -78,9 +78,9 @@ impl Colony {
         let iteration_best =
             costs.iter().enumerate().filter_map(|(k, c)| c.map(|c| (k, c.cost))).min_by(|a, b| a.1.total_cmp(&b.1));
         let use_best_so_far = epoch.is_multiple_of(every) || iteration_best.is_none();
-        let (route, cost): (Vec<u32>, f64) = match iteration_best {
-            Some((k, c)) if !use_best_so_far => (self.paths[k].clone(), c),
-            _ => (best_route.to_vec(), best_cost),
+        let (route, cost): (&[u32], f64) = match iteration_best {
+            Some((k, c)) if !use_best_so_far => (&self.paths[k], c),
+            _ => (best_route, best_cost),
         };
         // One pass: evaporate, clamp, and τ^α; then the deposit on the route's nodes.
         let (keep, a) = (1.0 - self.params.rho, self.params.alpha);
@@ -89,7 +89,7 @@ impl Colony {
             *ta = super::colony::tau_pow(*t, a);
         }
         let delta = q / cost;
-        for &i in &route {
+        for &i in route {
             let t = &mut self.tau[i as usize];
             *t = (*t + delta).clamp(tau_min, tau_max);
             self.tau_alpha[i as usize] = super::colony::tau_pow(*t, a);
