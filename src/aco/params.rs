@@ -61,11 +61,16 @@ impl Algorithm {
 impl std::str::FromStr for Algorithm {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Algorithm::ALL.into_iter().find(|a| a.name().eq_ignore_ascii_case(s.trim())).ok_or_else(|| {
-            let names: Vec<_> = Algorithm::ALL.iter().map(|a| a.name()).collect();
-            format!("unknown algorithm '{s}' (choose one of {})", names.join(", "))
-        })
+        by_name(s, &Algorithm::ALL, Algorithm::name, "algorithm")
     }
+}
+
+/// The item of `all` whose `name` is `s` (any case); else an error naming `what` and the choices.
+fn by_name<T: Copy>(s: &str, all: &[T], name: fn(T) -> &'static str, what: &str) -> Result<T, String> {
+    all.iter().copied().find(|&x| name(x).eq_ignore_ascii_case(s.trim())).ok_or_else(|| {
+        let names: Vec<_> = all.iter().map(|&x| name(x)).collect();
+        format!("unknown {what} '{s}' (choose one of {})", names.join(", "))
+    })
 }
 
 impl std::fmt::Display for Algorithm {
@@ -109,10 +114,7 @@ impl DistanceForm {
 impl std::str::FromStr for DistanceForm {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        DistanceForm::ALL
-            .into_iter()
-            .find(|a| a.name().eq_ignore_ascii_case(s.trim()))
-            .ok_or_else(|| format!("unknown distance form '{s}' (choose inverse or detour)"))
+        by_name(s, &DistanceForm::ALL, DistanceForm::name, "distance form")
     }
 }
 
@@ -434,10 +436,7 @@ impl Preset {
 impl std::str::FromStr for Preset {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Preset::ALL.into_iter().find(|p| p.name().eq_ignore_ascii_case(s.trim())).ok_or_else(|| {
-            let names: Vec<_> = Preset::ALL.iter().map(|p| p.name()).collect();
-            format!("unknown preset '{s}' (choose one of {})", names.join(", "))
-        })
+        by_name(s, &Preset::ALL, Preset::name, "preset")
     }
 }
 
