@@ -213,6 +213,7 @@ fn escaping_walks_differ_between_ants() {
         beta: 0.5,
         escape_after: 150,
         local_search: 0,
+        bidirectional: false,
         smooth: false,
         ..Params::recommended(Algorithm::Sacodm)
     };
@@ -220,4 +221,36 @@ fn escaping_walks_differ_between_ants() {
     let escaped: Vec<_> = r.history[0].ants.iter().filter(|a| a.escaped).filter_map(|a| a.path.clone()).collect();
     assert!(escaped.len() >= 2, "{} of 6 ants escaped", escaped.len());
     assert!(escaped.iter().any(|q| *q != escaped[0]), "every escaping ant walked the same route");
+}
+
+#[test]
+fn backward_ants_find_the_other_way_round_a_street_canyon() {
+    // Berlin_1_256, (169, 201) → (42, 114): the straight line leads every forward ant into a street
+    // canyon going north, 30 % longer than the optimum, which leaves west first. An ant walking
+    // back from the target makes the other first choices (measured: docs/BENCHMARKS.md).
+    let mut map = formats::load(&data("Berlin_1_256.map")).expect("map");
+    let (s, t) = ((169, 201), (42, 114));
+    map.set_start(s);
+    map.set_target(t);
+    let opt = baseline::optimal(&CSpace::new(&map), s, t).expect("route").length;
+    let forward = Params { bidirectional: false, ..Params::default() };
+    for seed in 0..2 {
+        let both = ratio(&map, s, t, opt, &Params::default(), seed);
+        let one_way = ratio(&map, s, t, opt, &forward, seed);
+        assert!(both < 1.05, "seed {seed}: with backward ants {both}");
+        assert!(one_way > 1.2, "seed {seed}: forward ants only {one_way} (the trap this test is about is gone)");
+    }
+}
+
+#[test]
+fn patience_ends_a_run_whose_route_is_settled() {
+    let map = formats::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("maps").join("free50.json")).expect("map");
+    let p = Params { epochs: 30, ..Params::default() };
+    let r = aco::run(&map, &p, &mut rng(3), &mut ()).expect("route");
+    assert_eq!(r.stop, aco::StopReason::Stalled, "{:?} after {} epochs", r.stop, r.epochs_run);
+    // A third of 30 epochs without a better route: epochs best+1 ..= best+10 ran, then it stopped.
+    assert_eq!(r.epochs_run, r.best_epoch + 11);
+    let off = aco::run(&map, &Params { patience: 0.0, ..p.clone() }, &mut rng(3), &mut ()).expect("route");
+    assert!(off.epochs_run > r.epochs_run, "without patience {} epochs", off.epochs_run);
+    assert!(off.cost.cost <= r.cost.cost + 1e-9, "more epochs gave a worse route");
 }

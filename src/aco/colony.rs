@@ -43,6 +43,10 @@ pub struct Colony {
     pub(super) mark: Vec<u32>,
     pub(super) stamp: u32,
     pub(super) paths: Vec<Vec<u32>>,
+    /// The distance influence towards the start, for the ants that walk backwards
+    /// ([`Params::bidirectional`]): swapped with `heur`, `heur_version`, `version`, `heur_target`
+    /// and `beta_now` around such a walk.
+    back: Box<HeurCache>,
     // Local-search buffers.
     pub(super) scratch: super::local::Scratch,
     /// Connected-component label per cell (0 = blocked), computed on first use.
@@ -77,6 +81,7 @@ impl Colony {
             mark: vec![0; n],
             stamp: 0,
             paths: Vec::new(),
+            back: Box::default(),
             scratch: super::local::Scratch::default(),
             components: None,
         };
@@ -167,6 +172,16 @@ impl Colony {
         }
     }
 
+    /// Swaps the distance influence in use with the other direction's ([`HeurCache`]).
+    fn swap_heuristic(&mut self) {
+        let b = &mut *self.back;
+        std::mem::swap(&mut self.heur, &mut b.heur);
+        std::mem::swap(&mut self.heur_version, &mut b.heur_version);
+        std::mem::swap(&mut self.version, &mut b.version);
+        std::mem::swap(&mut self.heur_target, &mut b.target);
+        std::mem::swap(&mut self.beta_now, &mut b.beta);
+    }
+
     /// Checks that both ends are usable and connected.
     ///
     /// # Errors
@@ -222,6 +237,11 @@ impl Colony {
         let mut costs: Vec<Option<CostParts>> = vec![None; p.ants];
         let mut cancelled = false;
         let mut mmas = super::update::MmasState::default();
+        // The ants' routes as walked (before any local search), for relinking.
+        let mut walked: Vec<Vec<u32>> = vec![Vec::new(); p.ants];
+        if p.relink {
+            self.forget_routes();
+        }
 
         #[allow(clippy::needless_range_loop)] // `k` also names the ant's walk buffer
         for epoch in 0..p.epochs {
@@ -229,12 +249,27 @@ impl Colony {
             self.refresh_heuristic(target, beta);
             let mut ants = Vec::with_capacity(p.ants);
             for k in 0..p.ants {
-                let walk = self.walk(k, s, t, gamma, budget, rng, observer);
+                let walk = if p.bidirectional && k % 2 == 1 {
+                    // A backward ant: from the target to the start, guided towards the start; its
+                    // route, reversed, is judged and deposited like any other (pheromone is on nodes).
+                    self.swap_heuristic();
+                    self.refresh_heuristic(start, beta);
+                    let walk = self.walk(k, t, s, gamma, budget, rng, observer);
+                    self.swap_heuristic();
+                    self.paths[k].reverse();
+                    walk
+                } else {
+                    self.walk(k, s, t, gamma, budget, rng, observer)
+                };
                 total_steps += walk.steps as u64;
                 escapes += usize::from(walk.escaped);
                 if walk.cancelled {
                     cancelled = true;
                     break;
+                }
+                walked[k].clear();
+                if walk.reached && p.relink {
+                    walked[k].extend_from_slice(&self.paths[k]);
                 }
                 if walk.reached && p.smooth {
                     self.shortcut(k);
@@ -252,7 +287,7 @@ impl Colony {
                     None
                 };
                 if let Some(c) = costs[k]
-                    && best.as_ref().is_none_or(|(_, b, _)| c.cost < b.cost)
+                    && best.as_ref().is_none_or(|(_, b, _)| p.objective.better(&c, b))
                 {
                     best = Some((self.paths[k].clone(), c, epoch));
                 }
@@ -266,6 +301,9 @@ impl Colony {
             if cancelled {
                 stop = StopReason::Cancelled;
                 break;
+            }
+            if p.relink {
+                self.relink_epoch(&walked, &mut costs, &mut best, (s, t), d0, epoch);
             }
             let best_ref = best.as_ref().map(|(path, c, e)| (path.as_slice(), c.cost, *e));
             match p.algorithm {
@@ -295,6 +333,15 @@ impl Colony {
             {
                 stop = StopReason::Acceptable;
                 break;
+            }
+            if p.patience > 0.0
+                && let Some((_, _, e)) = &best
+            {
+                let limit = ((p.patience * p.epochs as f64).ceil() as usize).max(super::params::MIN_PATIENCE);
+                if epoch >= e + limit {
+                    stop = StopReason::Stalled;
+                    break;
+                }
             }
             let same_route = p.stop_when_converged
                 && p.ants >= 2
@@ -346,6 +393,71 @@ impl Colony {
             None => Err(PlanError::BudgetExhausted { ants: p.ants * epochs_run, steps: budget }),
         }
     }
+}
+
+impl Colony {
+    /// Path relinking after an epoch ([`Params::relink`]): the epoch's routes (as walked and as
+    /// improved) and the best so far join the run's memory (corridors of the local search's
+    /// radius, at least 1); the shortest route inside the memory, when it costs less than the
+    /// epoch's best route, replaces that ant's route, so the pheromone update rewards it, and it
+    /// becomes the best so far when it beats that.
+    fn relink_epoch(
+        &mut self,
+        walked: &[Vec<u32>],
+        costs: &mut [Option<CostParts>],
+        best: &mut Option<(Vec<u32>, CostParts, usize)>,
+        (s, t): (usize, usize),
+        d0: f64,
+        epoch: usize,
+    ) {
+        let Some(kb) = (0..costs.len()).filter(|&k| costs[k].is_some()).min_by(|&a, &b| match (&costs[a], &costs[b]) {
+            (Some(x), Some(y)) => self.params.objective.compare(x, y),
+            _ => std::cmp::Ordering::Equal,
+        }) else {
+            return;
+        };
+        let mut routes: Vec<&[u32]> = Vec::with_capacity(2 * costs.len() + 1);
+        for (k, c) in costs.iter().enumerate() {
+            if c.is_some() {
+                routes.push(&walked[k]);
+            }
+        }
+        let improved: Vec<Vec<u32>> = (0..costs.len())
+            .filter(|&k| costs[k].is_some() && walked[k] != self.paths[k])
+            .map(|k| self.paths[k].clone())
+            .collect();
+        routes.extend(improved.iter().map(Vec::as_slice));
+        if let Some((b, _, _)) = best.as_ref() {
+            routes.push(b);
+        }
+        self.remember_routes(&routes, self.params.local_search.max(1));
+        let Some((route, _)) = self.shortest_in_memory(s as u32, t as u32) else {
+            return;
+        };
+        let own = std::mem::replace(&mut self.paths[kb], route);
+        self.straighten(kb);
+        let cells: Vec<Cell> = self.paths[kb].iter().map(|&i| self.map.cell(i as usize)).collect();
+        let c = self.cost.evaluate_parts(crate::fuzzy::route_length(&cells), crate::fuzzy::effort(&cells), d0);
+        let objective = self.params.objective;
+        if costs[kb].is_some_and(|own_cost| objective.better(&c, &own_cost)) {
+            costs[kb] = Some(c);
+            if best.as_ref().is_none_or(|(_, b, _)| objective.better(&c, b)) {
+                *best = Some((self.paths[kb].clone(), c, epoch));
+            }
+        } else {
+            self.paths[kb] = own;
+        }
+    }
+}
+
+/// A distance-influence table for one direction (see `Colony::back`).
+#[derive(Clone, Debug, Default)]
+struct HeurCache {
+    heur: Vec<f64>,
+    heur_version: Vec<u32>,
+    version: u32,
+    target: Option<Cell>,
+    beta: f64,
 }
 
 /// `t^a`, with the common exponents exact and fast.

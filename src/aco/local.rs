@@ -19,6 +19,10 @@ pub(crate) struct Scratch {
     prev: Vec<u32>,
     closed: Vec<u32>,
     heap: BinaryHeap<Reverse<(u64, u32)>>,
+    /// `memory[i] == memory_stamp` when cell `i` lies near a route walked in this run
+    /// (the colony's memory for relinking; see [`Colony::remember_routes`]).
+    memory: Vec<u32>,
+    memory_stamp: u32,
 }
 
 impl Scratch {
@@ -32,6 +36,8 @@ impl Scratch {
                 prev: vec![0; n],
                 closed: vec![0; n],
                 heap: BinaryHeap::new(),
+                memory: vec![0; n],
+                memory_stamp: 1,
             };
         }
         self.stamp = self.stamp.wrapping_add(1);
@@ -42,6 +48,19 @@ impl Scratch {
             self.stamp = 1;
         }
         self.stamp
+    }
+}
+
+/// Marks every cell within Chebyshev distance `r` of a node of `route` (on a `w` × `h` map) in
+/// `mask` with `stamp`.
+fn mark_tube(mask: &mut [u32], route: &[u32], r: i32, w: usize, h: usize, stamp: u32) {
+    let (wi, hi) = (w as i32, h as i32);
+    for &i in route {
+        let (x, y) = ((i as usize % w) as i32, (i as usize / w) as i32);
+        for yy in (y - r).max(0)..=(y + r).min(hi - 1) {
+            let row = yy as usize * w;
+            mask[row + (x - r).max(0) as usize..=row + (x + r).min(wi - 1) as usize].fill(stamp);
+        }
     }
 }
 
@@ -58,7 +77,7 @@ impl Colony {
     /// an equal-length straightening pass, so the route has as few turns as its stretches allow.
     pub(super) fn corridor_search(&mut self, k: usize, radius: usize) {
         let r = radius as i32;
-        for _ in 0..CORRIDOR_ROUNDS {
+        for _ in 0..if self.params.relink { 1 } else { CORRIDOR_ROUNDS } {
             let route = std::mem::take(&mut self.paths[k]);
             let old = self.route_len(&route);
             let better = self.shortest_in_corridor(&route, r).filter(|(_, len)| *len + 1e-9 < old);
@@ -70,10 +89,10 @@ impl Colony {
                 }
             }
         }
-        self.octile_pass(k, true, STRAIGHTEN_WINDOW);
+        self.straighten(k);
     }
 
-    fn route_len(&self, route: &[u32]) -> f64 {
+    pub(super) fn route_len(&self, route: &[u32]) -> f64 {
         let w = self.map.width();
         route
             .windows(2)
@@ -87,18 +106,47 @@ impl Colony {
     /// A* from the route's first to its last node inside the corridor around it.
     fn shortest_in_corridor(&mut self, route: &[u32], r: i32) -> Option<(Vec<u32>, f64)> {
         let (&s, &t) = (route.first()?, route.last()?);
-        let n = self.map.len();
-        let stamp = self.scratch.next_stamp(n);
-        let (w, h) = (self.map.width() as i32, self.map.height() as i32);
-        for &i in route {
-            let (x, y) = ((i as usize % w as usize) as i32, (i as usize / w as usize) as i32);
-            for yy in (y - r).max(0)..=(y + r).min(h - 1) {
-                let row = yy as usize * w as usize;
-                for xx in (x - r).max(0)..=(x + r).min(w - 1) {
-                    self.scratch.tube[row + xx as usize] = stamp;
-                }
-            }
+        let stamp = self.scratch.next_stamp(self.map.len());
+        mark_tube(&mut self.scratch.tube, route, r, self.map.width(), self.map.height(), stamp);
+        self.shortest_in_tube(s, t, stamp, false)
+    }
+
+    /// Starts a new memory of walked routes (at the start of every run).
+    pub(super) fn forget_routes(&mut self) {
+        let sc = &mut self.scratch;
+        sc.next_stamp(self.map.len());
+        sc.memory_stamp = sc.memory_stamp.wrapping_add(1);
+        if sc.memory_stamp == 0 {
+            sc.memory.fill(0);
+            sc.memory_stamp = 1;
         }
+    }
+
+    /// Adds the corridor of radius `r` around each of `routes` to the run's memory.
+    pub(super) fn remember_routes(&mut self, routes: &[&[u32]], r: usize) {
+        let (w, h) = (self.map.width(), self.map.height());
+        let sc = &mut self.scratch;
+        sc.next_stamp(self.map.len());
+        for route in routes {
+            mark_tube(&mut sc.memory, route, r as i32, w, h, sc.memory_stamp);
+        }
+    }
+
+    /// Path relinking over the colony's memory (not in the paper): the shortest route from `s` to
+    /// `t` among the cells near the routes remembered in this run ([`Colony::remember_routes`]).
+    /// Where two ants' routes cross, it combines their better parts, so what one ant found is not
+    /// lost because its route was worse elsewhere; it never leaves the cells the colony walked
+    /// near, and it can only get better as the run goes on. `None` when no remembered route joins
+    /// `s` and `t`.
+    pub(super) fn shortest_in_memory(&mut self, s: u32, t: u32) -> Option<(Vec<u32>, f64)> {
+        let stamp = self.scratch.next_stamp(self.map.len());
+        self.shortest_in_tube(s, t, stamp, true)
+    }
+
+    /// A* from `s` to `t` over the cells whose tube mark is `stamp` (or, with `memory`, over the
+    /// remembered cells).
+    fn shortest_in_tube(&mut self, s: u32, t: u32, stamp: u32, memory: bool) -> Option<(Vec<u32>, f64)> {
+        let w = self.map.width() as i32;
         let cell = |i: u32| -> Cell { ((i as usize % w as usize) as i32, (i as usize / w as usize) as i32) };
         let goal = cell(t);
         let hcost = |i: u32| crate::baseline::octile(cell(i), goal);
@@ -124,7 +172,8 @@ impl Colony {
                     continue;
                 }
                 let j = (iu as isize + self.offsets[d]) as usize;
-                if sc.tube[j] != stamp || sc.closed[j] == stamp {
+                let inside = if memory { sc.memory[j] == sc.memory_stamp } else { sc.tube[j] == stamp };
+                if !inside || sc.closed[j] == stamp {
                     continue;
                 }
                 let nd = g + step_len(d);
@@ -149,6 +198,11 @@ impl Colony {
         }
         path.reverse();
         Some((path, len))
+    }
+
+    /// Equal-length straightening of ant `k`'s route (fewer turns at the same length).
+    pub(super) fn straighten(&mut self, k: usize) {
+        self.octile_pass(k, true, STRAIGHTEN_WINDOW);
     }
 
     /// Shortens ant `k`'s route: from each node, the farthest node within [`SHORTCUT_WINDOW`]
@@ -243,5 +297,54 @@ impl Colony {
             }
         }
         true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aco::Params;
+    use crate::map::GridMap;
+
+    /// The node indices of a polyline through `corners` (straight or diagonal legs).
+    fn polyline(map: &GridMap, corners: &[Cell]) -> Vec<u32> {
+        let mut route = vec![map.index(corners[0]) as u32];
+        for pair in corners.windows(2) {
+            let (mut c, b) = (pair[0], pair[1]);
+            while c != b {
+                c = (c.0 + (b.0 - c.0).signum(), c.1 + (b.1 - c.1).signum());
+                route.push(map.index(c) as u32);
+            }
+        }
+        route
+    }
+
+    #[test]
+    fn relinking_joins_the_good_halves_of_two_routes() {
+        // Route A is straight for its first half and detours over the top in its second; route B
+        // detours under the bottom first and is straight after. Neither corridor holds the
+        // straight line, their union does.
+        let map = GridMap::new(40, 21).expect("size");
+        let mut colony = Colony::new(&map, &Params::default()).expect("colony");
+        let a = polyline(&map, &[(0, 10), (20, 10), (20, 0), (30, 0), (30, 10), (39, 10)]);
+        let b = polyline(&map, &[(0, 10), (0, 20), (10, 20), (10, 10), (39, 10)]);
+        let (s, t) = (a[0], *a.last().expect("nodes"));
+        for route in [&a, &b] {
+            let (_, alone) = colony.shortest_in_corridor(route, 1).expect("own corridor");
+            assert!(alone > 39.0 + 1e-9, "one route's corridor alone gives {alone}");
+        }
+        colony.forget_routes();
+        colony.remember_routes(&[&a], 1);
+        let (_, first) = colony.shortest_in_memory(s, t).expect("memory of A");
+        assert!(first > 39.0 + 1e-9);
+        colony.remember_routes(&[&b], 1);
+        let (route, len) = colony.shortest_in_memory(s, t).expect("memory of A and B");
+        assert!((len - 39.0).abs() < 1e-9, "relinked length {len}");
+        assert_eq!((route[0], *route.last().expect("nodes")), (s, t));
+        // A new run forgets: only B's corridor is left.
+        colony.forget_routes();
+        colony.remember_routes(&[&b], 1);
+        let (_, again) = colony.shortest_in_memory(s, t).expect("memory of B");
+        assert!(again > 39.0 + 1e-9, "the memory of the last run was kept: {again}");
     }
 }

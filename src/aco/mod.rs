@@ -27,8 +27,8 @@ mod walk;
 
 pub use colony::{Colony, TAU_FLOOR};
 pub use params::{
-    Algorithm, CONVERGED_SHARE, Convergence, DETOUR_SIGMA, DistanceForm, MAX_ESCAPE_SCALE, MAX_LOCAL_SEARCH, Params,
-    Preset,
+    Algorithm, CONVERGED_SHARE, Convergence, DETOUR_SIGMA, DistanceForm, MAX_ESCAPE_SCALE, MAX_LOCAL_SEARCH,
+    MIN_PATIENCE, Objective, Params, Preset,
 };
 
 use rand::Rng;
@@ -120,6 +120,8 @@ pub enum StopReason {
     Acceptable,
     /// All ants followed the same route (criterion c).
     Converged,
+    /// The best route did not improve for the patience ([`Params::patience`]; not in the paper).
+    Stalled,
     /// The observer asked to stop.
     Observer,
     /// The observer cancelled mid-epoch.
@@ -133,6 +135,7 @@ impl StopReason {
             StopReason::MaxEpochs => "the last epoch ran",
             StopReason::Acceptable => "a route cost less than ε",
             StopReason::Converged => "the pheromone converged (all ants followed the same route)",
+            StopReason::Stalled => "the best route stopped improving (patience)",
             StopReason::Observer => "stopped by the caller",
             StopReason::Cancelled => "cancelled",
         }

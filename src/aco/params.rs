@@ -121,6 +121,56 @@ impl std::str::FromStr for DistanceForm {
 /// The detour unit σ of [`DistanceForm::Detour`], in cells.
 pub const DETOUR_SIGMA: f64 = 0.05;
 
+/// Which route the colony calls better: the one the best-so-far, the iteration-best and the
+/// relinking keep (every ant still deposits by its fuzzy cost, eq. 9).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// The paper: the lower fuzzy cost (length + the FIS weight of Effort and Distance). A route
+    /// with fewer turns can beat a shorter one.
+    #[default]
+    Fuzzy,
+    /// The shorter route; between routes of the same length (within 10⁻⁹ cells), the lower fuzzy
+    /// cost — the paper's Fig. 8 case, two routes of equal length and different effort.
+    Length,
+}
+
+impl Objective {
+    /// Both objectives.
+    pub const ALL: [Objective; 2] = [Objective::Fuzzy, Objective::Length];
+
+    /// The name the CLI and the parameter files use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Objective::Fuzzy => "fuzzy",
+            Objective::Length => "length",
+        }
+    }
+
+    /// How `a` compares with `b` (`Less`: `a` is better).
+    pub fn compare(self, a: &crate::fuzzy::CostParts, b: &crate::fuzzy::CostParts) -> std::cmp::Ordering {
+        let by_cost = a.cost.total_cmp(&b.cost);
+        match self {
+            Objective::Fuzzy => by_cost,
+            Objective::Length if (a.length - b.length).abs() <= 1e-9 => by_cost,
+            Objective::Length => a.length.total_cmp(&b.length),
+        }
+    }
+
+    /// Whether `a` is strictly better than `b`.
+    pub fn better(self, a: &crate::fuzzy::CostParts, b: &crate::fuzzy::CostParts) -> bool {
+        self.compare(a, b) == std::cmp::Ordering::Less
+    }
+}
+
+/// Parses `fuzzy` / `length`.
+impl std::str::FromStr for Objective {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        by_name(s, &Objective::ALL, Objective::name, "objective")
+    }
+}
+
 /// When "all ants followed the same route" (§3 step 7, criterion c) may end a run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -217,6 +267,24 @@ pub struct Params {
     /// while it improves. The colony still chooses which way round each obstacle the route goes;
     /// the local search only straightens it. 0 = off (the paper's presets).
     pub local_search: usize,
+    /// Path relinking after every epoch (not in the paper): the shortest route inside the union
+    /// of the corridors (radius [`Params::local_search`], at least 1) around every route the
+    /// epoch's ants walked and the best route so far replaces the epoch's best route when it
+    /// costs less. It combines what different ants found where their routes cross; it never
+    /// leaves the cells the colony walked near. Off in the paper's presets.
+    pub relink: bool,
+    /// Every second ant (the 2nd, 4th, …) walks backwards, from the target to the start, guided
+    /// towards the start (not in the paper). Pheromone lies on nodes, so both directions learn
+    /// from one field; a backward ant makes different first choices, which finds the other way
+    /// round a trap that every forward ant enters. Off in the paper's presets.
+    pub bidirectional: bool,
+    /// Stop criterion d (not in the paper): end the run when the best route has not improved for
+    /// `patience × epochs` epochs (rounded up, at least [`MIN_PATIENCE`]), so a run whose route
+    /// is settled does not walk its whole budget, while a larger budget still waits longer.
+    /// In [0, 1]; 0 = off (the paper's presets).
+    pub patience: f64,
+    /// Which route is better ([`Objective`]): the fuzzy cost (the paper) or the length first.
+    pub objective: Objective,
     /// When criterion c may end a run (see [`Convergence`]).
     pub convergence: Convergence,
     /// Shorten every ant's route before it is judged (not in the paper): a stretch of the route
@@ -247,9 +315,14 @@ impl Params {
     pub fn recommended(algorithm: Algorithm) -> Params {
         let base = Params {
             algorithm,
+            ants: 4,
             beta: 0.2,
             smooth: false,
             local_search: 4,
+            relink: true,
+            bidirectional: true,
+            patience: 1.0 / 3.0,
+            objective: Objective::Length,
             convergence: Convergence::Pheromone,
             escape_scale: 8,
             ..Preset::Exp3b.params()
@@ -338,6 +411,9 @@ impl Params {
         if !(self.p_best > 0.0 && self.p_best < 1.0) {
             return bad("p_best", self.p_best.to_string(), "must lie in (0, 1)");
         }
+        if !(0.0..=1.0).contains(&self.patience) {
+            return bad("patience", self.patience.to_string(), "must lie in [0, 1]");
+        }
         if self.local_search > MAX_LOCAL_SEARCH {
             return bad("local_search", self.local_search.to_string(), &format!("must lie in [0, {MAX_LOCAL_SEARCH}]"));
         }
@@ -347,6 +423,9 @@ impl Params {
 
 /// The largest [`Params::escape_scale`].
 pub const MAX_ESCAPE_SCALE: usize = 1000;
+
+/// The fewest epochs without a better route after which [`Params::patience`] ends a run.
+pub const MIN_PATIENCE: usize = 3;
 
 /// The widest corridor [`Params::local_search`] accepts.
 pub const MAX_LOCAL_SEARCH: usize = 16;
@@ -426,6 +505,10 @@ impl Preset {
             p_best: 0.05,
             restart_after: 0,
             local_search: 0,
+            relink: false,
+            bidirectional: false,
+            patience: 0.0,
+            objective: Objective::Fuzzy,
             convergence: Convergence::SameRoute,
             escape_scale: 20,
         }

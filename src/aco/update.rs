@@ -75,8 +75,13 @@ impl Colony {
         // Schedule: the best-so-far ant deposits every `f`-th epoch, f shrinking from 5 to 1.
         let frac = epoch as f64 / self.params.epochs.max(1) as f64;
         let every = (5.0 * (1.0 - frac)).ceil().max(1.0) as usize;
-        let iteration_best =
-            costs.iter().enumerate().filter_map(|(k, c)| c.map(|c| (k, c.cost))).min_by(|a, b| a.1.total_cmp(&b.1));
+        let objective = self.params.objective;
+        let iteration_best = costs
+            .iter()
+            .enumerate()
+            .filter_map(|(k, c)| c.map(|c| (k, c)))
+            .min_by(|a, b| objective.compare(&a.1, &b.1))
+            .map(|(k, c)| (k, c.cost));
         let use_best_so_far = epoch.is_multiple_of(every) || iteration_best.is_none();
         let (route, cost): (&[u32], f64) = match iteration_best {
             Some((k, c)) if !use_best_so_far => (&self.paths[k], c),

@@ -1,7 +1,9 @@
 //! The run panel: algorithm, every parameter, presets, Run / Stop / Step, results and replay.
 
 use super::commands::{Command, PlanCommand};
-use crate::aco::{Algorithm, DistanceForm, EpochRecord, MAX_LOCAL_SEARCH, Params, Preset, RunResult, StopReason};
+use crate::aco::{
+    Algorithm, DistanceForm, EpochRecord, MAX_LOCAL_SEARCH, Objective, Params, Preset, RunResult, StopReason,
+};
 use crate::baseline::Optimal;
 
 /// A finished run as the window shows it.
@@ -54,6 +56,7 @@ fn stop_text(s: StopReason) -> &'static str {
         StopReason::MaxEpochs => "all epochs run",
         StopReason::Acceptable => "acceptable cost reached",
         StopReason::Converged => "all ants on one route",
+        StopReason::Stalled => "no better route for a while",
         StopReason::Observer => "stopped",
         StopReason::Cancelled => "stopped mid-epoch",
     }
@@ -281,12 +284,35 @@ impl RunPanel {
                             .custom_parser(|t| if t.trim() == "off" { Some(0.0) } else { t.trim().trim_end_matches("cells").trim().parse().ok() }),
                     );
                     ui.end_row();
+                    ui.label("Patience").on_hover_text(
+                        "Stop when the best route has not improved for this share of the epochs (at least 3; 0 = off, as in the paper)",
+                    );
+                    ui.add(egui::Slider::new(&mut params.patience, 0.0..=1.0));
+                    ui.end_row();
+                    ui.label("Better route").on_hover_text(
+                        "Fuzzy: the lower fuzzy cost (the paper). Length: the shorter route; the fuzzy cost decides between equal lengths",
+                    );
+                    egui::ComboBox::from_id_salt("objective")
+                        .selected_text(match params.objective {
+                            Objective::Fuzzy => "Fuzzy cost",
+                            Objective::Length => "Length first",
+                        })
+                        .show_ui(ui, |ui| {
+                            ui.selectable_value(&mut params.objective, Objective::Fuzzy, "Fuzzy cost");
+                            ui.selectable_value(&mut params.objective, Objective::Length, "Length first");
+                        });
+                    ui.end_row();
                     ui.label("Max steps").on_hover_text("Step budget per ant; 0 = automatic");
                     ui.add(egui::DragValue::new(&mut params.max_steps).range(0..=100_000_000));
                     ui.end_row();
                 });
                 ui.checkbox(&mut params.smooth, "Smooth routes")
                     .on_hover_text("Shorten every ant's route before it is judged (not in the paper)");
+                ui.checkbox(&mut params.relink, "Relink routes").on_hover_text(
+                    "After each epoch, the shortest route near the routes the colony walked in this run (not in the paper)",
+                );
+                ui.checkbox(&mut params.bidirectional, "Backward ants")
+                    .on_hover_text("Every second ant walks from the target to the start (not in the paper)");
                 ui.checkbox(&mut params.stop_when_converged, "Stop when converged")
                     .on_hover_text("Stop criterion c: all ants followed the same route");
                 ui.horizontal(|ui| {

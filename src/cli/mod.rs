@@ -18,7 +18,7 @@ use anyhow::anyhow;
 use clap::{Args, Parser, Subcommand};
 use serde_json::json;
 
-use crate::aco::{self, Algorithm, Convergence, DistanceForm, Params, PlanError, Preset};
+use crate::aco::{self, Algorithm, Convergence, DistanceForm, Objective, Params, PlanError, Preset};
 use crate::baseline;
 use crate::error::{ErrorKind, Kind};
 use crate::experiment::{self, Progress, RunSummary};
@@ -174,6 +174,18 @@ pub struct AcoArgs {
     #[arg(long, value_parser = limits::local_search, help = limits::LOCAL_SEARCH.help("Corridor local search radius (0 = off): each route is replaced by the shortest one within this distance of it (not in the paper)."))]
     /// Corridor local search radius.
     pub local_search: Option<usize>,
+    /// Path relinking after each epoch.
+    #[arg(long, value_name = "true|false", action = clap::ArgAction::Set, help = "Path relinking after each epoch: the shortest route in the union of the corridors around the epoch's routes and the best so far (not in the paper; on in the recommended settings).")]
+    pub relink: Option<bool>,
+    /// Patience.
+    #[arg(long, value_parser = limits::patience, help = limits::PATIENCE.help("Stop when the best route has not improved for this share of the epochs (at least 3 epochs; 0 = off; not in the paper)."))]
+    pub patience: Option<f64>,
+    /// Which route is better: fuzzy (the paper's cost) or length (shortest first, fuzzy cost between equal lengths).
+    #[arg(long, value_parser = choice::<Objective>(["fuzzy", "length"]))]
+    pub objective: Option<Objective>,
+    /// Backward ants.
+    #[arg(long, value_name = "true|false", action = clap::ArgAction::Set, help = "Every second ant walks from the target to the start (not in the paper; on in the recommended settings).")]
+    pub bidirectional: Option<bool>,
     /// When "all ants on one route" ends a run: same-route (the paper) or pheromone (converged field).
     #[arg(long, value_parser = choice::<Convergence>(["same-route", "pheromone"]))]
     pub convergence: Option<Convergence>,
@@ -373,7 +385,7 @@ impl AcoArgs {
              gamma => gamma, k => k, deposit => deposit, distance => distance, max_steps => max_steps,
              escape_after => escape_after, escape_scale => escape_scale, beta_decay => beta_decay, q0 => q0, local_rho => local_rho,
              p_best => p_best, restart_after => restart_after, local_search => local_search,
-             convergence => convergence);
+             relink => relink, bidirectional => bidirectional, patience => patience, objective => objective, convergence => convergence);
         if self.epsilon.is_some() {
             p.acceptable_cost = self.epsilon;
         }
