@@ -302,10 +302,12 @@ impl Default for Params {
 
 impl Params {
     /// The recommended settings of each algorithm (what the window's Run and the CLI without a
-    /// preset use; `compare` runs each algorithm with its own). All share the colony size of the
-    /// paper's Experiment 3 (3 ants, 15 epochs, α 2, γ 7), the corridor local
-    /// search (radius 4, which makes the octile shortcut redundant: off) and the pheromone convergence rule, so that a comparison is about the
-    /// colonies; they differ where the literature does:
+    /// preset use; `compare` runs each algorithm with its own). All share the colony of the
+    /// paper's Experiment 3 (15 epochs, α 2, γ 7) with 4 ants, two of them walking backwards, the
+    /// corridor local search (radius 4, which makes the octile shortcut redundant: off), path
+    /// relinking, a patience of a third of the epochs, the length-first objective and the
+    /// pheromone convergence rule, so that a comparison is about the colonies; they differ where
+    /// the literature does:
     /// - SACO: β = 0 (pheromone only), ρ 0.2, every ant deposits (the paper's eq. 9).
     /// - SACOdm: a soft distance influence, β 0.2 (detour form), ρ 0.2, every ant deposits.
     /// - MMAS: as SACOdm, but best-only deposit, τ ∈ [τmin, τmax] with p_best 0.05, restarts.
