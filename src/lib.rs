@@ -6,6 +6,8 @@
 //! - [`baseline`]: the exact optimal route under the same rules, for comparison.
 //! - [`error`]: the kind of a failure (bad input, no route, link failure, cancelled).
 //! - [`compare`]: algorithms side by side, seeded runs on every core.
+//! - [`params_file`]: the parameter file that `acotc tune` writes and `--params` reads.
+//! - [`tune`]: automatic parameter choice (`acotc tune`).
 //! - [`robot`]: Mode II: robot link protocol, transports, simulated Boe-Bot, navigator with replanning.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -20,4 +22,6 @@ pub mod error;
 pub mod experiment;
 pub mod fuzzy;
 pub mod map;
+pub mod params_file;
 pub mod robot;
+pub mod tune;

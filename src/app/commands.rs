@@ -109,6 +109,16 @@ pub enum FileCommand {
     ExportPng(PathBuf),
     /// Close the window (asks before discarding changes).
     Quit,
+    /// Load the Run panel's parameters from a parameter file (`acotc tune --out`).
+    LoadParams(PathBuf),
+    /// Load parameters with the file dialog.
+    LoadParamsDialog,
+    /// Save the Run panel's parameters as a parameter file.
+    SaveParams(PathBuf),
+    /// Save parameters with the file dialog.
+    SaveParamsDialog,
+    /// Show the Tune window.
+    Tune,
 }
 
 /// The planning session: one colony, run or stepped, and the replay of its epochs.

@@ -35,6 +35,11 @@ pub fn pick_open() -> Option<PathBuf> {
         .pick_file()
 }
 
+/// Asks for a parameter file to load.
+pub fn pick_params() -> Option<PathBuf> {
+    rfd::FileDialog::new().set_title("Load parameters").add_filter("Parameter files (.json)", &["json"]).pick_file()
+}
+
 /// Asks where to save a file with one of `exts`.
 pub fn pick_save(title: &str, name: &str, filter: &str, exts: &[&str]) -> Option<PathBuf> {
     rfd::FileDialog::new().set_title(title).set_file_name(name).add_filter(filter, exts).save_file()
@@ -86,6 +91,28 @@ impl FilesPanel {
                 }
                 if ui.button("Export PNG…").on_hover_text("The map with its routes as an image").clicked() {
                     cmd = Some(Command::File(FileCommand::ExportPngDialog));
+                }
+                ui.separator();
+                if ui
+                    .button("Load parameters…")
+                    .on_hover_text("A parameter file (acotc tune --out) into the Run panel")
+                    .clicked()
+                {
+                    cmd = Some(Command::File(FileCommand::LoadParamsDialog));
+                }
+                if ui
+                    .button("Save parameters…")
+                    .on_hover_text("The Run panel's parameters as a parameter file")
+                    .clicked()
+                {
+                    cmd = Some(Command::File(FileCommand::SaveParamsDialog));
+                }
+                if ui
+                    .button("Tune parameters…")
+                    .on_hover_text("Search the parameters on scenario or random queries")
+                    .clicked()
+                {
+                    cmd = Some(Command::File(FileCommand::Tune));
                 }
                 ui.separator();
                 if ui.button("Quit").on_hover_text("Ctrl+Q").clicked() {

@@ -144,6 +144,7 @@ impl eframe::App for App {
         let r = &mut self.runtime;
         r.planning.poll();
         r.batch.poll();
+        r.tune.poll();
         let mut cmds: Vec<Command> = std::mem::take(&mut r.startup);
         if ctx.input(|i| i.viewport().close_requested()) && r.doc.is_dirty() && !r.allow_close {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
@@ -186,6 +187,13 @@ impl eframe::App for App {
         }
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.central(ui, &mut cmds));
         cmds.extend(self.runtime.nav.chooser(&ctx, &mut self.state.nav).map(Command::Nav));
+        if self.runtime.tune.open
+            && let Some(super::tune::TuneAction::Apply(p)) = self.runtime.tune.window(&ctx, self.runtime.doc.map())
+        {
+            self.state.params = p;
+            self.runtime.planning.forget_steps();
+            self.runtime.status.info("the tuned parameters are in the Run panel");
+        }
         cmds.extend(self.confirm(&ctx));
 
         for c in cmds {
@@ -194,7 +202,7 @@ impl eframe::App for App {
         let r = &mut self.runtime;
         if animating {
             ctx.request_repaint();
-        } else if r.planning.is_running() || r.batch.is_running() || r.nav.active() {
+        } else if r.planning.is_running() || r.batch.is_running() || r.nav.active() || r.tune.is_running() {
             // Workers repaint on every message; this keeps the spinner turning in between.
             ctx.request_repaint_after(Duration::from_millis(50));
         }

@@ -26,6 +26,7 @@ mod plots;
 mod run_panel;
 pub mod startup;
 mod status;
+pub mod tune;
 mod worker;
 
 use std::path::Path;
@@ -66,6 +67,7 @@ pub struct Runtime {
     planning: PlanningSession,
     batch: BatchSession,
     nav: NavPanel,
+    tune: tune::TunePanel,
     canvas: Canvas,
     panels: Panels,
     status: StatusBar,
@@ -133,6 +135,7 @@ impl App {
             planning: PlanningSession::default(),
             batch: BatchSession::default(),
             nav: NavPanel::default(),
+            tune: tune::TunePanel::default(),
             canvas: Canvas::default(),
             panels: Panels::default(),
             status,
@@ -172,6 +175,16 @@ impl App {
     /// The robot link and navigation.
     pub fn robot(&self) -> &NavPanel {
         &self.runtime.nav
+    }
+
+    /// The Tune window.
+    pub fn tune(&self) -> &tune::TunePanel {
+        &self.runtime.tune
+    }
+
+    /// The Tune window, to change its settings (tests, scripting).
+    pub fn tune_mut(&mut self) -> &mut tune::TunePanel {
+        &mut self.runtime.tune
     }
 
     /// The canvas (as of the last frame).
@@ -312,6 +325,34 @@ impl App {
                     Err(e) => status.error(format!("cannot export: {e}")),
                 }
             }
+            FileCommand::LoadParams(path) => match crate::params_file::ParamsFile::load(&path) {
+                Ok(f) => {
+                    self.state.params = f.params;
+                    r.planning.forget_steps();
+                    r.status.info(format!("parameters loaded from {}", path.display()));
+                }
+                Err(e) => r.status.error(e.to_string()),
+            },
+            FileCommand::LoadParamsDialog => {
+                if let Some(p) = files::pick_params() {
+                    self.file(FileCommand::LoadParams(p));
+                }
+            }
+            FileCommand::SaveParams(path) => {
+                let file = crate::params_file::ParamsFile::new(self.state.params.clone(), None);
+                match file.save(&path) {
+                    Ok(()) => r.status.info(format!("parameters saved to {}", path.display())),
+                    Err(e) => r.status.error(e.to_string()),
+                }
+            }
+            FileCommand::SaveParamsDialog => {
+                if let Some(p) =
+                    files::pick_save("Save parameters", "params.json", "Parameter files (.json)", &["json"])
+                {
+                    self.file(FileCommand::SaveParams(p));
+                }
+            }
+            FileCommand::Tune => r.tune.open = true,
             FileCommand::Quit => {
                 r.allow_close = true;
                 r.ctx.send_viewport_cmd(egui::ViewportCommand::Close);

@@ -78,9 +78,9 @@ pub struct ScenArgs {
     /// The map; by default the one the scenario names, looked up from the scenario file's folder.
     #[arg(long)]
     pub map: Option<PathBuf>,
-    /// Planner.
-    #[arg(long = "algo", value_enum, default_value_t = ScenAlgo::Optimal)]
-    pub method: ScenAlgo,
+    /// Planner [default: optimal; with --params, the file's algorithm].
+    #[arg(long = "algo", value_enum)]
+    pub method: Option<ScenAlgo>,
     /// Colony options (for saco / sacodm).
     #[command(flatten)]
     pub aco: AcoArgs,
@@ -188,7 +188,25 @@ pub fn map_candidates(scen_file: &Path, name: &str) -> Vec<PathBuf> {
     v
 }
 
-fn find_map(scen_file: &Path, name: &str) -> Result<PathBuf, Failure> {
+/// The queries `--limit N` (the first N) or `--sample N` (N spread evenly) choose.
+pub fn choose(mut scens: Vec<Scenario>, limit: Option<usize>, sample: Option<usize>) -> Vec<Scenario> {
+    if let Some(n) = limit {
+        scens.truncate(n);
+    }
+    if let Some(n) = sample
+        && n < scens.len()
+    {
+        let len = scens.len();
+        scens = (0..n).map(|i| scens[i * len / n].clone()).collect();
+    }
+    scens
+}
+
+/// The map a scenario file names, looked up from its folder ([`map_candidates`]).
+///
+/// # Errors
+/// Bad input naming the places tried.
+pub fn find_map(scen_file: &Path, name: &str) -> Result<PathBuf, Failure> {
     let c = map_candidates(scen_file, name);
     c.iter().find(|p| p.is_file()).cloned().ok_or_else(|| {
         let tried: Vec<String> = c.iter().take(6).map(|p| p.display().to_string()).collect();
@@ -200,17 +218,16 @@ fn find_map(scen_file: &Path, name: &str) -> Result<PathBuf, Failure> {
     })
 }
 
-struct Deadline {
-    t0: Instant,
-    ms: Option<f64>,
-}
-
-impl aco::Observer for Deadline {
-    fn epoch(&mut self, _r: &aco::EpochRecord) -> aco::Control {
-        match self.ms {
-            Some(ms) if self.t0.elapsed().as_secs_f64() * 1e3 > ms => aco::Control::Stop,
-            _ => aco::Control::Continue,
-        }
+impl ScenArgs {
+    /// The planner: `--algo`, else the parameter file's algorithm, else the optimal baseline.
+    pub fn planner(&self) -> ScenAlgo {
+        self.method.unwrap_or_else(|| match self.aco.params.as_ref().map(|p| p.algorithm) {
+            Some(Algorithm::Saco) => ScenAlgo::Saco,
+            Some(Algorithm::Sacodm) => ScenAlgo::Sacodm,
+            Some(Algorithm::Mmas) => ScenAlgo::Mmas,
+            Some(Algorithm::Acs) => ScenAlgo::Acs,
+            None => ScenAlgo::Optimal,
+        })
     }
 }
 
@@ -220,24 +237,16 @@ impl aco::Observer for Deadline {
 /// A bad-input [`Failure`] (exit 2) for an unreadable scenario file or map, a scenario made for
 /// another map size, bad options; exit 1 when `--algo optimal` finds a mismatch.
 pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
-    let mut scens = formats::scen::load(&a.file).map_err(bad)?;
-    if let Some(n) = a.limit {
-        scens.truncate(n);
-    }
-    if let Some(n) = a.sample
-        && n < scens.len()
-    {
-        let len = scens.len();
-        scens = (0..n).map(|i| scens[i * len / n].clone()).collect();
-    }
-    let mut params = a.aco.params_for(Some(match a.method {
+    let method = a.planner();
+    let scens = choose(formats::scen::load(&a.file).map_err(bad)?, a.limit, a.sample);
+    let mut params = a.aco.params_for(Some(match method {
         ScenAlgo::Saco => Algorithm::Saco,
         ScenAlgo::Sacodm | ScenAlgo::Optimal => Algorithm::Sacodm,
         ScenAlgo::Mmas => Algorithm::Mmas,
         ScenAlgo::Acs => Algorithm::Acs,
     }));
     params.keep_routes = false;
-    if a.method != ScenAlgo::Optimal {
+    if method != ScenAlgo::Optimal {
         params.validate().map_err(Failure::from)?;
     }
     let shard = a.shard.unwrap_or((0, 1));
@@ -276,11 +285,7 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
         let s = &scens[i];
         let key = if a.map.is_some() { "" } else { s.map.as_str() };
         let (length, why, ms) = match maps.get(key) {
-            Some((_, map, cs)) => {
-                let t0 = Instant::now();
-                let (length, why) = run_query(&a, &params, map, cs, s, i, t0);
-                (length, why, t0.elapsed().as_secs_f64() * 1e3)
-            }
+            Some((_, map, cs)) => run_query(&a, method, &params, map, cs, s, i),
             None => (None, Some("map not loaded".to_string()), 0.0),
         };
         QueryRow { index: i, line: s.line, bucket: s.bucket, optimal: s.optimal, length, ms, why }
@@ -294,12 +299,12 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let meta = ScenMeta {
         file: a.file.display().to_string(),
         maps: maps.values().map(|(p, _, _)| p.display().to_string()).collect(),
-        algorithm: match a.method {
+        algorithm: match method {
             ScenAlgo::Optimal => "optimal".to_string(),
             _ => params.algorithm.name().to_string(),
         },
         seed: a.aco.seed,
-        params: if a.method == ScenAlgo::Optimal { serde_json::Value::Null } else { json!(params) },
+        params: if method == ScenAlgo::Optimal { serde_json::Value::Null } else { json!(params) },
         elapsed_ms: t_all.elapsed().as_secs_f64() * 1e3,
         shard,
     };
@@ -310,7 +315,7 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
         write!(out, "{}", scen_text(&v)).map_err(io)?;
     }
     let mismatches = v["mismatches"].as_u64().unwrap_or(0);
-    if a.method == ScenAlgo::Optimal && mismatches > 0 {
+    if method == ScenAlgo::Optimal && mismatches > 0 {
         let n = rows.len();
         return Err(super::no_route(anyhow!("{mismatches} of {n} optimal lengths do not match the file")));
     }
@@ -319,29 +324,22 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
 
 fn run_query(
     a: &ScenArgs,
+    method: ScenAlgo,
     params: &aco::Params,
     map: &GridMap,
     cs: &CSpace,
     s: &Scenario,
     i: usize,
-    t0: Instant,
-) -> (Option<f64>, Option<String>) {
-    if a.method == ScenAlgo::Optimal {
-        return match baseline::optimal(cs, s.start, s.goal) {
+) -> (Option<f64>, Option<String>, f64) {
+    if method == ScenAlgo::Optimal {
+        let t0 = Instant::now();
+        let (length, why) = match baseline::optimal(cs, s.start, s.goal) {
             Some(o) => (Some(o.length), None),
             None => (None, Some("no route".into())),
         };
+        return (length, why, t0.elapsed().as_secs_f64() * 1e3);
     }
-    if s.start == s.goal {
-        return (Some(0.0), None);
-    }
-    let mut m = map.clone();
-    m.set_start(s.start);
-    m.set_target(s.goal);
-    let mut rng = crate::experiment::rng(a.aco.seed.wrapping_add(i as u64));
-    match aco::run(&m, params, &mut rng, &mut Deadline { t0, ms: a.query_ms }) {
-        Ok(r) if !r.path.is_empty() => (Some(r.cost.length), None),
-        Ok(_) => (None, Some("no ant reached the goal".into())),
-        Err(e) => (None, Some(e.to_string())),
-    }
+    // The one evaluator, shared with `acotc tune` (its held-out figures are these).
+    let o = crate::tune::eval::run_query(map, params, s.start, s.goal, a.aco.seed.wrapping_add(i as u64), a.query_ms);
+    (o.length, o.why, o.ms)
 }

@@ -9,6 +9,7 @@ pub mod interop;
 pub mod limits;
 pub mod merge;
 pub mod navigate;
+pub mod tune;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -56,6 +57,8 @@ pub enum Command {
     Compare(compare::CompareArgs),
     /// Join the JSON outputs of `scen --shard` or `compare --shard` into one summary.
     Merge(merge::MergeArgs),
+    /// Search the colony's parameters for the shortest routes on scenario queries within a time budget.
+    Tune(tune::TuneArgs),
 }
 
 /// The map and what overrides its start, target and robot size.
@@ -177,6 +180,10 @@ pub struct AcoArgs {
     /// When "all ants on one route" ends a run: same-route (the paper) or pheromone (converged field).
     #[arg(long, value_parser = choice::<Convergence>(["same-route", "pheromone"]))]
     pub convergence: Option<Convergence>,
+    /// A parameter file (written by `acotc tune --out`; docs/TUNING.md): its values replace the
+    /// preset or recommended settings; the options given still override them.
+    #[arg(long, value_name = "FILE", conflicts_with = "preset", value_parser = params_file_arg)]
+    pub params: Option<Params>,
     /// Random seed.
     #[arg(long, default_value_t = 1, value_parser = limits::seed, help = format!("Random seed. Accepted: {}.", limits::SEED_RANGE))]
     pub seed: u64,
@@ -363,6 +370,9 @@ impl AcoArgs {
     /// (`navigate` plans with [`Params::recommended_for_robot`]).
     pub fn params_with(&self, algo: Option<Algorithm>, recommended: fn(Algorithm) -> Params) -> Params {
         let mut p = match (self.preset, algo) {
+            (_, algo) if let Some(file) = &self.params => {
+                Params { algorithm: algo.unwrap_or(file.algorithm), ..file.clone() }
+            }
             (Some(preset), algo) => Params { algorithm: algo.unwrap_or(preset.params().algorithm), ..preset.params() },
             (None, algo) => recommended(algo.unwrap_or_default()),
         };
@@ -387,6 +397,15 @@ impl AcoArgs {
     }
 }
 
+/// Parses `--params FILE`: reads the parameter file, strictly (the message names the file and
+/// the field).
+///
+/// # Errors
+/// The file, the field and what is wrong.
+pub fn params_file_arg(path: &str) -> Result<Params, String> {
+    crate::params_file::ParamsFile::load(std::path::Path::new(path)).map(|f| f.params).map_err(|e| e.to_string())
+}
+
 /// Runs the parsed command, writing to `out`.
 ///
 /// # Errors
@@ -403,6 +422,7 @@ pub fn execute(command: Command, out: &mut dyn Write) -> Result<(), Failure> {
         Command::SimRobot(a) => navigate::sim_robot(a, out),
         Command::Compare(a) => compare::compare(a, out),
         Command::Merge(a) => merge::merge(a, out),
+        Command::Tune(a) => tune::tune(a, out),
     }
 }
 

@@ -1,0 +1,22 @@
+//! Automatic parameter choice (issue 11; the paper's §6: "a system that automatically infers
+//! these values could be for future work").
+//!
+//! - [`eval`]: the one evaluator of a colony on scenario queries (shared with `acotc scen`).
+//! - [`space`]: the search space and its TPE samplers.
+//! - [`search`]: the trial loop, with a cancel flag and a progress callback.
+//!
+//! The search minimises the mean length ratio to the optimum on the training queries (a failed
+//! query counts as [`eval::UNANSWERED_RATIO`]) subject to a mean planning time per query within
+//! the budget, measured (so it depends on the machine's load). The colony of query `i` runs with
+//! seed `seed + i`, so the figures of a parameter set are repeatable; the choice of points is
+//! repeatable too as long as the budget does not decide between two trials. The defaults
+//! (`Params::default()`) are trial 0, and a trial replaces them only when it is within the budget
+//! and scores strictly better on the training queries.
+
+pub mod eval;
+pub mod search;
+pub mod space;
+
+pub use eval::{Figures, Outcome, Query, QuerySet};
+pub use search::{Event, Trial, TuneConfig, TuneReport, tune};
+pub use space::Space;

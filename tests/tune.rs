@@ -1,0 +1,197 @@
+//! `acotc tune` (issue 11): the held-out split, the search never choosing worse than the
+//! defaults on its training queries, repeatability, cancelling, and `scen --params` reporting
+//! the held-out figures `tune` printed.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use acotc::cli::limits;
+use acotc::map::formats;
+use acotc::tune::space::{Dim, Kind};
+use acotc::tune::{self, Event, Query, QuerySet, TuneConfig};
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name)
+}
+
+fn acotc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_acotc")).args(args).output().expect("the binary runs")
+}
+
+/// The first `n` queries of the maze scenario file.
+fn maze_queries(n: usize) -> QuerySet {
+    let map = formats::load(&data("maze-32-32-2.map")).expect("map");
+    let scens = formats::scen::load(&data("maze-32-32-2-random-1.scen")).expect("scen");
+    let queries = scens
+        .iter()
+        .take(n)
+        .enumerate()
+        .map(|(i, s)| Query {
+            map: 0,
+            index: i,
+            line: s.line,
+            bucket: s.bucket,
+            start: s.start,
+            goal: s.goal,
+            optimal: s.optimal,
+        })
+        .collect();
+    QuerySet { maps: vec![(data("maze-32-32-2.map"), map)], queries }
+}
+
+fn config(trials: usize, budget_ms: Option<f64>) -> TuneConfig {
+    TuneConfig { algorithms: Vec::new(), trials, budget_ms, seed: 3, jobs: 2 }
+}
+
+#[test]
+fn the_split_holds_out_the_odd_queries() {
+    let set = maze_queries(9);
+    let (train, held) = set.split();
+    assert_eq!(train.queries.iter().map(|q| q.index).collect::<Vec<_>>(), [0, 2, 4, 6, 8]);
+    assert_eq!(held.queries.iter().map(|q| q.index).collect::<Vec<_>>(), [1, 3, 5, 7]);
+    assert_eq!(train.maps.len(), 1);
+}
+
+#[test]
+fn the_tuned_set_is_never_worse_than_the_defaults_on_its_training_queries() {
+    let (train, _) = maze_queries(12).split();
+    let cancel = AtomicBool::new(false);
+    let (mut trials_heard, mut defaults_score) = (0, f64::NAN);
+    let report = tune::tune(&train, &config(5, None), &cancel, &mut |e| {
+        if let Event::Trial { trial, best } = e {
+            trials_heard += 1;
+            if trial.number == 0 {
+                defaults_score = trial.figures.score;
+            }
+            assert!(best.figures.score <= defaults_score, "the best so far is never worse than the defaults");
+        }
+    })
+    .expect("not cancelled");
+    assert_eq!(trials_heard, 6, "the defaults and 5 trials");
+    assert_eq!(report.trials.len(), 5);
+    assert!(!report.cancelled);
+    assert!(report.chosen.figures.score <= report.defaults.figures.score);
+    let best = report.trials.iter().map(|t| t.figures.score).fold(report.defaults.figures.score, f64::min);
+    assert_eq!(report.chosen.figures.score, best, "without a budget the lowest score wins");
+    // The chosen figures are repeatable: evaluating its parameters again gives the same ratios.
+    let again = tune::search::evaluate_figures(&train, &report.chosen.params, 3, 1, &cancel, &mut |_| {})
+        .expect("not cancelled");
+    assert_eq!(
+        (again.mean_ratio, again.answered, again.score),
+        (report.chosen.figures.mean_ratio, report.chosen.figures.answered, report.chosen.figures.score)
+    );
+    report.chosen.params.validate().expect("valid parameters");
+}
+
+#[test]
+fn the_search_is_repeatable_and_keeps_the_defaults_when_nothing_fits_the_budget() {
+    let (train, _) = maze_queries(6).split();
+    let cancel = AtomicBool::new(false);
+    let run = || tune::tune(&train, &config(3, None), &cancel, &mut |_| {}).expect("not cancelled");
+    let (a, b) = (run(), run());
+    let params = |r: &tune::TuneReport| r.trials.iter().map(|t| t.params.clone()).collect::<Vec<_>>();
+    assert_eq!(params(&a), params(&b));
+    // A budget no colony meets: nothing replaces the defaults.
+    let r = tune::tune(&train, &config(3, Some(1e-9)), &cancel, &mut |_| {}).expect("not cancelled");
+    assert_eq!(r.chosen.number, 0);
+    assert!(r.trials.iter().all(|t| !t.within_budget));
+    assert!(r.why(Some(1e-9)).contains("kept the defaults"));
+}
+
+#[test]
+fn cancelling_keeps_the_best_so_far() {
+    let (train, _) = maze_queries(6).split();
+    let cancel = AtomicBool::new(false);
+    let report = tune::tune(&train, &config(50, None), &cancel, &mut |e| {
+        if let Event::Trial { trial, .. } = e
+            && trial.number == 2
+        {
+            cancel.store(true, Ordering::Relaxed);
+        }
+    })
+    .expect("the defaults were measured");
+    assert!(report.cancelled);
+    assert_eq!(report.trials.len(), 2);
+    assert!(report.chosen.figures.score <= report.defaults.figures.score);
+}
+
+#[test]
+fn the_space_stays_inside_the_accepted_limits() {
+    for d in Dim::ALL {
+        let (kind, lo, hi) = d.range();
+        let limit = match d {
+            Dim::Algorithm => continue,
+            Dim::Ants => limits::ANTS,
+            Dim::Epochs => limits::EPOCHS,
+            Dim::Alpha => limits::ALPHA,
+            Dim::Beta => limits::BETA,
+            Dim::BetaDecay => limits::BETA_DECAY,
+            Dim::Rho => limits::RHO,
+            Dim::Gamma => limits::GAMMA,
+            Dim::LocalSearch => limits::LOCAL_SEARCH,
+            Dim::EscapeScale => limits::ESCAPE_SCALE,
+            Dim::Q0 => limits::Q0,
+            Dim::LocalRho => limits::LOCAL_RHO,
+            Dim::PBest => limits::P_BEST,
+        };
+        assert!(limit.contains(lo) && limit.contains(hi), "{}: [{lo}, {hi}] in {}", d.name(), limit.describe());
+        assert_ne!(kind, Kind::Choice);
+    }
+    let mut space = tune::Space::new(&[]);
+    let mut rng = acotc::experiment::rng(5);
+    for _ in 0..50 {
+        let p = space.ask(&mut rng);
+        space.params(&p).validate().expect("every point is a valid parameter set");
+        space.tell(&p, 1.0);
+    }
+}
+
+#[test]
+fn scen_with_the_file_reports_the_held_out_figures_tune_printed() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("tuned.json");
+    let (scen, map) = (data("maze-32-32-2-random-1.scen"), data("maze-32-32-2.map"));
+    let (scen, map, out_s) =
+        (scen.to_str().expect("utf-8"), map.to_str().expect("utf-8"), out.to_str().expect("utf-8"));
+    let o = acotc(&[
+        "tune", scen, "--map", map, "--limit", "10", "--trials", "2", "--seed", "4", "--out", out_s, "--json",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let t: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    assert_eq!(t["held_out"]["queries"], 5);
+    assert!(t["training"]["score"].as_f64() <= t["defaults_training"]["score"].as_f64());
+    let o = acotc(&[
+        "scen", scen, "--map", map, "--limit", "10", "--params", out_s, "--seed", "4", "--shard", "1/2", "--json",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    assert_eq!(s["scenarios"], 5);
+    assert_eq!(s["answered"], t["held_out"]["answered"]);
+    assert_eq!(s["mean_ratio"].as_f64(), t["held_out"]["mean_ratio"].as_f64());
+    let file = acotc::params_file::ParamsFile::load(&out).expect("a parameter file");
+    let prov = file.provenance.expect("provenance");
+    assert_eq!(prov.held_out.and_then(|h| h.mean_ratio), t["held_out"]["mean_ratio"].as_f64());
+    assert!(prov.reproduce[0].contains("--shard 1/2"));
+}
+
+#[test]
+fn tune_refuses_bad_input() {
+    let o = acotc(&["tune", "/nonexistent.scen", "--out", "/tmp/never.json"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent.scen"));
+    let scen = data("maze-32-32-2-random-1.scen");
+    let o = acotc(&[
+        "tune",
+        scen.to_str().expect("utf-8"),
+        "--map",
+        data("room-32-32-4.map").to_str().expect("utf-8"),
+        "--limit",
+        "1",
+        "--out",
+        "/tmp/never.json",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}
