@@ -180,7 +180,7 @@ pub struct AcoArgs {
     /// When "all ants on one route" ends a run: same-route (the paper) or pheromone (converged field).
     #[arg(long, value_parser = choice::<Convergence>(["same-route", "pheromone"]))]
     pub convergence: Option<Convergence>,
-    /// A parameter file (written by `acotc tune --out`; docs/TUNING.md): its values replace the
+    /// A parameter file (written by `acotc tune --out`; see README.md, "Automatic parameter choice"): its values replace the
     /// preset or recommended settings; the options given still override them.
     #[arg(long, value_name = "FILE", conflicts_with = "preset", value_parser = params_file_arg)]
     pub params: Option<Params>,

@@ -255,10 +255,9 @@ pub fn tune(a: TuneArgs, out: &mut dyn Write) -> Result<(), Failure> {
         .ok_or_else(|| Failure::new(ErrorKind::Cancelled, anyhow!("cancelled before the defaults were measured")))?;
     let cancelled = report.cancelled || cancel.load(Ordering::Relaxed);
     // The held-out split: the chosen parameters and the defaults, with the same evaluator.
-    let fresh = AtomicBool::new(false);
     let held_out = |p: &Params| {
         (!cancelled)
-            .then(|| tune::search::evaluate_figures(&held, p, cfg.seed, cfg.jobs, &fresh, &mut |_| {}))
+            .then(|| tune::search::evaluate_figures(&held, p, cfg.seed, cfg.jobs, &cancel, &mut |_| {}))
             .flatten()
     };
     let chosen_held = held_out(&report.chosen.params);
@@ -306,7 +305,7 @@ pub fn tune(a: TuneArgs, out: &mut dyn Write) -> Result<(), Failure> {
     } else {
         write_text(out, &report, chosen_held, defaults_held, &why, &a.out, &provenance.reproduce).map_err(io)?;
     }
-    if cancelled {
+    if cancelled || cancel.load(Ordering::Relaxed) {
         return Err(Failure::new(
             ErrorKind::Cancelled,
             anyhow!("cancelled after {} trials; the best so far is in {}", report.trials.len(), a.out.display()),

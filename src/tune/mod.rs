@@ -10,8 +10,9 @@
 //! the budget, measured (so it depends on the machine's load). The colony of query `i` runs with
 //! seed `seed + i`, so the figures of a parameter set are repeatable; the choice of points is
 //! repeatable too as long as the budget does not decide between two trials. The defaults
-//! (`Params::default()`) are trial 0, and a trial replaces them only when it is within the budget
-//! and scores strictly better on the training queries.
+//! (`Params::default()`) are trial 0, and a trial replaces the choice only when it is within the
+//! budget, scores no worse than the defaults on the training queries, and scores better than the
+//! choice (or ties it while the choice is the defaults over the budget).
 
 pub mod eval;
 pub mod search;

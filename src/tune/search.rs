@@ -88,7 +88,7 @@ impl TuneReport {
         if self.chosen.number == 0 {
             match budget_ms {
                 Some(b) if !d.within_budget => format!(
-                    "kept the defaults: over the budget ({:.3} ms > {b} ms per query), but no trial within it scored as well",
+                    "kept the defaults: over the budget ({:.3} ms > {b} ms per query), but no trial within it scored as well on the training queries",
                     d.figures.mean_ms
                 ),
                 _ => "kept the defaults: no trial within the budget scored better on the training queries".to_string(),
@@ -102,14 +102,13 @@ impl TuneReport {
     }
 }
 
-/// The better of the choice so far and `t`: within the budget and a lower score than both the
-/// choice and the defaults (never worse than the defaults on the training queries).
+/// The better of the choice so far and `t`: `t` when it is within the budget, never worse than
+/// the defaults on the training queries, and either scores lower than the choice or the choice
+/// (the defaults) is over the budget.
 fn better<'a>(chosen: &'a Trial, t: &'a Trial, defaults: &Trial) -> &'a Trial {
-    if t.within_budget && t.figures.score < chosen.figures.score && t.figures.score <= defaults.figures.score {
-        t
-    } else {
-        chosen
-    }
+    let lower =
+        t.figures.score < chosen.figures.score || (!chosen.within_budget && t.figures.score <= chosen.figures.score);
+    if t.within_budget && lower && t.figures.score <= defaults.figures.score { t } else { chosen }
 }
 
 /// Evaluates `params` on every query of `set`; `None` when cancelled before the end.
