@@ -24,7 +24,7 @@ import make_trap_maps as mk
 out, queries = sys.argv[1], int(sys.argv[2])
 
 def maze(w, h, cell, seed):
-    """A depth-first maze: corridors `cell` wide, walls one cell thick."""
+    """A depth-first maze: corridors `cell` wide, walls one cell thick, some walls opened (loops)."""
     r = random.Random(seed)
     g = [[True] * w for _ in range(h)]
     step = cell + 1
@@ -56,7 +56,7 @@ def maze(w, h, cell, seed):
         seen.add((bx, by))
         stack.append((bx, by))
     # a few extra openings, so that there is more than one way round
-    for _ in range(nx * ny // 6):
+    for _ in range(nx * ny // 4):
         cx, cy = r.randrange(nx - 1), r.randrange(ny)
         x0, y0 = 1 + cx * step, 1 + cy * step
         for y in range(y0, y0 + cell):
@@ -65,7 +65,7 @@ def maze(w, h, cell, seed):
 
 families = {
     "rooms": lambda s: mk.rooms(48, 48, 8, 2, s),
-    "mazes": lambda s: maze(46, 46, 2, s),
+    "mazes": lambda s: maze(41, 41, 1, s),
 }
 for fam, make in families.items():
     for split, seeds in (("train", (101, 102, 103)), ("held", (201, 202, 203))):
@@ -79,11 +79,9 @@ echo "maps and scenarios in $OUT (each family: 3 training maps, 3 held-out maps,
 printf '{"format": "acotc-params", "version": 1, "params": {}}\n' > "$OUT/defaults.json"
 
 for fam in rooms mazes; do
-  # The defaults' mean time per query on the training maps: the budget of the search.
-  "$BIN" tune "$OUT/$fam/train" --trials 0 --seed "$SEED" --jobs "$JOBS" --out "$OUT/$fam.defaults.json" --json --quiet > "$OUT/$fam.t0.json"
-  budget=$(python3 -c 'import json,sys; print(round(json.load(open(sys.argv[1]))["defaults_training"]["mean_ms"], 3))' "$OUT/$fam.t0.json")
-  echo "$fam: budget ${budget} ms per query (the defaults' mean on the training maps); $TRIALS trials" >&2
-  "$BIN" tune "$OUT/$fam/train" --trials "$TRIALS" --budget-ms "$budget" --seed "$SEED" --jobs "$JOBS" --out "$OUT/$fam.json" --json --quiet > "$OUT/$fam.tune.json"
+  # Budget: the defaults' own mean time per query on the training maps, measured in the same run.
+  "$BIN" tune "$OUT/$fam/train" --trials "$TRIALS" --budget-defaults 1 --seed "$SEED" --jobs "$JOBS" --out "$OUT/$fam.json" --json --quiet > "$OUT/$fam.tune.json"
+  echo "$fam: $TRIALS trials, budget $(python3 -c 'import json,sys; print(round(json.load(open(sys.argv[1]))["budget_ms"], 3))' "$OUT/$fam.tune.json") ms per query" >&2
   for f in "$OUT/$fam/held"/*.scen; do
     b=$(basename "$f" .map.scen)
     "$BIN" scen "$f" --params "$OUT/defaults.json" --seed "$SEED" --jobs "$JOBS" --json --quiet > "$OUT/$fam.$b.defaults.scen.json"
@@ -119,6 +117,6 @@ for fam in ("rooms", "mazes"):
     ans = lambda k: f"{sum(x is not None for x in rows[k])}/{len(rows[k])}"
     tr = f"{t['defaults_training']['mean_ratio']:.4f} → {t['training']['mean_ratio']:.4f}"
     ho = f"{t['defaults_held_out']['mean_ratio']:.4f} → {t['held_out']['mean_ratio']:.4f}"
-    print(f"| {fam} | 3 maps, {t['training']['queries']} queries | {chosen} | {t['budget_ms']} | {tr} | {ho} | {', '.join(maps)} | {d:.4f} → {tu:.4f} | {closer:.1f} % | {ans('defaults')} / {ans('tuned')} | {mean(ms['defaults']):.2f} / {mean(ms['tuned']):.2f} |")
+    print(f"| {fam} | 3 maps, {t['training']['queries']} queries | {chosen} | {t['budget_ms']:.2f} | {tr} | {ho} | {', '.join(maps)} | {d:.4f} → {tu:.4f} | {closer:.1f} % | {ans('defaults')} / {ans('tuned')} | {mean(ms['defaults']):.2f} / {mean(ms['tuned']):.2f} |")
 PY
 echo "outputs in $OUT" >&2

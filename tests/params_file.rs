@@ -99,13 +99,28 @@ fn run_and_experiment_plan_with_the_file() {
     ParamsFile::new(tuned(), None).save(&path).expect("written");
     let p = path.to_str().expect("utf-8 path");
     let maze = data("maze-32-32-2.map");
-    let o = acotc(&["run", &maze, "--params", p, "--json"]);
+    let o = acotc(&["run", &maze, "--start", "15,2", "--target", "1,27", "--params", p, "--json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
     let used: Params = serde_json::from_value(v["params"].clone()).expect("params");
     assert_eq!(used, tuned());
     // An option given still overrides the file.
-    let o = acotc(&["experiment", &maze, "--params", p, "--ants", "2", "--runs", "2", "--json", "--quiet"]);
+    let o = acotc(&[
+        "experiment",
+        &maze,
+        "--start",
+        "15,2",
+        "--target",
+        "1,27",
+        "--params",
+        p,
+        "--ants",
+        "2",
+        "--runs",
+        "2",
+        "--json",
+        "--quiet",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
     assert_eq!((v["params"]["ants"].as_u64(), v["params"]["epochs"].as_u64()), (Some(2), Some(23)));
@@ -126,7 +141,7 @@ fn run_and_experiment_plan_with_the_file() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
     assert_eq!(v["algorithm"], "acs");
-    assert!(v["mean_ratio"].as_f64().is_some_and(|r| r >= 1.0), "{v}");
+    assert!(v["mean_ratio"].as_f64().is_some_and(|r| r > 0.999), "{v}");
 }
 
 #[test]

@@ -41,7 +41,7 @@ fn maze_queries(n: usize) -> QuerySet {
 }
 
 fn config(trials: usize, budget_ms: Option<f64>) -> TuneConfig {
-    TuneConfig { algorithms: Vec::new(), trials, budget_ms, seed: 3, jobs: 2 }
+    TuneConfig { algorithms: Vec::new(), trials, budget_ms, budget_defaults: None, seed: 3, jobs: 2 }
 }
 
 #[test]
@@ -96,7 +96,7 @@ fn the_search_is_repeatable_and_keeps_the_defaults_when_nothing_fits_the_budget(
     let r = tune::tune(&train, &config(3, Some(1e-9)), &cancel, &mut |_| {}).expect("not cancelled");
     assert_eq!(r.chosen.number, 0);
     assert!(r.trials.iter().all(|t| !t.within_budget));
-    assert!(r.why(Some(1e-9)).contains("kept the defaults"));
+    assert!(r.why().contains("kept the defaults"));
 }
 
 #[test]

@@ -144,6 +144,7 @@ impl TunePanel {
             algorithms: Vec::new(),
             trials: self.trials,
             budget_ms: (self.budget_ms > 0.0).then_some(self.budget_ms),
+            budget_defaults: None,
             seed: self.seed,
             jobs: crate::experiment::all_cores(),
         };

@@ -41,6 +41,9 @@ pub struct TuneArgs {
     /// Mean planning time per query must be at most this (ms; measured on this machine).
     #[arg(long, value_parser = limits::query_ms, help = limits::QUERY_MS.help("Mean planning time per query must be at most this many ms (measured)."))]
     pub budget_ms: Option<f64>,
+    /// Instead of --budget-ms: at most F × the defaults' mean time per query, measured in this run.
+    #[arg(long, value_name = "F", conflicts_with = "budget_ms", value_parser = limits::query_ms)]
+    pub budget_defaults: Option<f64>,
     /// Seed of the search and of the colonies (query i runs with seed + i, as in `acotc scen`).
     #[arg(long, default_value_t = 1, value_parser = limits::seed)]
     pub seed: u64,
@@ -227,6 +230,7 @@ pub fn tune(a: TuneArgs, out: &mut dyn Write) -> Result<(), Failure> {
         algorithms: a.algo.clone(),
         trials: a.trials as usize,
         budget_ms: a.budget_ms,
+        budget_defaults: a.budget_defaults,
         seed: a.seed,
         jobs: super::compare::jobs(a.jobs),
     };
@@ -239,7 +243,11 @@ pub fn tune(a: TuneArgs, out: &mut dyn Write) -> Result<(), Failure> {
             held.queries.len(),
             files.len(),
             cfg.trials,
-            a.budget_ms.map_or("none".into(), |b| format!("{b} ms per query")),
+            match (a.budget_ms, a.budget_defaults) {
+                (Some(b), _) => format!("{b} ms per query"),
+                (None, Some(f)) => format!("{f} × the defaults' time per query"),
+                (None, None) => "none".into(),
+            },
             a.seed
         );
     }
@@ -248,7 +256,7 @@ pub fn tune(a: TuneArgs, out: &mut dyn Write) -> Result<(), Failure> {
         if let Event::Trial { trial, best } = e
             && !quiet
         {
-            eprintln!("{}", trial_line(trial, best.number, cfg.budget_ms));
+            eprintln!("{}", trial_line(trial, best.number, cfg.budget_ms.or(cfg.budget_defaults)));
         }
     };
     let report = tune::tune(&train, &cfg, &cancel, &mut progress)
@@ -271,7 +279,7 @@ pub fn tune(a: TuneArgs, out: &mut dyn Write) -> Result<(), Failure> {
         maps: set.maps.iter().map(|(p, _)| p.display().to_string()).collect(),
         seed: a.seed,
         trials: report.trials.len(),
-        budget_ms: a.budget_ms,
+        budget_ms: report.budget_ms,
         training: Some(report.chosen.figures.to_split()),
         held_out: chosen_held.map(Figures::to_split),
         defaults_training: Some(report.defaults.figures.to_split()),
@@ -281,7 +289,7 @@ pub fn tune(a: TuneArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let mut file_params = report.chosen.params.clone();
     file_params.keep_routes = false;
     ParamsFile::new(file_params, Some(provenance.clone())).save(&a.out).map_err(bad)?;
-    let why = report.why(a.budget_ms);
+    let why = report.why();
     if a.json {
         let v = json!({
             "kind": "tune",
@@ -297,7 +305,7 @@ pub fn tune(a: TuneArgs, out: &mut dyn Write) -> Result<(), Failure> {
             "defaults_held_out": defaults_held.as_ref().map(figures_json),
             "closer_training_percent": closer(&report.chosen.figures, &report.defaults.figures),
             "closer_held_out_percent": chosen_held.zip(defaults_held).and_then(|(c, d)| closer(&c, &d)),
-            "budget_ms": a.budget_ms,
+            "budget_ms": report.budget_ms,
             "cancelled": cancelled,
             "reproduce": provenance.reproduce,
         });

@@ -18,6 +18,9 @@ pub struct TuneConfig {
     pub trials: usize,
     /// The budget: the mean planning time per query must be at most this (ms).
     pub budget_ms: Option<f64>,
+    /// Instead of `budget_ms`: at most this many times the defaults' mean time per query,
+    /// measured in the same search (trial 0), so both are timed under the same load.
+    pub budget_defaults: Option<f64>,
     /// Seed of the search and of the colonies (query `i` runs with `seed + i`).
     pub seed: u64,
     /// Threads for the queries of a trial.
@@ -79,11 +82,14 @@ pub struct TuneReport {
     pub chosen: Trial,
     /// Whether the search was cancelled before its last trial.
     pub cancelled: bool,
+    /// The budget used, ms per query.
+    pub budget_ms: Option<f64>,
 }
 
 impl TuneReport {
     /// Why the chosen parameters were chosen, in one line.
-    pub fn why(&self, budget_ms: Option<f64>) -> String {
+    pub fn why(&self) -> String {
+        let budget_ms = self.budget_ms;
         let d = &self.defaults;
         if self.chosen.number == 0 {
             match budget_ms {
@@ -146,15 +152,17 @@ pub fn tune(
     let mut space = Space::new(&cfg.algorithms);
     let mut rng = rand_pcg::Pcg64::seed_from_u64(cfg.seed);
     let total = train.queries.len();
-    let within = |f: &Figures| cfg.budget_ms.is_none_or(|b| f.mean_ms <= b);
     let measure = |number: usize, params: &Params, progress: &mut dyn FnMut(Event<'_>)| {
         let mut on_query = |done| progress(Event::Query { trial: number, done, total });
         let figures = evaluate_figures(train, params, cfg.seed, cfg.jobs, cancel, &mut on_query)?;
-        Some(Trial { number, params: params.clone(), figures, within_budget: within(&figures) })
+        Some(Trial { number, params: params.clone(), figures, within_budget: true })
     };
-    let defaults = measure(0, &Params::default(), progress)?;
+    let mut defaults = measure(0, &Params::default(), progress)?;
+    let budget_ms = cfg.budget_defaults.map(|f| f * defaults.figures.mean_ms).or(cfg.budget_ms);
+    let within = |t: &mut Trial| t.within_budget = budget_ms.is_none_or(|b| t.figures.mean_ms <= b);
+    within(&mut defaults);
     if space.algorithms().contains(&defaults.params.algorithm) {
-        space.tell(&space.point(&defaults.params), defaults.value(cfg.budget_ms));
+        space.tell(&space.point(&defaults.params), defaults.value(budget_ms));
     }
     progress(Event::Trial { trial: &defaults, best: &defaults });
     let mut trials: Vec<Trial> = Vec::new();
@@ -167,14 +175,15 @@ pub fn tune(
         }
         let point = space.ask(&mut rng);
         let params = space.params(&point);
-        let Some(t) = measure(number, &params, progress) else {
+        let Some(mut t) = measure(number, &params, progress) else {
             cancelled = true;
             break;
         };
-        space.tell(&point, t.value(cfg.budget_ms));
+        within(&mut t);
+        space.tell(&point, t.value(budget_ms));
         chosen = better(&chosen, &t, &defaults).clone();
         progress(Event::Trial { trial: &t, best: &chosen });
         trials.push(t);
     }
-    Some(TuneReport { defaults, trials, chosen, cancelled })
+    Some(TuneReport { defaults, trials, chosen, cancelled, budget_ms })
 }
