@@ -99,6 +99,11 @@ impl TuneReport {
                 ),
                 _ => "kept the defaults: no trial within the budget scored better on the training queries".to_string(),
             }
+        } else if self.chosen.figures.score >= d.figures.score {
+            format!(
+                "trial {} ties the defaults on the training queries ({:.4}) within the budget, which the defaults exceed",
+                self.chosen.number, d.figures.score
+            )
         } else {
             format!(
                 "trial {} scored {:.4} on the training queries against the defaults' {:.4}",
