@@ -184,7 +184,7 @@ impl TunePanel {
         });
     }
 
-    /// Asks the search to stop after the current trial's queries, keeping the best so far.
+    /// Asks the search to stop: the running trial is dropped, the best so far kept.
     pub fn cancel(&mut self) {
         self.cancel.store(true, Ordering::Relaxed);
     }

@@ -201,9 +201,7 @@ fn on_ctrl_c(cancel: Arc<AtomicBool>) {
     // A second handler (another command in the same process, as in tests) is refused: no matter.
     let _ = ctrlc::set_handler(move || {
         if presses.fetch_add(1, Ordering::SeqCst) == 0 {
-            eprintln!(
-                "tune: Ctrl-C: stopping after this trial's queries, keeping the best so far (again to quit at once)"
-            );
+            eprintln!("tune: Ctrl-C: dropping the running trial, keeping the best so far (again to quit at once)");
             cancel.store(true, Ordering::SeqCst);
         } else {
             std::process::exit(i32::from(super::exit_code(ErrorKind::Cancelled)));
