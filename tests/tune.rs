@@ -195,3 +195,33 @@ fn tune_refuses_bad_input() {
     ]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn a_folder_of_scenario_files_tunes_one_set_for_the_family() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    for name in ["maze-32-32-2", "room-32-32-4"] {
+        std::fs::copy(data(&format!("{name}.map")), dir.path().join(format!("{name}.map"))).expect("map copied");
+        let scen = std::fs::read_to_string(data(&format!("{name}-random-1.scen"))).expect("scen");
+        std::fs::write(dir.path().join(format!("{name}.scen")), scen).expect("scen written");
+    }
+    let out = dir.path().join("family.json");
+    let o = acotc(&[
+        "tune",
+        dir.path().to_str().expect("utf-8"),
+        "--limit",
+        "6",
+        "--trials",
+        "1",
+        "--out",
+        out.to_str().expect("utf-8"),
+        "--json",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let t: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    assert_eq!((t["training"]["queries"].as_u64(), t["held_out"]["queries"].as_u64()), (Some(6), Some(6)));
+    let prov = acotc::params_file::ParamsFile::load(&out).expect("written").provenance.expect("provenance");
+    assert_eq!(prov.scenarios.len(), 2);
+    assert!(prov.maps.iter().any(|m| m.ends_with("room-32-32-4.map")), "{:?}", prov.maps);
+    assert_eq!(prov.reproduce.len(), 2, "one scen command per file");
+}
