@@ -6,6 +6,7 @@
 //! - [`baseline`]: the exact optimal route under the same rules, for comparison.
 //! - [`error`]: the kind of a failure (bad input, no route, link failure, cancelled).
 //! - [`compare`]: algorithms side by side, seeded runs on every core.
+//! - [`plot`]: PNG figures (maps with routes, line charts, heat maps) for the CLI.
 //! - [`robot`]: Mode II: robot link protocol, transports, simulated Boe-Bot, navigator with replanning.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -20,4 +21,5 @@ pub mod error;
 pub mod experiment;
 pub mod fuzzy;
 pub mod map;
+pub mod plot;
 pub mod robot;

@@ -209,67 +209,24 @@ pub fn to_csv(c: &Comparison) -> String {
     s
 }
 
-/// Writes a PNG of the mean best-so-far cost per epoch, one curve per algorithm.
+/// Writes a PNG of the mean best-so-far cost per epoch, one curve per algorithm (drawn by
+/// [`crate::plot::draw_line_chart`]).
 ///
 /// # Errors
 /// A message naming the file when it cannot be drawn or written.
 pub fn plot_curves(c: &Comparison, path: &Path) -> anyhow::Result<()> {
-    use plotters::prelude::*;
-    let fail = |e: &dyn std::fmt::Display| anyhow!("{}: cannot draw the plot: {e}", path.display());
-    // An embedded font (the one egui ships), so no system font library is needed.
-    plotters::style::register_font("sans-serif", FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT)
-        .map_err(|_| anyhow!("the embedded font does not load"))?;
-    let curves: Vec<(&str, Vec<(f64, f64)>)> = c
-        .algorithms
-        .iter()
-        .map(|a| {
-            let pts =
-                a.mean_best_so_far.iter().enumerate().filter_map(|(e, v)| v.map(|v| ((e + 1) as f64, v))).collect();
-            (a.algorithm.as_str(), pts)
-        })
-        .collect();
-    let all = curves.iter().flat_map(|(_, p)| p.iter());
-    let (mut x1, mut y0, mut y1) = (1.0f64, f64::INFINITY, f64::NEG_INFINITY);
-    for &(x, y) in all {
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
+    use crate::plot::{self, LineChart, Series};
+    let mut chart = LineChart::new(format!("{}: mean best-so-far cost per epoch", c.map), "epoch", "cost");
+    for (i, a) in c.algorithms.iter().enumerate() {
+        let pts = a.mean_best_so_far.iter().enumerate().filter_map(|(e, v)| v.map(|v| ((e + 1) as f64, v))).collect();
+        chart = chart.series(Series::new(a.algorithm.as_str(), pts, plot::palette(i)));
     }
-    if !y0.is_finite() {
+    let Some(x1) = chart.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)).reduce(f64::max) else {
         return Err(anyhow!("{}: no run found a route, nothing to plot", path.display()));
-    }
-    let pad = ((y1 - y0) * 0.05).max(0.5);
-    let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| fail(&e))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(format!("{}: mean best-so-far cost per epoch", c.map), ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(1.0..x1.max(2.0), (y0 - pad)..(y1 + pad))
-        .map_err(|e| fail(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc("epoch")
-        .y_desc("cost")
-        .label_style(("sans-serif", 14))
-        .draw()
-        .map_err(|e| fail(&e))?;
-    for (i, (name, pts)) in curves.into_iter().enumerate() {
-        let colour = Palette99::pick(i).to_rgba();
-        chart
-            .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
-            .map_err(|e| fail(&e))?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .draw()
-        .map_err(|e| fail(&e))?;
-    root.present().map_err(|e| fail(&e))?;
-    Ok(())
+    };
+    chart.x_range = Some((1.0, x1.max(2.0)));
+    plot::write_png(path, (900, 560), |area| plot::draw_line_chart(area, &chart)).map_err(|e| match e {
+        plot::PlotError::Write { .. } => anyhow!(e),
+        e => anyhow!("{}: cannot draw the plot: {e}", path.display()),
+    })
 }

@@ -1,0 +1,466 @@
+//! A grid map with routes, a trajectory and markers: [`MapView`], drawn by [`draw_map`].
+
+use plotters::prelude::*;
+
+use super::{Area, INFLATED, INK, Key, OBSTACLE, PlotError, RGBColor, draw_err, draw_legend, heat};
+use crate::map::{CSpace, Cell, GridMap};
+
+/// Where the legend of a [`MapView`] goes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LegendAt {
+    /// In a column right of the map (the default).
+    #[default]
+    Right,
+    /// In a strip below the map.
+    Below,
+    /// No legend.
+    None,
+}
+
+/// A labelled line through points in cell coordinates: a route, a driven trajectory.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Polyline {
+    /// The legend text (empty: not in the legend).
+    pub label: String,
+    /// The points, `(x, y)` in cells (`x` the column, `y` the row from the top; cell centres are
+    /// whole numbers).
+    pub points: Vec<(f64, f64)>,
+    /// The colour.
+    pub color: RGBColor,
+    /// The width in pixels.
+    pub width: u32,
+    /// Drawn dashed.
+    pub dashed: bool,
+}
+
+impl Polyline {
+    /// A route through cell centres, 3 px wide.
+    pub fn route(label: impl Into<String>, cells: &[Cell], color: RGBColor) -> Self {
+        let points = cells.iter().map(|&(x, y)| (f64::from(x), f64::from(y))).collect();
+        Self { label: label.into(), points, color, width: 3, dashed: false }
+    }
+
+    /// A line through points in cells (a driven trajectory), 2 px wide.
+    pub fn trajectory(label: impl Into<String>, points: Vec<(f64, f64)>, color: RGBColor) -> Self {
+        Self { label: label.into(), points, color, width: 2, dashed: false }
+    }
+
+    /// The same line, dashed.
+    #[must_use]
+    pub fn dashed(mut self) -> Self {
+        self.dashed = true;
+        self
+    }
+
+    /// The same line, `width` pixels wide.
+    #[must_use]
+    pub fn width(mut self, width: u32) -> Self {
+        self.width = width.max(1);
+        self
+    }
+}
+
+/// How a [`Marker`] is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MarkerShape {
+    /// A filled circle.
+    Circle,
+    /// An open circle (a ring), e.g. around a spot the text refers to.
+    Ring,
+    /// A filled square.
+    Square,
+    /// A filled diamond.
+    Diamond,
+    /// A filled triangle pointing up.
+    Triangle,
+    /// A cross.
+    Cross,
+    /// The whole cell filled, with a dark outline (new obstacle cells).
+    Cell,
+}
+
+/// Labelled points of one kind: the start, the target, the robot, new obstacle cells.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Marker {
+    /// The legend text (empty: not in the legend).
+    pub label: String,
+    /// Where, in cells.
+    pub points: Vec<(f64, f64)>,
+    /// The shape.
+    pub shape: MarkerShape,
+    /// The colour.
+    pub color: RGBColor,
+    /// The radius in pixels (not used by [`MarkerShape::Cell`]).
+    pub size: u32,
+}
+
+fn cell_point(c: Cell) -> (f64, f64) {
+    (f64::from(c.0), f64::from(c.1))
+}
+
+impl Marker {
+    /// Markers of `shape` and `color` at `points` (in cells), 7 px.
+    pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>, shape: MarkerShape, color: RGBColor) -> Self {
+        Self { label: label.into(), points, shape, color, size: 7 }
+    }
+
+    /// The start cell: a green circle.
+    pub fn start(c: Cell) -> Self {
+        Self::new("start", vec![cell_point(c)], MarkerShape::Circle, super::GREEN)
+    }
+
+    /// The target cell: a red diamond.
+    pub fn target(c: Cell) -> Self {
+        Self::new("target", vec![cell_point(c)], MarkerShape::Diamond, super::RED)
+    }
+
+    /// The robot at a position in cells: a purple triangle.
+    pub fn robot(at: (f64, f64)) -> Self {
+        Self::new("robot", vec![at], MarkerShape::Triangle, super::PURPLE)
+    }
+
+    /// Obstacle cells that appeared during the run: the cells filled red.
+    pub fn new_obstacles(cells: &[Cell]) -> Self {
+        Self::new("new obstacle", cells.iter().map(|&c| cell_point(c)).collect(), MarkerShape::Cell, super::RED)
+    }
+
+    /// The same markers with another legend text.
+    #[must_use]
+    pub fn label(mut self, label: impl Into<String>) -> Self {
+        self.label = label.into();
+        self
+    }
+
+    /// The same markers, `size` pixels in radius.
+    #[must_use]
+    pub fn size(mut self, size: u32) -> Self {
+        self.size = size.max(2);
+        self
+    }
+}
+
+/// A grid map to draw: free and obstacle cells, optionally the C-space inflation and a pheromone
+/// heat layer, labelled lines and markers, a legend and a title.
+///
+/// Cells are square; `x` runs right and `y` down from the top-left cell `(0, 0)`, as in the map
+/// files and the window. Layers are drawn in this order: cells, inflation, pheromone, lines (in
+/// the order given), markers (in the order given).
+#[derive(Clone, Debug)]
+pub struct MapView<'a> {
+    /// The title above the map.
+    pub title: String,
+    /// The map.
+    pub map: &'a GridMap,
+    /// Shade the cells where the robot centre cannot stand (obstacles inflated by its radius).
+    pub cspace: Option<&'a CSpace>,
+    /// A pheromone value per cell, row-major (drawn on a log scale over the free cells).
+    pub pheromone: Option<&'a [f64]>,
+    /// The lines.
+    pub lines: Vec<Polyline>,
+    /// The markers.
+    pub markers: Vec<Marker>,
+    /// Where the legend goes.
+    pub legend: LegendAt,
+}
+
+impl<'a> MapView<'a> {
+    /// The map with a title and nothing on it.
+    pub fn new(title: impl Into<String>, map: &'a GridMap) -> Self {
+        Self {
+            title: title.into(),
+            map,
+            cspace: None,
+            pheromone: None,
+            lines: Vec::new(),
+            markers: Vec::new(),
+            legend: LegendAt::Right,
+        }
+    }
+
+    /// With the C-space inflation shaded.
+    #[must_use]
+    pub fn cspace(mut self, cspace: &'a CSpace) -> Self {
+        self.cspace = Some(cspace);
+        self
+    }
+
+    /// With a pheromone heat layer (one value per cell; ignored if the length does not match).
+    #[must_use]
+    pub fn pheromone(mut self, tau: &'a [f64]) -> Self {
+        self.pheromone = Some(tau);
+        self
+    }
+
+    /// With one more line.
+    #[must_use]
+    pub fn line(mut self, line: Polyline) -> Self {
+        self.lines.push(line);
+        self
+    }
+
+    /// With one more set of markers.
+    #[must_use]
+    pub fn marker(mut self, marker: Marker) -> Self {
+        self.markers.push(marker);
+        self
+    }
+
+    /// With the legend at `at`.
+    #[must_use]
+    pub fn legend(mut self, at: LegendAt) -> Self {
+        self.legend = at;
+        self
+    }
+
+    /// The legend entries: the layers shown, then every labelled line and marker.
+    fn keys(&self, inflated: bool, pheromone: bool) -> Vec<(Key, String)> {
+        let mut keys = Vec::new();
+        if self.map.obstacle_count() > 0 {
+            keys.push((Key::Swatch(OBSTACLE), "obstacle".to_string()));
+        }
+        if inflated {
+            keys.push((Key::Swatch(INFLATED), "no room for the robot".to_string()));
+        }
+        if pheromone {
+            keys.push((Key::Swatch(heat(0.85)), "pheromone (log scale)".to_string()));
+        }
+        for l in self.lines.iter().filter(|l| !l.label.is_empty()) {
+            keys.push((Key::Line { color: l.color, width: l.width, dashed: l.dashed }, l.label.clone()));
+        }
+        for m in self.markers.iter().filter(|m| !m.label.is_empty()) {
+            let key = if m.shape == MarkerShape::Cell {
+                Key::Swatch(m.color)
+            } else {
+                Key::Mark { shape: m.shape, color: m.color }
+            };
+            keys.push((key, m.label.clone()));
+        }
+        keys
+    }
+}
+
+/// Font sizes for an area of `h` pixels: (title, labels).
+pub(crate) fn font_sizes(w: u32, h: u32) -> (u32, u32) {
+    let s = w.min(h) as f64;
+    ((s / 24.0).clamp(15.0, 24.0) as u32, (s / 34.0).clamp(12.0, 17.0) as u32)
+}
+
+/// Draws a map on `area`: the title on top, the map with square cells, the legend beside or
+/// below it.
+///
+/// # Errors
+/// [`PlotError::Empty`] for a map without cells, [`PlotError::Draw`] if the area is too small.
+pub fn draw_map(area: &Area<'_>, view: &MapView<'_>) -> Result<(), PlotError> {
+    super::ensure_font()?;
+    let map = view.map;
+    let (mw, mh) = (map.width(), map.height());
+    if mw == 0 || mh == 0 {
+        return Err(PlotError::Empty(format!("the map '{}' has no cells", map.name())));
+    }
+    let (aw, ah) = area.dim_in_pixel();
+    let (title_px, label_px) = font_sizes(aw, ah);
+    let area = area.titled(&view.title, (super::FONT, title_px).into_font().color(&INK)).map_err(draw_err)?;
+    let (aw, ah) = area.dim_in_pixel();
+
+    let obstacles = map.obstacles();
+    let free = view.cspace.filter(|c| c.width() == mw && c.height() == mh).map(CSpace::free_mask);
+    let inflated = free.is_some_and(|f| f.iter().zip(obstacles).any(|(f, o)| !f && !o));
+    let tau = view.pheromone.filter(|p| p.len() == mw * mh);
+    let keys = if view.legend == LegendAt::None { Vec::new() } else { view.keys(inflated, tau.is_some()) };
+    let legend_px = label_px.saturating_sub(1).max(11);
+    let (lw, lh) = legend_size(&area, &keys, legend_px);
+
+    let (map_area, legend_area) = match view.legend {
+        LegendAt::Right if !keys.is_empty() => {
+            let (a, b) = area.split_horizontally(aw.saturating_sub(lw as u32 + 12));
+            (a, Some(b))
+        }
+        LegendAt::Below if !keys.is_empty() => {
+            let (a, b) = area.split_vertically(ah.saturating_sub(lh as u32 + 8));
+            (a, Some(b))
+        }
+        _ => (area.clone(), None),
+    };
+
+    // Square cells, centred in the map area.
+    let (pw, ph) = map_area.dim_in_pixel();
+    let (xlab, ylab) = (label_px * 3 + 4, label_px * 3 + 4);
+    let usable_w = pw.saturating_sub(ylab + 16) as f64;
+    let usable_h = ph.saturating_sub(xlab + 12) as f64;
+    let cell = (usable_w / mw as f64).min(usable_h / mh as f64);
+    if cell < 1.0 {
+        return Err(PlotError::Draw(format!("{}×{} pixels are too few for a {mw}×{mh} map", pw, ph)));
+    }
+    let (gw, gh) = ((cell * mw as f64) as u32, (cell * mh as f64) as u32);
+    let pad_l = (pw - ylab - gw) / 2;
+    let pad_t = (ph - xlab - gh) / 2;
+    let mut chart = ChartBuilder::on(&map_area)
+        .margin_left(pad_l)
+        .margin_right(pw - ylab - gw - pad_l)
+        .margin_top(pad_t)
+        .margin_bottom(ph - xlab - gh - pad_t)
+        .x_label_area_size(xlab)
+        .y_label_area_size(ylab)
+        .build_cartesian_2d(-0.5..mw as f64 - 0.5, -0.5..mh as f64 - 0.5)
+        .map_err(draw_err)?;
+    let flip = |y: f64| (mh as f64 - 1.0) - y;
+    let label_style = (super::FONT, label_px).into_font().color(&INK);
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x (cells)")
+        .y_desc("y (cells, down)")
+        .x_labels(8)
+        .y_labels(8)
+        .x_label_formatter(&|v| if v.fract().abs() < 1e-9 { format!("{v:.0}") } else { String::new() })
+        .y_label_formatter(&|v| if v.fract().abs() < 1e-9 { format!("{:.0}", flip(*v)) } else { String::new() })
+        .label_style(label_style.clone())
+        .axis_desc_style(label_style)
+        .draw()
+        .map_err(draw_err)?;
+
+    // Cells: free, obstacle, inflated, pheromone.
+    chart.plotting_area().fill(&super::FREE).map_err(draw_err)?;
+    let norm = tau.map(|p| log_range(p, free.unwrap_or(&[]), obstacles));
+    let cell_rect = |x: usize, y: usize, color: RGBColor| {
+        let (cx, cy) = (x as f64, flip(y as f64));
+        Rectangle::new([(cx - 0.5, cy - 0.5), (cx + 0.5, cy + 0.5)], color.filled())
+    };
+    let mut rects = Vec::new();
+    for y in 0..mh {
+        for x in 0..mw {
+            let i = y * mw + x;
+            let color = if obstacles[i] {
+                Some(OBSTACLE)
+            } else if free.is_some_and(|f| !f[i]) {
+                Some(INFLATED)
+            } else if let (Some(p), Some((lo, hi))) = (tau, norm) {
+                Some(heat((p[i].max(1e-12).ln() - lo) / (hi - lo).max(1e-9)))
+            } else {
+                None
+            };
+            if let Some(c) = color {
+                rects.push(cell_rect(x, y, c));
+            }
+        }
+    }
+    chart.draw_series(rects).map_err(draw_err)?;
+    if cell >= 7.0 {
+        let grid = RGBColor(215, 212, 205).stroke_width(1);
+        let (x1, y1) = (mw as f64 - 0.5, mh as f64 - 0.5);
+        let v = (0..=mw).map(|x| PathElement::new(vec![(x as f64 - 0.5, -0.5), (x as f64 - 0.5, y1)], grid));
+        let h = (0..=mh).map(|y| PathElement::new(vec![(-0.5, y as f64 - 0.5), (x1, y as f64 - 0.5)], grid));
+        chart.draw_series(v.chain(h)).map_err(draw_err)?;
+    }
+
+    for l in &view.lines {
+        let pts: Vec<(f64, f64)> = l.points.iter().map(|&(x, y)| (x, flip(y))).collect();
+        let style = l.color.stroke_width(l.width);
+        if l.dashed {
+            let dash = (l.width * 4).max(6);
+            chart.draw_series(DashedLineSeries::new(pts, dash, dash * 2 / 3, style)).map_err(draw_err)?;
+        } else {
+            chart.draw_series(LineSeries::new(pts, style)).map_err(draw_err)?;
+        }
+    }
+    let plot = chart.plotting_area();
+    for m in &view.markers {
+        for &(x, y) in &m.points {
+            if m.shape == MarkerShape::Cell {
+                let c = (x, flip(y));
+                plot.draw(&Rectangle::new([(c.0 - 0.5, c.1 - 0.5), (c.0 + 0.5, c.1 + 0.5)], m.color.filled()))
+                    .map_err(draw_err)?;
+                plot.draw(&Rectangle::new([(c.0 - 0.5, c.1 - 0.5), (c.0 + 0.5, c.1 + 0.5)], INK.stroke_width(1)))
+                    .map_err(draw_err)?;
+            } else {
+                draw_mark(plot, (x, flip(y)), m.shape, m.color, m.size as i32)?;
+            }
+        }
+    }
+
+    if let Some(la) = legend_area {
+        let at = match view.legend {
+            LegendAt::Below => (((la.dim_in_pixel().0 as i32 - lw) / 2).max(0), 2),
+            _ => (4, (pad_t as i32).max(4)),
+        };
+        draw_legend(&la, at, &keys, legend_px)?;
+    }
+    Ok(())
+}
+
+/// The size a legend of `keys` takes (zero for none).
+pub(crate) fn legend_size(area: &Area<'_>, keys: &[(Key, String)], font_px: u32) -> (i32, i32) {
+    if keys.is_empty() {
+        return (0, 0);
+    }
+    let font = TextStyle::from((super::FONT, font_px as f64).into_font());
+    let text_w = keys.iter().map(|(_, t)| area.estimate_text_size(t, &font).map_or(0, |(w, _)| w as i32)).max();
+    let row = (font_px as f64 * 1.45).round() as i32;
+    ((font_px * 2) as i32 + text_w.unwrap_or(0) + 24, row * keys.len() as i32 + 10)
+}
+
+/// `(ln min, ln max)` of a pheromone field over the free cells (all non-obstacle cells when
+/// `free` is empty).
+fn log_range(tau: &[f64], free: &[bool], obstacles: &[bool]) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (i, &t) in tau.iter().enumerate() {
+        let ok = if free.is_empty() { !obstacles[i] } else { free[i] };
+        if ok && t.is_finite() {
+            lo = lo.min(t);
+            hi = hi.max(t);
+        }
+    }
+    if lo > hi { (0.0, 1.0) } else { (lo.max(1e-12).ln(), hi.max(1e-12).ln()) }
+}
+
+/// Draws one marker of `shape` centred at `at` (in the area's coordinates), radius `r` pixels.
+pub(crate) fn draw_mark<C: plotters::coord::CoordTranslate>(
+    area: &DrawingArea<BitMapBackend<'_>, C>,
+    at: C::From,
+    shape: MarkerShape,
+    color: RGBColor,
+    r: i32,
+) -> Result<(), PlotError>
+where
+    C::From: Clone + 'static,
+{
+    let fill = color.filled();
+    let edge = INK.stroke_width(1);
+    let e = || EmptyElement::at(at.clone());
+    let res = match shape {
+        MarkerShape::Circle => area
+            .draw(&(e() + Circle::new((0, 0), r, fill)))
+            .and_then(|_| area.draw(&(e() + Circle::new((0, 0), r, edge)))),
+        MarkerShape::Ring => area.draw(&(e() + Circle::new((0, 0), r, color.stroke_width(3)))),
+        MarkerShape::Square | MarkerShape::Cell => area
+            .draw(&(e() + Rectangle::new([(-r, -r), (r, r)], fill)))
+            .and_then(|_| area.draw(&(e() + Rectangle::new([(-r, -r), (r, r)], edge)))),
+        MarkerShape::Diamond => {
+            let d = r + r / 3;
+            let pts = vec![(0, -d), (d, 0), (0, d), (-d, 0)];
+            area.draw(&(e() + Polygon::new(pts.clone(), fill)))
+                .and_then(|_| area.draw(&(e() + PathElement::new([pts.clone(), vec![pts[0]]].concat(), edge))))
+        }
+        MarkerShape::Triangle => {
+            let d = r + r / 3;
+            let pts = vec![(0, -d), (d, d * 2 / 3), (-d, d * 2 / 3)];
+            area.draw(&(e() + Polygon::new(pts.clone(), fill)))
+                .and_then(|_| area.draw(&(e() + PathElement::new([pts.clone(), vec![pts[0]]].concat(), edge))))
+        }
+        MarkerShape::Cross => area
+            .draw(&(e() + PathElement::new(vec![(-r, -r), (r, r)], color.stroke_width(3))))
+            .and_then(|_| area.draw(&(e() + PathElement::new(vec![(-r, r), (r, -r)], color.stroke_width(3))))),
+    };
+    res.map_err(draw_err)
+}
+
+/// Draws a marker at a pixel position of `area` (the legend).
+pub(crate) fn draw_marker_px(
+    area: &Area<'_>,
+    shape: MarkerShape,
+    color: RGBColor,
+    at: (i32, i32),
+    r: i32,
+) -> Result<(), PlotError> {
+    draw_mark(area, at, shape, color, r)
+}
