@@ -5,6 +5,7 @@
 //! robot link failure, 4 the window cannot open, 130 cancelled.
 
 pub mod compare;
+pub mod figures;
 pub mod interop;
 pub mod limits;
 pub mod merge;
@@ -56,6 +57,8 @@ pub enum Command {
     Compare(compare::CompareArgs),
     /// Join the JSON outputs of `scen --shard` or `compare --shard` into one summary.
     Merge(merge::MergeArgs),
+    /// Write the paper's Figs. 5–12 as PNG files into a folder.
+    Figures(figures::FiguresArgs),
 }
 
 /// The map and what overrides its start, target and robot size.
@@ -403,6 +406,7 @@ pub fn execute(command: Command, out: &mut dyn Write) -> Result<(), Failure> {
         Command::SimRobot(a) => navigate::sim_robot(a, out),
         Command::Compare(a) => compare::compare(a, out),
         Command::Merge(a) => merge::merge(a, out),
+        Command::Figures(a) => figures::figures(a, out),
     }
 }
 

@@ -25,6 +25,7 @@
 
 mod chart;
 mod map;
+pub mod paper;
 
 use std::path::{Path, PathBuf};
 
