@@ -301,9 +301,10 @@ pub fn draw_map(area: &Area<'_>, view: &MapView<'_>) -> Result<(), PlotError> {
         .margin_bottom(ph - xlab - gh - pad_t)
         .x_label_area_size(xlab)
         .y_label_area_size(ylab)
-        .build_cartesian_2d(-0.5..mw as f64 - 0.5, -0.5..mh as f64 - 0.5)
+        .build_cartesian_2d(-0.5..mw as f64 - 0.5, -(mh as f64 - 0.5)..0.5)
         .map_err(draw_err)?;
-    let flip = |y: f64| (mh as f64 - 1.0) - y;
+    // Rows run down: row y is drawn at −y, so the axis marks are whole rows (0, 10, 20, …).
+    let flip = |y: f64| -y;
     let label_style = (super::FONT, label_px).into_font().color(&INK);
     chart
         .configure_mesh()
@@ -313,7 +314,7 @@ pub fn draw_map(area: &Area<'_>, view: &MapView<'_>) -> Result<(), PlotError> {
         .x_labels(8)
         .y_labels(8)
         .x_label_formatter(&|v| if v.fract().abs() < 1e-9 { format!("{v:.0}") } else { String::new() })
-        .y_label_formatter(&|v| if v.fract().abs() < 1e-9 { format!("{:.0}", flip(*v)) } else { String::new() })
+        .y_label_formatter(&|v| if v.fract().abs() < 1e-9 { format!("{:.0}", flip(*v) + 0.0) } else { String::new() })
         .label_style(label_style.clone())
         .axis_desc_style(label_style)
         .draw()
@@ -348,8 +349,8 @@ pub fn draw_map(area: &Area<'_>, view: &MapView<'_>) -> Result<(), PlotError> {
     if cell >= 7.0 {
         let grid = RGBColor(215, 212, 205).stroke_width(1);
         let (x1, y1) = (mw as f64 - 0.5, mh as f64 - 0.5);
-        let v = (0..=mw).map(|x| PathElement::new(vec![(x as f64 - 0.5, -0.5), (x as f64 - 0.5, y1)], grid));
-        let h = (0..=mh).map(|y| PathElement::new(vec![(-0.5, y as f64 - 0.5), (x1, y as f64 - 0.5)], grid));
+        let v = (0..=mw).map(|x| PathElement::new(vec![(x as f64 - 0.5, 0.5), (x as f64 - 0.5, -y1)], grid));
+        let h = (0..=mh).map(|y| PathElement::new(vec![(-0.5, 0.5 - y as f64), (x1, 0.5 - y as f64)], grid));
         chart.draw_series(v.chain(h)).map_err(draw_err)?;
     }
 

@@ -89,7 +89,7 @@ pub fn figures() -> Result<Vec<PaperFigure>, PlotError> {
         file: "fig11.png",
         caption: "Fig. 11: first-epoch routes on the free 50×50 map, (a) β 0 γ 1, (b) β 0 γ 100, (c) β 0.1 γ 1, (d) β 0.5 γ 1"
             .into(),
-        size: (1300, 1160),
+        size: (1400, 1000),
         draw: Box::new(move |a| draw_fig11(a, &panels)),
     });
     let p12 = fig12_panels()?;
@@ -100,7 +100,7 @@ pub fn figures() -> Result<Vec<PaperFigure>, PlotError> {
             "Fig. 12: replanning after an obstacle appears on the route ({n} panel{})",
             if n == 1 { "" } else { "s" }
         ),
-        size: (900 * n.max(1), 760),
+        size: (1100 * n.max(1), 700),
         draw: Box::new(move |a| draw_panels_in_row(a, &p12)),
     });
     Ok(v)
@@ -301,7 +301,7 @@ fn draw_fig11(area: &Area<'_>, panels: &[Fig11Panel]) -> Result<(), PlotError> {
     let cells = area.split_evenly((2, 2));
     let straight = [map.start(), map.target()];
     for (p, a) in panels.iter().zip(&cells) {
-        let mut view = MapView::new(p.title.clone(), &map).legend(LegendAt::Below);
+        let mut view = MapView::new(p.title.clone(), &map).legend(LegendAt::Right);
         view = view.line(
             Polyline::route(format!("straight line, length {d0:.2}"), &straight, RGBColor(120, 120, 120))
                 .dashed()
@@ -364,7 +364,7 @@ pub fn random_map() -> GridMap {
 }
 
 /// Runs Fig. 12 (b): SACOdm at the paper's Experiment 3(b) settings, seed [`SEED`]; the robot is a
-/// third of the way along the route when a 2×2 obstacle appears on it halfway; the colony plans
+/// third of the way along the route when a 3×3 obstacle appears on it halfway; the colony plans
 /// again from the robot's cell, keeping its pheromone (reset around the obstacle, as §4.4 says).
 ///
 /// # Errors
@@ -380,9 +380,8 @@ pub fn fig12b() -> Result<Replan, PlotError> {
     let at = first.len() / 3;
     let from = first[at];
     let mid = first[first.len() / 2];
-    let obstacle: Vec<Cell> = [(0, 0), (1, 0), (0, 1), (1, 1)]
-        .iter()
-        .map(|&(dx, dy)| (mid.0 + dx, mid.1 + dy))
+    let obstacle: Vec<Cell> = (-1..=1)
+        .flat_map(|dy| (-1..=1).map(move |dx| (mid.0 + dx, mid.1 + dy)))
         .filter(|&c| map.contains(c) && c != from && c != map.target() && !map.is_obstacle(c))
         .collect();
     colony.add_obstacles(&obstacle);
@@ -403,13 +402,16 @@ impl Replan {
         let robot = self.first[self.at];
         let mut v = MapView::new("Fig. 12 (b): a random map, an obstacle appears on the route", map)
             .line(
-                Polyline::route(format!("first plan (cost {:.1})", self.costs.0), &self.first, RGBColor(90, 90, 160))
-                    .dashed()
-                    .width(2),
+                Polyline::route(
+                    format!("first plan (cost {:.1} from the start)", self.costs.0),
+                    &self.first,
+                    RGBColor(150, 190, 235),
+                )
+                .width(8),
             )
             .line(Polyline::route("driven before the obstacle", &self.first[..=self.at], super::ORANGE).width(4))
             .line(Polyline::route(
-                format!("new plan from the robot's cell (cost {:.1})", self.costs.1),
+                format!("new plan (cost {:.1} from the robot's cell)", self.costs.1),
                 &self.second,
                 super::BLUE,
             ))
@@ -428,6 +430,6 @@ impl Replan {
                 .size(16),
             );
         }
-        v.legend(LegendAt::Below)
+        v
     }
 }
