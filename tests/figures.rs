@@ -118,6 +118,8 @@ fn a_map_view_renders_at_the_asked_size_and_writes_atomically() {
         .marker(Marker::robot((3.4, 2.9)))
         .marker(Marker::new_obstacles(&[(12, 12)]))
         .legend(LegendAt::Below);
+    let c = acotc::map::cell_centre_cm((3, 7), 4.0);
+    assert_eq!(plot::cm_to_cells(c, 4.0), (3.0, 7.0));
     let png = plot::render_png((640, 480), |a| plot::draw_map(a, &view)).unwrap();
     assert_eq!(png_size(&png), (640, 480));
     let tmp = tempfile::tempdir().unwrap();

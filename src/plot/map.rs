@@ -17,6 +17,13 @@ pub enum LegendAt {
     None,
 }
 
+/// A point of the map frame in cm (origin at the top-left corner of cell (0, 0), as
+/// [`crate::map::cell_centre_cm`]) in the cell coordinates the drawings use (cell centres at whole
+/// numbers), for a driven trajectory or the robot's pose.
+pub fn cm_to_cells((x_cm, y_cm): (f64, f64), cell_cm: f64) -> (f64, f64) {
+    (x_cm / cell_cm - 0.5, y_cm / cell_cm - 0.5)
+}
+
 /// A labelled line through points in cell coordinates: a route, a driven trajectory.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Polyline {
@@ -40,7 +47,7 @@ impl Polyline {
         Self { label: label.into(), points, color, width: 3, dashed: false }
     }
 
-    /// A line through points in cells (a driven trajectory), 2 px wide.
+    /// A line through points in cells (a driven trajectory, see [`cm_to_cells`]), 2 px wide.
     pub fn trajectory(label: impl Into<String>, points: Vec<(f64, f64)>, color: RGBColor) -> Self {
         Self { label: label.into(), points, color, width: 2, dashed: false }
     }

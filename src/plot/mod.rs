@@ -33,7 +33,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 pub use chart::{ChartLegend, HeatMap, LineChart, Series, draw_heat_map, draw_line_chart};
-pub use map::{LegendAt, MapView, Marker, MarkerShape, Polyline, draw_map};
+pub use map::{LegendAt, MapView, Marker, MarkerShape, Polyline, cm_to_cells, draw_map};
 pub use plotters::style::RGBColor;
 
 /// Where a figure is drawn: a bitmap, or a part of one.
