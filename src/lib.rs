@@ -8,6 +8,7 @@
 //! - [`compare`]: algorithms side by side, seeded runs on every core.
 //! - [`params_file`]: the parameter file that `acotc tune` writes and `--params` reads.
 //! - [`tune`]: automatic parameter choice (`acotc tune`).
+//! - [`plot`]: PNG figures (maps with routes, line charts, heat maps) for the CLI.
 //! - [`robot`]: Mode II: robot link protocol, transports, simulated Boe-Bot, navigator with replanning.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -23,5 +24,6 @@ pub mod experiment;
 pub mod fuzzy;
 pub mod map;
 pub mod params_file;
+pub mod plot;
 pub mod robot;
 pub mod tune;

@@ -5,6 +5,7 @@
 //! robot link failure, 4 the window cannot open, 130 cancelled.
 
 pub mod compare;
+pub mod figures;
 pub mod interop;
 pub mod limits;
 pub mod merge;
@@ -59,6 +60,8 @@ pub enum Command {
     Merge(merge::MergeArgs),
     /// Search the colony's parameters for the shortest routes on scenario queries within a time budget.
     Tune(tune::TuneArgs),
+    /// Write the paper's Figs. 5–12 as PNG files into a folder.
+    Figures(figures::FiguresArgs),
 }
 
 /// The map and what overrides its start, target and robot size.
@@ -435,6 +438,7 @@ pub fn execute(command: Command, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Compare(a) => compare::compare(a, out),
         Command::Merge(a) => merge::merge(a, out),
         Command::Tune(a) => tune::tune(a, out),
+        Command::Figures(a) => figures::figures(a, out),
     }
 }
 
