@@ -223,6 +223,10 @@ pub struct Params {
     /// is replaced by a straight-and-diagonal one between the same two nodes when that is free
     /// and shorter. Off in the paper's presets.
     pub smooth: bool,
+    /// Weight of the clearance term (not in the paper): a route cell near an obstacle costs
+    /// `clearance` × [`crate::map::ClearanceLayer::penalty`] more, like nav2's inflation layer.
+    /// 0 (the default and every preset) leaves every result as it was.
+    pub clearance: f64,
 }
 
 /// The recommended settings when no preset is chosen: [`Params::recommended`] for MMAS.
@@ -338,6 +342,9 @@ impl Params {
         if !(self.p_best > 0.0 && self.p_best < 1.0) {
             return bad("p_best", self.p_best.to_string(), "must lie in (0, 1)");
         }
+        if !(finite(self.clearance) && self.clearance >= 0.0) {
+            return bad("clearance", self.clearance.to_string(), "must be a number ≥ 0");
+        }
         if self.local_search > MAX_LOCAL_SEARCH {
             return bad("local_search", self.local_search.to_string(), &format!("must lie in [0, {MAX_LOCAL_SEARCH}]"));
         }
@@ -428,6 +435,7 @@ impl Preset {
             local_search: 0,
             convergence: Convergence::SameRoute,
             escape_scale: 20,
+            clearance: 0.0,
         }
     }
 }

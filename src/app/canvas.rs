@@ -116,6 +116,8 @@ pub const REPORTED: Color32 = Color32::from_rgb(220, 30, 30);
 pub const HIDDEN: Color32 = Color32::from_rgb(150, 60, 200);
 /// The robot's trail colour.
 pub const TRAIL: Color32 = Color32::from_rgb(240, 120, 0);
+/// Mode II drivable path colour.
+pub const DRIVEN: Color32 = Color32::from_rgb(230, 60, 150);
 /// Optimal route colour.
 pub const OPTIMAL: Color32 = Color32::from_rgb(0, 150, 60);
 
@@ -604,6 +606,16 @@ fn paint_nav(painter: &egui::Painter, nav: &NavOverlay<'_>, origin: Pos2, z: f32
         let pts = route_points(route, at, MIN_SEGMENT_PX);
         painter.add(Shape::line(pts, Stroke::new(width, ROUTE.gamma_multiply(fade))));
     }
+    // The drivable path (the waypoints sent) beside the grid route: thin, dashed, with a dot at
+    // every waypoint.
+    if run.driven.len() >= 2 {
+        let pts: Vec<Pos2> = run.driven.iter().map(|p| cm(f64::from(p[0]), f64::from(p[1]))).collect();
+        let stroke = Stroke::new((z * 0.12).clamp(1.0, 2.5), DRIVEN);
+        painter.extend(Shape::dashed_line(&pts, stroke, (z * 0.6).max(4.0), (z * 0.4).max(3.0)));
+        for &p in &pts {
+            painter.circle_filled(p, (z * 0.15).clamp(2.0, 4.0), DRIVEN);
+        }
+    }
     for &c in &run.reported {
         let r = cell_rect(c).expand((z * 0.08).max(1.0));
         painter.rect_filled(r, 0.0, REPORTED);
@@ -616,7 +628,8 @@ fn paint_nav(painter: &egui::Painter, nav: &NavOverlay<'_>, origin: Pos2, z: f32
     }
     if let Some((x, y, h)) = run.pose {
         let p = cm(x, y);
-        let r = ((nav.robot_radius as f32 + 0.5) * z).max(7.0);
+        // The footprint: the robot radius in cells (a point robot still shows as a small disc).
+        let r = (nav.robot_radius as f32 * z).max(7.0);
         let dir = vec2((h.to_radians().cos()) as f32, (h.to_radians().sin()) as f32);
         painter.circle(p, r, Color32::from_rgba_unmultiplied(30, 30, 30, 200), Stroke::new(2.0, Color32::WHITE));
         painter.line_segment([p, p + dir * r * 1.6], Stroke::new(3.0, Color32::from_rgb(255, 210, 0)));

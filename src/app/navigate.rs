@@ -15,7 +15,7 @@ use crate::aco::Params;
 use crate::map::{Cell, GridMap, cell_of_cm};
 use crate::robot::connect::{self, LinkSpec};
 use crate::robot::link::{Framed, RobotLink, mem_pair};
-use crate::robot::navigator::{NavConfig, NavEvent, NavReport, Navigator, Outcome};
+use crate::robot::navigator::{NavConfig, NavEvent, NavReport, Navigator, Outcome, footprint, radius_cm_of};
 use crate::robot::serial::{self, PortInfo};
 use crate::robot::sim::{self, FaultKind, FaultPlan, SimConfig, SimHandle};
 use crate::robot::{ble, protocol::RobotState};
@@ -109,6 +109,8 @@ pub struct NavRun {
     pub trail: Vec<[f64; 2]>,
     /// Every route planned, oldest first.
     pub routes: Vec<Vec<Cell>>,
+    /// The drivable path of the last route: the waypoints sent, cm.
+    pub driven: Vec<[i32; 2]>,
     /// Obstacle cells the robot reported.
     pub reported: Vec<Cell>,
     /// Replans after obstacle reports.
@@ -287,6 +289,7 @@ impl NavPanel {
         }
         self.generation += 1;
         self.cell_cm = map.cell_size_cm();
+        let footprint = footprint(radius_cm_of(map.robot_radius(), map.cell_size_cm()), map);
         let generation = self.generation;
         let cancel = Arc::new(AtomicBool::new(false));
         let mut sim_handle = None;
@@ -310,6 +313,7 @@ impl NavPanel {
             cfg.time_scale = s.time_scale.clamp(0.1, 100.0);
             cfg.seed = seed;
             cfg.faults = s.faults.clone();
+            cfg.body_radius_cm = radius_cm_of(map.robot_radius(), map.cell_size_cm()).min(sim::MAX_BODY_RADIUS_CM);
             let (host, robot) = mem_pair();
             let (handle, _join) = sim::spawn(cfg, Box::new(robot));
             sim_handle = Some(handle.clone());
@@ -373,6 +377,7 @@ impl NavPanel {
             robot_state: None,
             trail: Vec::new(),
             routes: Vec::new(),
+            driven: Vec::new(),
             reported: Vec::new(),
             replans: 0,
             reached_waypoints: 0,
@@ -384,7 +389,7 @@ impl NavPanel {
             started: Instant::now(),
         });
         self.log.clear();
-        self.push_log(format!("navigating with the {link_desc}"));
+        self.push_log(format!("navigating with the {link_desc}; {footprint}"));
     }
 
     /// Tells the robot to halt: the navigator sends `STOP` and ends.
@@ -482,11 +487,10 @@ impl NavPanel {
         let line = e.describe();
         let Some(r) = self.run.as_mut() else { return };
         match e {
-            NavEvent::Planned { cells, replan, .. } => {
-                if replan {
-                    r.replans += 1;
-                }
+            NavEvent::Planned { cells, replan, waypoints, .. } => {
+                r.replans += usize::from(replan);
                 r.routes.push(cells);
+                r.driven = waypoints;
                 r.state = "following the route".into();
             }
             NavEvent::Connected { link, robot, .. } => {

@@ -8,6 +8,7 @@ pub mod compare;
 pub mod interop;
 pub mod limits;
 pub mod merge;
+pub mod exp4;
 pub mod navigate;
 
 use std::io::Write;
@@ -52,6 +53,8 @@ pub enum Command {
     Navigate(navigate::NavigateArgs),
     /// A simulated Boe-Bot on a pseudo-terminal: prints its device path, then speaks the protocol.
     SimRobot(navigate::SimRobotArgs),
+    /// The paper's Experiment 4 on the simulated Boe-Bot: an obstacle appears on the route.
+    Exp4(exp4::Exp4Args),
     /// Algorithms side by side: seeded runs of each on one map, beside the optimum.
     Compare(compare::CompareArgs),
     /// Join the JSON outputs of `scen --shard` or `compare --shard` into one summary.
@@ -401,6 +404,7 @@ pub fn execute(command: Command, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Scen(a) => interop::scen(a, out),
         Command::Navigate(a) => navigate::navigate(a, out),
         Command::SimRobot(a) => navigate::sim_robot(a, out),
+        Command::Exp4(a) => exp4::exp4(a, out),
         Command::Compare(a) => compare::compare(a, out),
         Command::Merge(a) => merge::merge(a, out),
     }

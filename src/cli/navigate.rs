@@ -86,13 +86,53 @@ pub struct NavigateArgs {
     #[arg(long)]
     quiet: bool,
     /// Seconds without a valid line before the link counts as lost.
-    #[arg(long, default_value_t = 2.0, value_parser = limits::link_timeout, help = limits::LINK_TIMEOUT.help("Seconds without a valid line before the link counts as lost."))]
+    #[arg(long, default_value_t = crate::robot::navigator::DEFAULT_LINK_TIMEOUT_S, value_parser = limits::link_timeout, help = limits::LINK_TIMEOUT.help("Seconds without a valid line before the link counts as lost."))]
     link_timeout: f64,
+    /// The robot's outer radius in cm (the Boe-Bot's is about 10); with the map's cell size it
+    /// gives the C-space radius in cells. Default: the map's own robot radius (0 = a point robot).
+    #[arg(long, value_parser = radius_cm)]
+    robot_radius_cm: Option<f64>,
+    /// How far the driven segments keep from the C-space border where they can, in cells (at
+    /// least 0.5, what every grid step keeps).
+    #[arg(long, default_value_t = 1.0, value_parser = margin_cells)]
+    margin: f64,
+    /// Write a PNG of the navigation: the map, the first route, the reported obstacles, the last
+    /// route and the driven trajectory.
+    #[arg(long, value_name = "OUT.png")]
+    plot: Option<PathBuf>,
     /// Give up after this many seconds.
-    #[arg(long, default_value_t = 600.0, value_parser = limits::timeout, help = limits::TIMEOUT.help("Give up after this many seconds."))]
+    #[arg(long, default_value_t = crate::robot::navigator::DEFAULT_DEADLINE_S, value_parser = limits::timeout, help = limits::TIMEOUT.help("Give up after this many seconds."))]
     timeout: f64,
     #[command(flatten)]
     sim: SimOptions,
+}
+
+/// Parses a robot radius in cm: a finite number in [0, 100].
+pub(crate) fn radius_cm(s: &str) -> Result<f64, String> {
+    let max = sim::MAX_BODY_RADIUS_CM;
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && (0.0..=max).contains(&v) => Ok(v),
+        _ => Err(format!("'{s}': expected a radius in cm in [0, {max}]")),
+    }
+}
+
+/// Parses the path margin in cells: a finite number in [0.5, 10].
+pub(crate) fn margin_cells(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && (crate::map::drive::GRID_MARGIN..=10.0).contains(&v) => Ok(v),
+        _ => Err(format!("'{s}': expected a margin in cells in [0.5, 10]")),
+    }
+}
+
+/// Puts the robot's footprint on the map: `radius_cm` (default: the one the map's robot radius
+/// stands for) gives the C-space radius ([`crate::robot::navigator::cspace_radius`]). Returns the
+/// radius in cm.
+pub(crate) fn footprint(map: &mut GridMap, radius_cm: Option<f64>) -> Result<f64, Failure> {
+    let cell = map.cell_size_cm();
+    let Some(cm) = radius_cm else { return Ok(crate::robot::navigator::radius_cm_of(map.robot_radius(), cell)) };
+    map.set_robot_radius(crate::robot::navigator::cspace_radius(cm, cell))
+        .map_err(|e| bad(anyhow!("--robot-radius-cm {cm}: {e} (cells of {cell} cm)")))?;
+    Ok(cm)
 }
 
 /// `acotc sim-robot`: a simulated Boe-Bot on a pseudo-terminal.
@@ -117,7 +157,7 @@ pub struct SimRobotArgs {
 /// Ctrl-C (SIGINT, or Ctrl-C/Ctrl-Break on Windows) sets `cancel`: the navigator then answers the
 /// robot's next request with `STOP`, waits for it to confirm, and the command exits 130. A second
 /// Ctrl-C exits at once (130) without waiting for the robot.
-fn on_ctrl_c(cancel: Arc<AtomicBool>) {
+pub(crate) fn on_ctrl_c(cancel: Arc<AtomicBool>) {
     let presses = AtomicUsize::new(0);
     let installed = ctrlc::set_handler(move || {
         if presses.fetch_add(1, Ordering::SeqCst) == 0 {
@@ -145,7 +185,11 @@ fn open_link(spec: &str) -> Result<Box<dyn RobotLink>, Failure> {
 /// # Errors
 /// A [`Failure`]: 1 when no route is left, 2 on bad input, 3 on a link failure.
 pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
-    let map = a.map.load()?;
+    let mut map = a.map.load()?;
+    let radius_cm = footprint(&mut map, a.robot_radius_cm)?;
+    if !a.quiet {
+        eprintln!("navigate: {}", crate::robot::navigator::footprint(radius_cm, &map));
+    }
     let params = a.aco.params_with(a.aco.algo, crate::aco::Params::recommended_for_robot);
     params.validate().map_err(Failure::from)?;
     // The parsers bound both (at most a day), so the conversions cannot fail; a bad value is still
@@ -156,6 +200,7 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let cfg = NavConfig {
         link_timeout: seconds("--link-timeout", a.link_timeout)?,
         deadline: seconds("--timeout", a.timeout)?,
+        margin_cells: a.margin,
         ..NavConfig::default()
     };
     let navigator = Navigator::new(&map, &params, a.aco.seed, cfg).map_err(|e| Failure::new(e.kind(), e))?;
@@ -187,7 +232,8 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
             let best = crate::baseline::optimal(&crate::map::CSpace::new(&truth), map.start(), map.target());
             optimum_cm = best.map(|b| b.length * map.cell_size_cm());
         }
-        let scfg = a.sim.config(world, map.start(), a.aco.seed, 20.0)?;
+        let mut scfg = a.sim.config(world, map.start(), a.aco.seed, 20.0)?;
+        scfg.body_radius_cm = radius_cm;
         let (host, robot) = mem_pair();
         sim_thread = Some(sim::spawn(scfg, Box::new(robot)));
         Box::new(Framed::new(Box::new(host)))
@@ -219,6 +265,14 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
         let _ = j.join();
         h.snapshot()
     });
+    if let Some(p) = &a.plot {
+        let first = report.events.iter().find_map(|t| match &t.event {
+            NavEvent::Planned { cells, .. } => Some(cells.clone()),
+            _ => None,
+        });
+        crate::robot::plots::navigation_figure(&map, &report, &first.unwrap_or_default(), p)
+            .map_err(|e| bad(anyhow!("--plot {}: {e}", p.display())))?;
+    }
     if a.json {
         let mut v = serde_json::to_value(&report).map_err(|e| bad(anyhow!(e)))?;
         if let Some(o) = v.as_object_mut() {
@@ -226,6 +280,8 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
             o.insert("robot".into(), json!(a.robot));
             o.insert("seed".into(), json!(a.aco.seed));
             o.insert("cell_size_cm".into(), json!(map.cell_size_cm()));
+            o.insert("robot_radius_cm".into(), json!(radius_cm));
+            o.insert("cspace_radius_cells".into(), json!(map.robot_radius()));
             o.insert("start".into(), json!(map.start()));
             o.insert("target".into(), json!(map.target()));
             // What only the simulated world knows: real contacts and the distance truly driven.
@@ -249,6 +305,15 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
             report.elapsed_s
         )
         .map_err(io)?;
+        writeln!(out, "footprint: {}", crate::robot::navigator::footprint(radius_cm, &map)).map_err(io)?;
+        if let Some(p) = report.paths.last() {
+            let wps: Vec<String> = p
+                .waypoints
+                .iter()
+                .map(|w| format!("({:.0}, {:.0}) cm turn {:+.0}°", w.x_cm, w.y_cm, w.turn_deg))
+                .collect();
+            writeln!(out, "last drivable path: {:.1} cm, {}", p.length_cm, wps.join(", ")).map_err(io)?;
+        }
         if let Some(st) = &sim_status {
             let best = optimum_cm.map_or_else(|| "no route on the world".into(), |c| format!("{c:.1} cm"));
             writeln!(

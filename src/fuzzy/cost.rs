@@ -165,6 +165,19 @@ pub struct CostParts {
     pub cost: f64,
 }
 
+impl CostParts {
+    /// The cost with the clearance term (not in the paper): `cost + weight · penalty`, where
+    /// `penalty` is the route's [`crate::map::ClearanceLayer::route_penalty`] in cells and `weight`
+    /// is `Params::clearance`. Weight 0 returns the parts unchanged, bit for bit.
+    #[must_use]
+    pub fn with_clearance(self, weight: f64, penalty: f64) -> CostParts {
+        if weight == 0.0 {
+            return self;
+        }
+        CostParts { cost: self.cost + weight * penalty, ..self }
+    }
+}
+
 /// The paper's route cost: `length + D0 · FIS(effort / D0, length / D0)`, with an STA-tuned FIS.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PathCost {

@@ -63,7 +63,7 @@ pub struct CSpace {
 /// The squared Euclidean distance from every cell to the nearest obstacle cell (`f64::INFINITY`
 /// on a map without obstacles), row-major: the exact distance transform of Felzenszwalb and
 /// Huttenlocher, two passes of lower parabola envelopes, O(cells) for any radius.
-fn squared_distance_to_obstacles(obstacles: &[bool], w: usize, h: usize) -> Vec<f64> {
+pub(crate) fn squared_distance_to_obstacles(obstacles: &[bool], w: usize, h: usize) -> Vec<f64> {
     let mut d: Vec<f64> = obstacles.iter().map(|&b| if b { 0.0 } else { f64::INFINITY }).collect();
     let n = w.max(h);
     let (mut f, mut out) = (vec![0.0; n], vec![0.0; n]);

@@ -1,11 +1,14 @@
 //! Grid maps: cells, obstacles, start and target, the robot's configuration space, and file formats.
 
+mod clearance;
 mod cspace;
+pub mod drive;
 mod endpoints;
 pub mod formats;
 mod grid;
 mod measure;
 
+pub use clearance::{ClearanceLayer, DEFAULT_DECAY_CELLS};
 pub use cspace::{Blocked, CSpace, DIRS, SQRT2, step_len};
 pub use endpoints::{Endpoint, EndpointMove, fix_endpoints, nearest_free};
 pub use grid::{

@@ -10,14 +10,18 @@
 //! - [`faults`]: the link faults the simulated robot injects.
 //! - [`localize`]: correcting the pose estimate from IR readings against the known map.
 //! - [`navigator`]: the navigation state machine with replanning.
+//! - [`plots`]: the figures of a navigation and of Experiment 4, through [`crate::plot`].
+//! - [`exp4`]: the paper's Experiment 4 (an obstacle appears on the route) on the simulated Boe-Bot.
 
 pub mod ble;
 pub mod connect;
 pub mod events;
+pub mod exp4;
 pub mod faults;
 pub mod link;
 pub mod localize;
 pub mod navigator;
+pub mod plots;
 pub mod protocol;
 pub mod serial;
 pub mod sim;

@@ -34,6 +34,13 @@ pub enum NavError {
     Plan(#[from] PlanError),
 }
 
+/// Seconds without a valid line before the link counts as lost: the one default of the CLI
+/// (`navigate --link-timeout`) and the window.
+pub const DEFAULT_LINK_TIMEOUT_S: f64 = 2.0;
+/// Seconds before a navigation gives up: the one default of the CLI (`navigate --timeout`) and
+/// the window.
+pub const DEFAULT_DEADLINE_S: f64 = 600.0;
+
 /// Timing of the navigator (real time).
 #[derive(Clone, Debug)]
 pub struct NavConfig {
@@ -50,17 +57,21 @@ pub struct NavConfig {
     /// How much the robot's odometry may drift, relative to the distance driven (0.05: 5 %): it
     /// bounds the pose corrections from its readings ([`super::localize::plausible_error`]).
     pub drift: f64,
+    /// How far the drivable path's segments keep from the C-space border where they can, cells
+    /// (at least [`crate::map::drive::GRID_MARGIN`], what every grid step keeps).
+    pub margin_cells: f64,
 }
 
 impl Default for NavConfig {
     fn default() -> Self {
         Self {
-            link_timeout: Duration::from_secs(2),
+            link_timeout: Duration::from_secs_f64(DEFAULT_LINK_TIMEOUT_S),
             reconnect_window: Duration::from_secs(6),
             stop_timeout: Duration::from_secs(2),
             max_replans: 200,
-            deadline: Duration::from_secs(600),
+            deadline: Duration::from_secs_f64(DEFAULT_DEADLINE_S),
             drift: 0.05,
+            margin_cells: 1.0,
         }
     }
 }
@@ -80,6 +91,9 @@ pub struct NavReport {
     pub distance_cm: f64,
     /// Waypoints sent.
     pub waypoints_sent: usize,
+    /// The drivable path of every route planned (the last one is the route driven at the end):
+    /// waypoints in cm with the turn at each.
+    pub paths: Vec<crate::map::drive::DrivenPath>,
     /// Reported poses `[x_cm, y_cm]` in the map frame.
     pub trajectory: Vec<[f64; 2]>,
     /// Everything that happened except pose reports.
@@ -100,6 +114,28 @@ pub struct NavReport {
     /// The planner's map with every reported obstacle.
     #[serde(skip)]
     pub map: GridMap,
+}
+
+/// The C-space radius in cells of a robot of `radius_cm` on cells of `cell_cm`: the radius over
+/// the cell size plus half a cell, since the C-space measures to obstacle cell centres and the
+/// body must clear the cell's faces (0 stays 0: the point robot of the paper).
+pub fn cspace_radius(radius_cm: f64, cell_cm: f64) -> f64 {
+    if radius_cm > 0.0 { radius_cm / cell_cm + 0.5 } else { 0.0 }
+}
+
+/// The robot radius in cm whose [`cspace_radius`] is `radius_cells` on cells of `cell_cm`.
+pub fn radius_cm_of(radius_cells: f64, cell_cm: f64) -> f64 {
+    ((radius_cells - 0.5) * cell_cm).max(0.0)
+}
+
+/// The robot's footprint in words, as the CLI and the window show it: its radius in cm, the cell
+/// size and the C-space radius in cells.
+pub fn footprint(radius_cm: f64, map: &GridMap) -> String {
+    format!(
+        "robot radius {radius_cm:.1} cm, cells of {} cm: C-space radius {:.2} cells",
+        map.cell_size_cm(),
+        map.robot_radius()
+    )
 }
 
 /// Obstacle stops in a row without a new cell before the navigator gives up.
@@ -135,43 +171,6 @@ pub struct Navigator {
     link_name: String,
     t0: Instant,
     report: NavReport,
-}
-
-/// Corners of a route: the first and last cell and every cell where the direction changes.
-pub fn corners(path: &[Cell]) -> Vec<Cell> {
-    let mut out = Vec::new();
-    for (i, &c) in path.iter().enumerate() {
-        let keep = i == 0
-            || i + 1 == path.len()
-            || (c.0 - path[i - 1].0, c.1 - path[i - 1].1) != (path[i + 1].0 - c.0, path[i + 1].1 - c.1);
-        if keep {
-            out.push(c);
-        }
-    }
-    out
-}
-
-/// The route with every diagonal step that grazes an obstacle's corner replaced by the two
-/// straight steps around it (through the free side cell). The straight line between two cell
-/// centres of a diagonal step passes exactly through the corner it cuts, so a robot that drifts
-/// by a millimetre meets the obstacle there; along straight steps it keeps half a cell clear.
-pub fn around_corners(path: &[Cell], free: impl Fn(Cell) -> bool) -> Vec<Cell> {
-    let mut out = Vec::with_capacity(path.len());
-    for (i, &c) in path.iter().enumerate() {
-        if let Some(&p) = i.checked_sub(1).and_then(|j| path.get(j))
-            && p.0 != c.0
-            && p.1 != c.1
-        {
-            let (a, b) = ((c.0, p.1), (p.0, c.1));
-            match (free(a), free(b)) {
-                (true, false) => out.push(a),
-                (false, true) => out.push(b),
-                _ => {}
-            }
-        }
-        out.push(c);
-    }
-    out
 }
 
 impl Navigator {
@@ -210,6 +209,7 @@ impl Navigator {
                 obstacles_reported: 0,
                 distance_cm: 0.0,
                 waypoints_sent: 0,
+                paths: Vec::new(),
                 trajectory: Vec::new(),
                 events: Vec::new(),
                 rejected_lines: 0,
@@ -291,8 +291,9 @@ impl Navigator {
     ) -> Result<(), String> {
         let r = self.colony.run(from, &mut self.rng, &mut CancelObserver(cancel)).map_err(|e| e.to_string())?;
         self.route_id = self.route_id.wrapping_add(1);
-        let cells = corners(&around_corners(&r.path, |c| self.colony.cspace().is_free(c)));
-        self.waypoints = cells.iter().map(|&c| self.centre_cm(c)).collect();
+        let path = crate::map::drive::drivable(self.colony.cspace(), &r.path, self.cfg.margin_cells, self.cell_cm());
+        self.waypoints = path.waypoints.iter().map(|w| self.centre_cm(w.cell)).collect();
+        self.report.paths.push(path);
         self.route_cells = r.path.clone();
         self.pending.retain(|m| !matches!(m, ToRobot::Route { .. } | ToRobot::Go { .. }));
         self.pending.push_back(ToRobot::Route { route: self.route_id, count: self.waypoints.len() as u16 });
@@ -710,27 +711,5 @@ impl Navigator {
                 (self.next_pending(), None)
             }
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn corners_of_a_route() {
-        let p = vec![(0, 0), (1, 0), (2, 0), (3, 1), (4, 2), (4, 3)];
-        assert_eq!(corners(&p), vec![(0, 0), (2, 0), (4, 2), (4, 3)]);
-        assert_eq!(corners(&[(1, 1)]), vec![(1, 1)]);
-    }
-
-    #[test]
-    fn diagonal_steps_past_an_obstacle_corner_go_around_it() {
-        let blocked = [(1, 0)];
-        let free = |c: Cell| !blocked.contains(&c);
-        // (0,0) → (1,1) cuts the corner of (1,0): it goes through (0,1) instead.
-        assert_eq!(around_corners(&[(0, 0), (1, 1), (2, 2)], free), vec![(0, 0), (0, 1), (1, 1), (2, 2)]);
-        // Diagonal steps in the open stay diagonal.
-        assert_eq!(around_corners(&[(3, 3), (4, 4)], free), vec![(3, 3), (4, 4)]);
     }
 }

@@ -34,6 +34,8 @@ pub const TICK_S: f64 = 0.02;
 pub const REACH_TOL_CM: f64 = 1.0;
 /// Default IR detection range (cm).
 pub const DEFAULT_SENSOR_RANGE_CM: f64 = 12.0;
+/// Largest body radius accepted (cm).
+pub const MAX_BODY_RADIUS_CM: f64 = 100.0;
 /// Longest IR range accepted (cm).
 pub const MAX_SENSOR_RANGE_CM: f64 = 1000.0;
 /// Fastest simulated time accepted (simulated seconds per real second).
@@ -51,8 +53,10 @@ pub struct SimConfig {
     pub start: Cell,
     /// Simulated seconds per real second.
     pub time_scale: f64,
-    /// IR range (cm).
+    /// IR range (cm), from the body's edge.
     pub sensor_range_cm: f64,
+    /// The body's outer radius (cm): a contact is any obstacle cell within it (0: a point robot).
+    pub body_radius_cm: f64,
     /// Odometry noise: standard deviation of each wheel's relative speed error (0 = none).
     pub noise: f64,
     /// Seed for noise and faults.
@@ -78,6 +82,8 @@ impl SimConfig {
         check("time scale", t, t > 0.0 && t <= MAX_TIME_SCALE, &format!("(0, {MAX_TIME_SCALE}]"))?;
         let r = self.sensor_range_cm;
         check("sensor range", r, r > 0.0 && r <= MAX_SENSOR_RANGE_CM, &format!("(0, {MAX_SENSOR_RANGE_CM}] cm"))?;
+        let b = self.body_radius_cm;
+        check("body radius", b, (0.0..=MAX_BODY_RADIUS_CM).contains(&b), &format!("[0, {MAX_BODY_RADIUS_CM}] cm"))?;
         check("noise", self.noise, (0.0..=1.0).contains(&self.noise), "[0, 1]")?;
         let f = &self.faults;
         check("fault rate", f.rate, (0.0..=1.0).contains(&f.rate), "[0, 1]")?;
@@ -105,6 +111,7 @@ impl SimConfig {
             start,
             time_scale: 1.0,
             sensor_range_cm: DEFAULT_SENSOR_RANGE_CM,
+            body_radius_cm: 0.0,
             noise: 0.0,
             seed: 1,
             faults: FaultPlan::default(),
@@ -259,17 +266,45 @@ impl SimRobot {
         Duration::from_secs_f64((protocol::HEARTBEAT_TIMEOUT_MS as f64 / 1000.0 / self.scale()).max(0.3))
     }
 
+    /// The grace of a contact: grazing a cell by this much (rounding) is not a collision, cm.
+    fn grace(&self) -> f64 {
+        (self.cfg.world.cell_size_cm() / 10.0).min(0.4)
+    }
+
     /// True when (x, y) lies in an obstacle cell of the world, more than a few mm inside it (so
     /// that grazing a cell's corner or edge by rounding is not a collision).
     fn world_blocked(&self, x: f64, y: f64) -> bool {
+        self.nearest_obstacle(x, y, 0.0).is_some_and(|(_, d, _)| d < -self.grace())
+    }
+
+    /// True when the body centred on (x, y) overlaps an obstacle cell by more than the grace.
+    fn body_blocked(&self, x: f64, y: f64) -> bool {
+        self.nearest_obstacle(x, y, self.cfg.body_radius_cm)
+            .is_some_and(|(_, d, _)| d < self.cfg.body_radius_cm - self.grace())
+    }
+
+    /// The obstacle cell (off-map cells count) nearest to (x, y) within `reach` cm: the cell, the
+    /// signed distance to it (negative inside) and its point nearest to (x, y).
+    fn nearest_obstacle(&self, x: f64, y: f64, reach: f64) -> Option<(Cell, f64, (f64, f64))> {
         let c = self.cfg.world.cell_size_cm();
-        let (cx, cy) = ((x / c).floor(), (y / c).floor());
-        if !self.cfg.world.is_obstacle((cx as i32, cy as i32)) {
-            return false;
+        let (cx, cy) = ((x / c).floor() as i32, (y / c).floor() as i32);
+        let k = (reach / c).ceil() as i32;
+        let mut best: Option<(Cell, f64, (f64, f64))> = None;
+        for gy in cy - k..=cy + k {
+            for gx in cx - k..=cx + k {
+                if !self.cfg.world.is_obstacle((gx, gy)) {
+                    continue;
+                }
+                let (x0, y0) = (f64::from(gx) * c, f64::from(gy) * c);
+                let (px, py) = (x.clamp(x0, x0 + c), y.clamp(y0, y0 + c));
+                let out = (x - px).hypot(y - py);
+                let d = if out > 0.0 { out } else { -(x - x0).min(x0 + c - x).min(y - y0).min(y0 + c - y) };
+                if best.is_none_or(|(_, b, _)| d < b) {
+                    best = Some(((gx, gy), d, (px, py)));
+                }
+            }
         }
-        let m = (c / 10.0).min(0.4);
-        let (fx, fy) = (x - cx * c, y - cy * c);
-        (m..=c - m).contains(&fx) && (m..=c - m).contains(&fy)
+        best
     }
 
     /// Runs the robot on `transport` until the stop flag, a permanent disconnect, or a closed link.
@@ -610,7 +645,7 @@ impl SimRobot {
         let odo_before = self.odo;
         integrate(&mut self.odo, vl, vr);
         integrate(&mut self.truth, tl, tr);
-        if self.world_blocked(self.truth.x, self.truth.y) {
+        if self.body_blocked(self.truth.x, self.truth.y) {
             // Whiskers: contact. Back to where it was and report the contact point.
             if let Ok(mut s) = self.handle.status.lock() {
                 s.collisions += 1;
@@ -621,11 +656,16 @@ impl SimRobot {
                     self.truth.x, self.truth.y
                 );
             }
-            let contact = (self.truth.x, self.truth.y);
+            let (tx, ty) = (self.truth.x, self.truth.y);
+            let (cell, _, contact) = self.nearest_obstacle(tx, ty, self.cfg.body_radius_cm).unwrap_or((
+                cell_of_cm(tx, ty, self.cfg.world.cell_size_cm()),
+                0.0,
+                (tx, ty),
+            ));
             self.truth = before;
             self.odo = odo_before;
             let c = self.cfg.world.cell_size_cm();
-            let (x, y) = self.to_odo(inside(cell_of_cm(contact.0, contact.1, c), contact, c));
+            let (x, y) = self.to_odo(inside(cell, contact, c));
             self.events.push_back(FromRobot::Obstacle { x_cm: x.round() as i32, y_cm: y.round() as i32 });
             self.go = false;
             self.state = RobotState::Waiting;
@@ -634,16 +674,18 @@ impl SimRobot {
         }
     }
 
-    /// Looks along `bearing` up to the waypoint (`dist`) or the sensor range; on a hit, stops and
-    /// queues an `OBST` for every obstacle cell its IR fan (±45°) sees.
+    /// Looks along `bearing` up to the waypoint (`dist`) or the sensor range: would the body meet
+    /// an obstacle? On a hit, stops and queues an `OBST` for every obstacle cell its IR fan (±45°,
+    /// the range counted from the body's edge) sees.
     fn sense_ahead(&mut self, bearing: f64, dist: f64) -> bool {
+        let body = self.cfg.body_radius_cm;
         let range = self.cfg.sensor_range_cm;
         let step = (self.cfg.world.cell_size_cm() / 4.0).min(1.0);
         let look = dist.min(range);
         let mut s = step;
         let mut hit = false;
         while s <= look {
-            if self.world_blocked(self.truth.x + s * bearing.cos(), self.truth.y + s * bearing.sin()) {
+            if self.body_blocked(self.truth.x + s * bearing.cos(), self.truth.y + s * bearing.sin()) {
                 hit = true;
                 break;
             }
@@ -658,7 +700,7 @@ impl SimRobot {
         for k in -6..=6 {
             let a = bearing + f64::from(k) * 7.5f64.to_radians();
             let mut s = step;
-            while s <= range {
+            while s <= range + body {
                 let (x, y) = (self.truth.x + s * a.cos(), self.truth.y + s * a.sin());
                 if self.world_blocked(x, y) {
                     let cell = cell_of_cm(x, y, c);
