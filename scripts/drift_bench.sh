@@ -9,7 +9,7 @@ N="${1:-20}"
 MAP="${2:-maps/free50.json}"
 WORLD="${3:-maps/cluttered50.json}"
 shift $(( $# < 3 ? $# : 3 ))
-B="${CARGO_TARGET_DIR:-target}/release/acotc"
+B="${ACOTC:-${CARGO_TARGET_DIR:-target}/release/acotc}"
 echo "| noise | runs | reached | collisions (total, runs with any) | pose corrections (mean) | driven / optimum (mean, max) | exit codes |"
 echo "|---|---|---|---|---|---|---|"
 for noise in 0.05 0.10; do

@@ -6,7 +6,7 @@ set -u
 cd "$(dirname "$0")/.."
 N="${1:-10}"
 OUT="${2:-target/exp4}"
-B="${CARGO_TARGET_DIR:-target}/release/acotc"
+B="${ACOTC:-${CARGO_TARGET_DIR:-target}/release/acotc}"
 mkdir -p "$OUT"
 "$B" exp4 --seed 1 --plot "$OUT/fig12a.png" --quiet
 echo "| noise | runs | reached | replans (mean) | collisions (total) | true distance / first route length (mean) | exit codes |"

@@ -713,6 +713,14 @@ impl SimRobot {
                 s += step;
             }
         }
+        if points.is_empty() {
+            // The body would graze something beside the IR fan: report the point it would touch
+            // (the whisker on that side), so the host learns why the robot waits.
+            let (hx, hy) = (self.truth.x + s * bearing.cos(), self.truth.y + s * bearing.sin());
+            if let Some((cell, _, touch)) = self.nearest_obstacle(hx, hy, body) {
+                points.push(self.to_odo(inside(cell, touch, c)));
+            }
+        }
         for (x, y) in points.into_iter().take(12) {
             self.events.push_back(FromRobot::Obstacle { x_cm: x.round() as i32, y_cm: y.round() as i32 });
         }
