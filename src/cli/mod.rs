@@ -5,10 +5,10 @@
 //! robot link failure, 4 the window cannot open, 130 cancelled.
 
 pub mod compare;
+pub mod exp4;
 pub mod interop;
 pub mod limits;
 pub mod merge;
-pub mod exp4;
 pub mod navigate;
 
 use std::io::Write;
