@@ -243,7 +243,7 @@ pub struct Params {
     /// then is trapped in a pocket; without one (SACO's random walk), half the step budget.
     pub escape_after: usize,
     /// With `escape_after` = 0 and β > 0: the escape comes after `escape_scale × (W + H)` steps
-    /// (20 in the paper's presets; 8 in the recommended settings, measured faster at about the same
+    /// (20 in the paper's presets; 4 in the recommended settings, measured faster at the same or better
     /// route quality: docs/BENCHMARKS.md). At least 1.
     pub escape_scale: usize,
     /// Keep every ant's route in the per-epoch history (for replay and animation).
@@ -330,7 +330,7 @@ impl Params {
             patience: 1.0 / 3.0,
             objective: Objective::Length,
             convergence: Convergence::Pheromone,
-            escape_scale: 8,
+            escape_scale: 4,
             ..Preset::Exp3b.params()
         };
         match algorithm {

@@ -7,8 +7,7 @@
 //! seeds. The same inputs always give the same PNG bytes.
 //!
 //! Fig. 12 has two panels: (a) Experiment 4 on the simulated robot (`acotc exp4 --plot`) and (b)
-//! replanning on a random map in Mode I ([`fig12b`]). [`fig12_panels`] is where panel (a) is wired
-//! in; without it, `fig12.png` holds panel (b) alone.
+//! replanning on a random map in Mode I ([`fig12b`]); [`fig12_panels`] builds both.
 
 use plotters::prelude::*;
 
@@ -318,15 +317,19 @@ fn draw_fig11(area: &Area<'_>, panels: &[Fig11Panel]) -> Result<(), PlotError> {
     Ok(())
 }
 
-/// Fig. 12's panels, left to right. Panel (a), Experiment 4 on the simulated robot, is the drawing
-/// of `acotc exp4 --plot`; it is added here (before (b)) once that library function exists.
+/// Fig. 12's panels, left to right: (a) Experiment 4 on the simulated robot, the same run and
+/// drawing as `acotc exp4 --plot --seed 1` ([`crate::robot::exp4`]), and (b) [`fig12b`].
 ///
 /// # Errors
 /// [`PlotError::Empty`] if a run fails.
 pub fn fig12_panels() -> Result<Vec<Draw>, PlotError> {
+    let cfg = crate::robot::exp4::Exp4Config::new(SEED);
+    let report = crate::robot::exp4::run(&cfg, &std::sync::atomic::AtomicBool::new(false), &mut |_| {})
+        .map_err(|e| PlotError::Empty(format!("Experiment 4 (seed {SEED}): {e}")))?;
+    let a: Draw = Box::new(move |area| crate::robot::plots::draw_exp4(area, &report));
     let b = fig12b()?;
-    let panel: Draw = Box::new(move |a| draw_map(a, &b.view(&b.map)));
-    Ok(vec![panel])
+    let panel: Draw = Box::new(move |area| draw_map(area, &b.view(&b.map)));
+    Ok(vec![a, panel])
 }
 
 fn draw_panels_in_row(area: &Area<'_>, panels: &[Draw]) -> Result<(), PlotError> {

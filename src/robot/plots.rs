@@ -29,6 +29,14 @@ fn last_driven(report: &NavReport) -> Option<Vec<(f64, f64)>> {
 /// # Errors
 /// A [`PlotError`] from drawing or writing `out`.
 pub fn exp4_figure(r: &Exp4Report, out: &Path) -> Result<(), PlotError> {
+    plot::write_png(out, SIZE, |area| draw_exp4(area, r))
+}
+
+/// Draws the figure of [`exp4_figure`] into `area` (also panel (a) of `acotc figures`' Fig. 12).
+///
+/// # Errors
+/// A [`PlotError`] from drawing.
+pub fn draw_exp4(area: &plot::Area<'_>, r: &Exp4Report) -> Result<(), PlotError> {
     let cell = r.cell_size_cm;
     let cs = crate::map::CSpace::new(&r.known);
     let title = format!(
@@ -51,7 +59,7 @@ pub fn exp4_figure(r: &Exp4Report, out: &Path) -> Result<(), PlotError> {
         .marker(Marker::new_obstacles(&r.obstacle).label("obstacle that appeared"))
         .marker(Marker::start(r.known.start()))
         .marker(Marker::target(r.known.target()));
-    plot::write_png(out, SIZE, |area| plot::draw_map(area, &view))
+    plot::draw_map(area, &view)
 }
 
 /// A navigation: the planner's map at the start, the first and the last route, the obstacles
