@@ -5,8 +5,8 @@
 //! robot link failure, 4 the window cannot open, 130 cancelled.
 
 pub mod compare;
-pub mod figures;
 pub mod exp4;
+pub mod figures;
 pub mod interop;
 pub mod limits;
 pub mod merge;
