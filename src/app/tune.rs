@@ -91,26 +91,8 @@ fn queries(source: &Source, map: &GridMap, seed: u64) -> Result<QuerySet, String
             let scens = formats::scen::load(&path).map_err(|e| e.to_string())?;
             let mut set = QuerySet { maps: vec![(path.clone(), map.clone())], queries: Vec::new() };
             for (i, s) in scens.iter().enumerate() {
-                if (s.width, s.height) != (map.width(), map.height()) {
-                    return Err(format!(
-                        "{}, line {}: the scenario is for a {} × {} map, the current map is {} × {}",
-                        path.display(),
-                        s.line,
-                        s.width,
-                        s.height,
-                        map.width(),
-                        map.height()
-                    ));
-                }
-                set.queries.push(Query {
-                    map: 0,
-                    index: i,
-                    line: s.line,
-                    bucket: s.bucket,
-                    start: s.start,
-                    goal: s.goal,
-                    optimal: s.optimal,
-                });
+                tune::eval::check_scenario_size(s, &path, map, "the current map")?;
+                set.queries.push(Query::from_scenario(0, i, s));
             }
             Ok(set)
         }

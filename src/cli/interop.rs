@@ -265,18 +265,8 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
             maps.insert(key.clone(), (path, m, cs));
         }
         let Some((path, map, _)) = maps.get(&key) else { continue };
-        if (s.width, s.height) != (map.width(), map.height()) {
-            return Err(bad(anyhow!(
-                "{}, line {}: the scenario is for a {} × {} map, but {} is {} × {}",
-                a.file.display(),
-                s.line,
-                s.width,
-                s.height,
-                path.display(),
-                map.width(),
-                map.height()
-            )));
-        }
+        crate::tune::eval::check_scenario_size(s, &a.file, map, &path.display().to_string())
+            .map_err(|e| bad(anyhow!(e)))?;
     }
     let bar = super::compare::progress_bar(chosen.len(), a.quiet || chosen.len() < 2, "scen");
     let t_all = Instant::now();

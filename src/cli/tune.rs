@@ -110,27 +110,9 @@ fn load_queries(a: &TuneArgs, files: &[PathBuf]) -> Result<QuerySet, Failure> {
         };
         let map = formats::load(&path).map_err(bad)?;
         for (i, s) in scens.iter().enumerate() {
-            if (s.width, s.height) != (map.width(), map.height()) {
-                return Err(bad(anyhow!(
-                    "{}, line {}: the scenario is for a {} × {} map, but {} is {} × {}",
-                    file.display(),
-                    s.line,
-                    s.width,
-                    s.height,
-                    path.display(),
-                    map.width(),
-                    map.height()
-                )));
-            }
-            set.queries.push(Query {
-                map: k,
-                index: i,
-                line: s.line,
-                bucket: s.bucket,
-                start: s.start,
-                goal: s.goal,
-                optimal: s.optimal,
-            });
+            crate::tune::eval::check_scenario_size(s, file, &map, &path.display().to_string())
+                .map_err(|e| bad(anyhow!(e)))?;
+            set.queries.push(Query::from_scenario(k, i, s));
         }
         set.maps.push((path, map));
     }

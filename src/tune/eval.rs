@@ -3,12 +3,13 @@
 //! [`evaluate`], which calls the same function with the same seeds, so `scen --params FILE`
 //! prints the figures `tune` printed.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use crate::aco::{self, Params};
 use crate::experiment::BesideOptimum;
+use crate::map::formats::scen::Scenario;
 use crate::map::{Cell, GridMap};
 
 /// One query: a start and goal on one of the set's maps, with its optimal length.
@@ -29,6 +30,33 @@ pub struct Query {
     pub goal: Cell,
     /// The optimal length.
     pub optimal: f64,
+}
+
+impl Query {
+    /// Query `index` of the set's map `map`, from a line of a scenario file.
+    pub fn from_scenario(map: usize, index: usize, s: &Scenario) -> Query {
+        Query { map, index, line: s.line, bucket: s.bucket, start: s.start, goal: s.goal, optimal: s.optimal }
+    }
+}
+
+/// Checks that the scenario line `s` of `file` is for a map of `grid`'s size (`what` names the map
+/// in the message, e.g. its path or "the current map").
+///
+/// # Errors
+/// "FILE, line N: the scenario is for a W × H map, but WHAT is w × h".
+pub fn check_scenario_size(s: &Scenario, file: &Path, grid: &GridMap, what: &str) -> Result<(), String> {
+    if (s.width, s.height) == (grid.width(), grid.height()) {
+        return Ok(());
+    }
+    Err(format!(
+        "{}, line {}: the scenario is for a {} × {} map, but {what} is {} × {}",
+        file.display(),
+        s.line,
+        s.width,
+        s.height,
+        grid.width(),
+        grid.height()
+    ))
 }
 
 /// Queries and the maps they run on.
