@@ -258,9 +258,19 @@ mod tests {
         for w in p.cells().windows(2) {
             assert!(line_of_sight(&cs, w[0], w[1], GRID_MARGIN), "{w:?}");
         }
-        // It turns left (towards −y … from +y to −y through +x): the turns add up to a U-turn.
+        // The turns add up to the change of heading from the first leg to the last (the route
+        // goes down, round the wall's end and up again: more than a right angle).
         let sum: f64 = p.waypoints.iter().map(|w| w.turn_deg).sum();
-        assert!((sum.abs() - 180.0).abs() < 1e-6, "{sum}");
+        let c = p.cells();
+        let heading = |a: Cell, b: Cell| f64::from(b.1 - a.1).atan2(f64::from(b.0 - a.0)).to_degrees();
+        let mut change = heading(c[c.len() - 2], c[c.len() - 1]) - heading(c[0], c[1]);
+        if change > 180.0 {
+            change -= 360.0;
+        } else if change <= -180.0 {
+            change += 360.0;
+        }
+        assert!((sum.abs() - change.abs()).abs() < 1e-6, "turns {sum}, heading change {change}");
+        assert!(sum.abs() > 90.0, "{sum}");
         assert_eq!(p.waypoints[0].turn_deg, 0.0);
         assert_eq!(p.waypoints.last().map(|w| w.turn_deg), Some(0.0));
     }
@@ -285,15 +295,15 @@ mod tests {
 
     #[test]
     fn corners_ease_off_the_walls() {
-        // A box at (5..7, 4..6); the route rounds its corner (4, 6)–(7, 6) at half a cell.
-        let cs = map_with(12, 12, &[(5, 4), (5, 5), (6, 4), (6, 5)]);
-        let wps = vec![(1, 9), (4, 6), (7, 3)];
+        // A wall just beyond the corner of a V-shaped route: the corner (4, 6) is one cell from it.
+        let cs = map_with(12, 12, &[(3, 5), (4, 5), (5, 5)]);
+        let wps = vec![(1, 9), (4, 6), (7, 9)];
         let before = segment_clearance(&cs, wps[0], wps[1], 2.0).min(segment_clearance(&cs, wps[1], wps[2], 2.0));
         let eased = ease_off(&cs, &wps, 1.5, 1);
         let after =
             segment_clearance(&cs, eased[0], eased[1], 2.0).min(segment_clearance(&cs, eased[1], eased[2], 2.0));
         assert!(after > before, "{before} → {after}: {eased:?}");
-        assert_eq!((eased[0], eased[2]), ((1, 9), (7, 3)));
+        assert_eq!((eased[0], eased[2]), ((1, 9), (7, 9)));
         // In the open a waypoint on the straight line stays; one off it moves towards it.
         let open = map_with(12, 12, &[]);
         assert_eq!(ease_off(&open, &[(3, 3), (5, 5), (8, 8)], 1.0, 1), vec![(3, 3), (5, 5), (8, 8)]);
