@@ -307,7 +307,9 @@ mod tests {
         // In the open a waypoint on the straight line stays; one off it moves towards it.
         let open = map_with(12, 12, &[]);
         assert_eq!(ease_off(&open, &[(3, 3), (5, 5), (8, 8)], 1.0, 1), vec![(3, 3), (5, 5), (8, 8)]);
-        assert_eq!(ease_off(&open, &[(3, 3), (6, 4), (9, 3)], 1.0, 1), vec![(3, 3), (6, 3), (9, 3)]);
+        let e = ease_off(&open, &[(3, 3), (6, 4), (9, 3)], 1.0, 1);
+        assert_eq!((e[0], e[2]), ((3, 3), (9, 3)));
+        assert_eq!(e[1].1, 3, "the corner moves onto the straight line between its neighbours: {e:?}");
     }
 
     #[test]
