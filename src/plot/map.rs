@@ -24,21 +24,10 @@ pub fn cm_to_cells((x_cm, y_cm): (f64, f64), cell_cm: f64) -> (f64, f64) {
     (x_cm / cell_cm - 0.5, y_cm / cell_cm - 0.5)
 }
 
-/// A labelled line through points in cell coordinates: a route, a driven trajectory.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Polyline {
-    /// The legend text (empty: not in the legend).
-    pub label: String,
-    /// The points, `(x, y)` in cells (`x` the column, `y` the row from the top; cell centres are
-    /// whole numbers).
-    pub points: Vec<(f64, f64)>,
-    /// The colour.
-    pub color: RGBColor,
-    /// The width in pixels.
-    pub width: u32,
-    /// Drawn dashed.
-    pub dashed: bool,
-}
+/// A labelled line through points in cell coordinates (`x` the column, `y` the row from the top;
+/// cell centres are whole numbers): a route, a driven trajectory. The same type as a chart's
+/// [`Series`](super::chart::Series), with constructors for maps.
+pub type Polyline = super::chart::Series;
 
 impl Polyline {
     /// A route through cell centres, 3 px wide.
@@ -50,20 +39,6 @@ impl Polyline {
     /// A line through points in cells (a driven trajectory, see [`cm_to_cells`]), 2 px wide.
     pub fn trajectory(label: impl Into<String>, points: Vec<(f64, f64)>, color: RGBColor) -> Self {
         Self { label: label.into(), points, color, width: 2, dashed: false }
-    }
-
-    /// The same line, dashed.
-    #[must_use]
-    pub fn dashed(mut self) -> Self {
-        self.dashed = true;
-        self
-    }
-
-    /// The same line, `width` pixels wide.
-    #[must_use]
-    pub fn width(mut self, width: u32) -> Self {
-        self.width = width.max(1);
-        self
     }
 }
 
