@@ -233,6 +233,31 @@ fn dynamic_obstacle_replans_from_the_robot_cell_with_the_pheromone_kept() {
 }
 
 #[test]
+fn misplaced_obstacles_can_be_taken_off_again() {
+    // A robot radius of one cell: an obstacle blocks a disc of cells for it.
+    let mut map = shipped("free50.json");
+    map.set_robot_radius(1.0).expect("valid radius");
+    let params = Preset::Exp2.params();
+    let mut colony = Colony::new(&map, &params).expect("colony");
+    let fresh = colony.cspace().clone();
+    // A reported wall across the whole map seals the target off.
+    let wall: Vec<Cell> = (0..50).map(|y| (25, y)).collect();
+    colony.add_obstacles(&wall);
+    assert!(colony.run((5, 5), &mut rng(1), &mut ()).is_err(), "sealed");
+    // Three of its cells were misplaced: taken off, the C-space opens a gap the robot fits.
+    let freed = colony.remove_obstacles(&[(25, 29), (25, 30), (25, 31), (10, 10)]);
+    assert_eq!(freed, vec![(25, 29), (25, 30), (25, 31)], "only cells that were obstacles are freed");
+    assert!(colony.cspace().is_free((25, 30)), "the gap's middle is free for the robot");
+    assert!(!colony.cspace().is_free((25, 29)), "its sides are still within the radius of the wall");
+    assert!(!colony.cspace().is_free((25, 20)) && !colony.cspace().is_free((24, 20)), "the rest of the wall stays");
+    let r = colony.run((5, 5), &mut rng(1), &mut ()).expect("a route through the gap");
+    check_route(colony.map(), &r.path, (5, 5));
+    // Taking everything off gives back the C-space the map started with.
+    colony.remove_obstacles(&wall);
+    assert_eq!(colony.cspace().free_mask(), fresh.free_mask());
+}
+
+#[test]
 fn observer_sees_the_pheromone_after_every_epoch() {
     struct Field(Vec<Vec<f64>>);
     impl aco::Observer for Field {

@@ -146,6 +146,25 @@ impl Colony {
         newly
     }
 
+    /// Takes obstacles off the map again (cells an earlier [`Colony::add_obstacles`] put there and
+    /// that turned out to be misplaced, e.g. reported by a robot whose pose estimate was off): the
+    /// configuration space is rebuilt from the map; the pheromone stays as it is (the minimum
+    /// around them), so the ants come back to those cells only as the heuristic leads them.
+    /// Returns the cells that were obstacles and are free now.
+    pub fn remove_obstacles(&mut self, cells: &[Cell]) -> Vec<Cell> {
+        let freed: Vec<Cell> =
+            cells.iter().copied().filter(|&c| self.map.contains(c) && self.map.is_obstacle(c)).collect();
+        if freed.is_empty() {
+            return freed;
+        }
+        for &c in &freed {
+            self.map.set_obstacle(c, false);
+        }
+        self.cs = CSpace::new(&self.map);
+        self.components = None;
+        freed
+    }
+
     pub(super) fn refresh_tau_alpha(&mut self) {
         let a = self.params.alpha;
         self.tau_alpha.clear();

@@ -288,6 +288,11 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
             if let Some(st) = &sim_status {
                 o.insert("collisions".into(), json!(st.collisions));
                 o.insert("true_distance_cm".into(), json!(st.distance_cm));
+                // How far the robot's estimate is from where it truly stands at the end, and how
+                // far it truly stands from the target's centre.
+                let (tx, ty) = crate::map::cell_centre_cm(map.target(), map.cell_size_cm());
+                o.insert("pose_error_cm".into(), json!((st.pose.x - st.odometry.x).hypot(st.pose.y - st.odometry.y)));
+                o.insert("true_target_error_cm".into(), json!((st.pose.x - tx).hypot(st.pose.y - ty)));
             }
             o.insert("optimum_cm".into(), json!(optimum_cm));
         }

@@ -73,6 +73,12 @@ pub enum NavEvent {
         /// Of how many readings.
         readings: usize,
     },
+    /// Reported obstacles taken off the planner's map again: no route existed with them, so some
+    /// of them were misplaced by the robot's pose error (the fewest that open a route).
+    Forgotten {
+        /// The cells freed.
+        cells: Vec<Cell>,
+    },
     /// The robot stopped by itself (heartbeat lost) and is told to resume.
     Resumed {
         /// Why it had stopped.
@@ -149,6 +155,11 @@ impl NavEvent {
             NavEvent::PoseCorrected { from, to, matched, readings } => format!(
                 "pose corrected from ({:.0}, {:.0}) cm, {:.0}° to ({:.0}, {:.0}) cm, {:.0}°: {matched} of {readings} readings fit the map",
                 from[0], from[1], from[2], to[0], to[1], to[2]
+            ),
+            NavEvent::Forgotten { cells } => format!(
+                "no route with every reported obstacle: forgot {} of them (misplaced by the pose error?): {}",
+                cells.len(),
+                cells.iter().map(|c| format!("({}, {})", c.0, c.1)).collect::<Vec<_>>().join(", ")
             ),
             NavEvent::Resumed { why } => format!("robot resumed (it had stopped: {why})"),
             NavEvent::RobotReset => "the robot reset; sending its pose and route again".into(),

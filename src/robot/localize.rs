@@ -8,7 +8,9 @@
 //! translation) for the one that lays the reported points best onto the map's obstacle cells: a scan match against the map. It uses only the map, the robot's pose estimate
 //! and its readings, never the simulator's true pose.
 
-use crate::map::{GridMap, cell_centre_cm, cell_of_cm};
+use std::collections::HashMap;
+
+use crate::map::{CSpace, Cell, DIRS, GridMap, cell_centre_cm, cell_of_cm};
 
 /// Largest translation ever searched, cm.
 pub const MAX_SHIFT_CM: f64 = 24.0;
@@ -56,43 +58,71 @@ impl Correction {
     }
 }
 
-/// Distance (cm) from `p` to the nearest obstacle cell of `map` (0 inside one) within one cell
-/// of the cell `p` lies in, capped at `cap`. A reading is where the IR beam or the whisker met an
+/// Distance (cm) from `p` to the nearest face between an obstacle cell of `map` and a free one
+/// (the cells beyond the map's edge count as obstacles) within one cell of the cell `p` lies
+/// in, capped at `cap`. A reading is where the IR beam or the whisker met an
 /// obstacle: on an obstacle cell's face.
 fn residual(map: &GridMap, p: [f64; 2], cap: f64) -> f64 {
     let s = map.cell_size_cm();
     let (cx, cy) = cell_of_cm(p[0], p[1], s);
+    // The map's edge is a wall too: the world ends there.
+    let blocked = |c: Cell| !map.contains(c) || map.is_obstacle(c);
+    // The distance from p to cell c's square.
+    let to_cell = |c: Cell| {
+        let (ox, oy) = cell_centre_cm(c, s);
+        let ex = ((p[0] - ox).abs() - s / 2.0).max(0.0);
+        let ey = ((p[1] - oy).abs() - s / 2.0).max(0.0);
+        ex.hypot(ey)
+    };
+    // Inside an obstacle, how deep: the distance to the nearest free cell (a reading lies on a
+    // face, so deep inside is as wrong as far outside). Outside, the distance to the nearest
+    // obstacle.
+    let inside = blocked((cx, cy));
     let mut best = cap;
     for dy in -1..=1 {
         for dx in -1..=1 {
             let c = (cx + dx, cy + dy);
-            if map.contains(c) && map.is_obstacle(c) {
-                let (ox, oy) = cell_centre_cm(c, s);
-                let ex = ((p[0] - ox).abs() - s / 2.0).max(0.0);
-                let ey = ((p[1] - oy).abs() - s / 2.0).max(0.0);
-                best = best.min(ex.hypot(ey));
+            if (dx, dy) != (0, 0) && blocked(c) != inside {
+                best = best.min(to_cell(c));
             }
         }
     }
     best
 }
 
-/// Mean squared capped residual of the points under a correction, plus a small penalty on the
-/// correction's size (so that of equally good transforms the smallest wins: an error along a
-/// wall cannot be seen from it).
-fn score(map: &GridMap, pts: &[[f64; 2]], k: &Correction, cap: f64) -> f64 {
+/// The prior on the pose error: standard deviations `(shift_cm, turn_deg)`, half the plausible
+/// bound (see [`plausible_error`]).
+#[derive(Clone, Copy)]
+struct Prior(f64, f64);
+
+/// The negative log-posterior of a correction, up to a constant: the squared capped residuals
+/// of the points (in units of [`READING_SIGMA_CM`]) plus the squared correction in units of the
+/// prior's deviations. Of transforms that lay the points equally well the smallest wins (an error
+/// along a wall cannot be seen from it), and a large correction must buy a much better fit.
+fn score(map: &GridMap, pts: &[[f64; 2]], k: &Correction, cap: f64, prior: Prior) -> f64 {
     let sum: f64 = pts.iter().map(|&p| residual(map, k.apply(p), cap).powi(2)).sum();
-    let size = k.shift_cm().powi(2) + (k.dtheta * 10.0).powi(2);
-    sum / pts.len() as f64 + 1e-3 * size
+    sum / (READING_SIGMA_CM * READING_SIGMA_CM)
+        + (k.shift_cm() / prior.0).powi(2)
+        + (k.dtheta.to_degrees() / prior.1).powi(2)
 }
+
+/// How far a reading may lie from the face it reports, cm (the robot rounds to whole cm and
+/// reports a point a little inside the cell it hit).
+pub const READING_SIGMA_CM: f64 = 1.0;
+
+/// Fewest readings that must land on known obstacles for a correction.
+pub const MIN_MATCHED: usize = 3;
 
 /// Searches the rigid transform of the odometry frame that lays the reported obstacle points
 /// `pts` (odometry frame, cm) onto the known obstacles of `map`, rotating about the robot's
 /// estimated position `pivot`. Returns it when it explains the readings clearly better than the
-/// estimate does: at least two points (and at least three quarters of them) land within a quarter cell of
-/// an obstacle cell, more than without the correction or clearly closer to their
-/// centres. `None` when the readings say
-/// nothing about the pose (too few points, only unknown obstacles, or the estimate already fits).
+/// estimate does: at least [`MIN_MATCHED`] points (and at least three quarters of them) land
+/// within a quarter cell of an obstacle cell, more than without the correction or clearly closer
+/// to their faces. The search minimises the negative log-posterior: the readings' squared
+/// residuals plus the correction under a prior whose deviations are half of `bound`, so that a
+/// large correction must buy a much better fit and the smallest of equally good ones wins.
+/// `None` when the readings say nothing about the pose (too few points, only unknown
+/// obstacles, or the estimate already fits).
 ///
 /// `bound` is the largest `(shift_cm, turn_deg)` searched (see [`plausible_error`]).
 pub fn match_scan(map: &GridMap, pts: &[[f64; 2]], pivot: [f64; 2], bound: (f64, f64)) -> Option<Correction> {
@@ -105,7 +135,8 @@ pub fn match_scan(map: &GridMap, pts: &[[f64; 2]], pivot: [f64; 2], bound: (f64,
     let matched = |k: &Correction| pts.iter().filter(|&&p| residual(map, k.apply(p), cap) <= tol).count();
     let none = Correction { dx: 0.0, dy: 0.0, dtheta: 0.0, pivot, matched: 0, points: pts.len() };
     let base_matched = matched(&none);
-    let base = score(map, pts, &none, cap);
+    let prior = Prior((bound.0 / 2.0).max(0.5), (bound.1 / 2.0).max(0.5));
+    let base = score(map, pts, &none, cap, prior);
     let mut best = (base, none);
     // Coarse: 1° and 1 cm steps; then a finer pass around the best.
     let (max_shift, max_turn) = (bound.0.clamp(0.0, MAX_SHIFT_CM), bound.1.clamp(0.0, MAX_TURN_DEG));
@@ -118,7 +149,7 @@ pub fn match_scan(map: &GridMap, pts: &[[f64; 2]], pivot: [f64; 2], bound: (f64,
                 if k.shift_cm() > max_shift {
                     continue;
                 }
-                let v = score(map, pts, &k, cap);
+                let v = score(map, pts, &k, cap, prior);
                 if v < best.0 {
                     best = (v, k);
                 }
@@ -138,7 +169,7 @@ pub fn match_scan(map: &GridMap, pts: &[[f64; 2]], pivot: [f64; 2], bound: (f64,
                 if k.shift_cm() > max_shift || k.dtheta.to_degrees().abs() > max_turn {
                     continue;
                 }
-                let v = score(map, pts, &k, cap);
+                let v = score(map, pts, &k, cap, prior);
                 if v < best.0 {
                     best = (v, k);
                 }
@@ -148,13 +179,88 @@ pub fn match_scan(map: &GridMap, pts: &[[f64; 2]], pivot: [f64; 2], bound: (f64,
     let mut k = best.1;
     k.matched = matched(&k);
     // Better: more readings on known cells, or the same ones laid clearly closer to their
-    // centres (a mean squared residual at least 1 cm² smaller).
-    let better = k.matched > base_matched || base - best.0 >= 1.0;
-    let clear = k.matched >= 2 && 4 * k.matched >= 3 * pts.len() && better;
+    // faces (a posterior at least one unit per reading more likely).
+    let better = k.matched > base_matched || base - best.0 >= pts.len() as f64;
+    let clear = k.matched >= MIN_MATCHED && 4 * k.matched >= 3 * pts.len() && better;
     // The robot itself must stand on a free cell of the map after the correction.
     let robot = cell_of_cm(pivot[0] + k.dx, pivot[1] + k.dy, s);
     let free = map.contains(robot) && !map.is_obstacle(robot);
     (clear && free && k.shift_cm() + k.dtheta.abs() > 0.0).then_some(k)
+}
+
+/// The reported obstacles to take off the map so that a route exists again: when the obstacles
+/// a drifting robot reported seal every route, some of them were misplaced by its pose error.
+///
+/// `base` is the map before any report (its obstacles and robot radius stay), `filed` the
+/// reported obstacle cells with a weight each (how much evidence holds them: the ones just seen
+/// weigh more than old ones). Finds the route from `from` to `target` in `base`'s C-space that
+/// passes the lightest set of reported obstacles (a cell blocked by a reported obstacle, or a
+/// diagonal step past one, costs its weight, far more than any detour; length breaks ties) and
+/// returns those obstacles. Empty when a route exists without forgetting any, or none exists
+/// even without the reported obstacles.
+pub fn obstacles_to_forget(base: &GridMap, filed: &[(Cell, u32)], from: Cell, target: Cell) -> Vec<Cell> {
+    let cs = CSpace::new(base);
+    if !cs.is_free(from) || !cs.is_free(target) || filed.is_empty() {
+        return Vec::new();
+    }
+    // Which reported obstacles block each cell for the robot (within its C-space radius).
+    let r = base.robot_radius();
+    let k = r.floor() as i32;
+    let mut blockers: HashMap<Cell, Vec<usize>> = HashMap::new();
+    for (j, &(c, _)) in filed.iter().enumerate() {
+        for dy in -k..=k {
+            for dx in -k..=k {
+                let n = (c.0 + dx, c.1 + dy);
+                if f64::from(dx * dx + dy * dy) <= r * r + 1e-9 && base.contains(n) {
+                    blockers.entry(n).or_default().push(j);
+                }
+            }
+        }
+    }
+    const STEP: u64 = 1_000;
+    const DIAG: u64 = 1_414;
+    const PER_WEIGHT: u64 = 10_000_000; // ten thousand cells of detour
+    let weight = |c: Cell| -> u64 {
+        blockers.get(&c).map_or(0, |js| js.iter().map(|&j| u64::from(filed[j].1.max(1))).sum::<u64>() * PER_WEIGHT)
+    };
+    // Moves of the base C-space (corner cutting ruled out as there).
+    let successors = |&c: &Cell| -> Vec<(Cell, u64)> {
+        let m = cs.moves(c.1 as usize * cs.width() + c.0 as usize);
+        DIRS.iter()
+            .enumerate()
+            .filter(|(d, _)| m & (1 << d) != 0)
+            .map(|(_, &(dx, dy))| {
+                let n = (c.0 + dx, c.1 + dy);
+                let mut cost = if dx != 0 && dy != 0 { DIAG } else { STEP } + weight(n);
+                if dx != 0 && dy != 0 {
+                    cost += weight((c.0 + dx, c.1)) + weight((c.0, c.1 + dy));
+                }
+                (n, cost)
+            })
+            .collect()
+    };
+    let Some((path, _)) = pathfinding::prelude::dijkstra(&from, successors, |&c| c == target) else {
+        return Vec::new();
+    };
+    let mut forget: Vec<usize> = Vec::new();
+    let mut take = |c: Cell| {
+        for &j in blockers.get(&c).map_or(&[][..], |v| v.as_slice()) {
+            if !forget.contains(&j) {
+                forget.push(j);
+            }
+        }
+    };
+    take(from);
+    for w in path.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        take(b);
+        if a.0 != b.0 && a.1 != b.1 {
+            take((b.0, a.1));
+            take((a.0, b.1));
+        }
+    }
+    forget.sort_unstable();
+    forget.into_iter().map(|j| filed[j].0).collect()
 }
 
 #[cfg(test)]
@@ -211,12 +317,45 @@ mod tests {
     fn no_correction_without_evidence() {
         let map = wall_map();
         let s = map.cell_size_cm();
-        // Readings that already sit on the wall: nothing to correct.
-        let on: Vec<[f64; 2]> = (10..14).map(|y| cell_centre_cm((20, y), s)).map(|(x, y)| [x, y]).collect();
+        // Readings that already sit on the wall's face (half a cm inside): nothing to correct.
+        let on: Vec<[f64; 2]> = (10..14).map(|y| [20.0 * s + 0.5, cell_centre_cm((20, y), s).1]).collect();
         assert_eq!(match_scan(&map, &on, [70.0, 46.0], (MAX_SHIFT_CM, MAX_TURN_DEG)), None);
-        // Readings of an obstacle far from anything known: nothing to match.
-        let far: Vec<[f64; 2]> = (2..6).map(|y| cell_centre_cm((35, y), s)).map(|(x, y)| [x, y]).collect();
-        assert_eq!(match_scan(&map, &far, [130.0, 14.0], (MAX_SHIFT_CM, MAX_TURN_DEG)), None);
+        // Readings of an obstacle far from anything known (the wall and the map's edge lie 40 cm
+        // away): nothing to match.
+        let far: Vec<[f64; 2]> = (2..6).map(|y| cell_centre_cm((30, y), s)).map(|(x, y)| [x, y]).collect();
+        assert_eq!(match_scan(&map, &far, [110.0, 14.0], (MAX_SHIFT_CM, MAX_TURN_DEG)), None);
         assert_eq!(match_scan(&map, &on[..1], [70.0, 46.0], (MAX_SHIFT_CM, MAX_TURN_DEG)), None);
+    }
+
+    #[test]
+    fn the_map_edge_is_a_known_wall() {
+        // No obstacle inside the map: readings 8 cm short of the bottom edge (y = 160 cm) are
+        // explained by a pose 8 cm off, not by a new wall.
+        let map = GridMap::new(40, 40).expect("valid size");
+        let edge = 40.0 * map.cell_size_cm();
+        let seen: Vec<[f64; 2]> = (0..5).map(|i| [60.0 + 3.0 * f64::from(i), edge - 8.0 + 0.3]).collect();
+        let k = match_scan(&map, &seen, [66.0, edge - 20.0], (MAX_SHIFT_CM, MAX_TURN_DEG)).expect("a correction");
+        assert!((k.dy - 8.0).abs() < 1.0 && k.dx.abs() < 1.5, "{k:?}");
+    }
+
+    #[test]
+    fn forgets_the_fewest_reported_obstacles_that_open_a_route() {
+        // A 20 × 9 map; reported obstacles seal column 10 except where two old ones sit at rows
+        // 7 and 8; the fresh ones (weight 5) on rows 0..7 are kept.
+        let map = GridMap::new(20, 9).expect("valid size");
+        let mut filed: Vec<(Cell, u32)> = (0..7).map(|y| ((10, y), 5)).collect();
+        filed.push(((10, 7), 1));
+        filed.push(((10, 8), 1));
+        let forget = obstacles_to_forget(&map, &filed, (2, 4), (18, 4));
+        assert_eq!(forget.len(), 1, "{forget:?}");
+        assert!(forget[0] == (10, 7) || forget[0] == (10, 8), "{forget:?}");
+        // With a gap left open nothing needs forgetting.
+        assert!(obstacles_to_forget(&map, &filed[..8], (2, 4), (18, 4)).is_empty());
+        // A wall of the map itself is never forgotten: no route even without the reports.
+        let mut walled = map.clone();
+        for y in 0..9 {
+            walled.set_obstacle((5, y), true);
+        }
+        assert!(obstacles_to_forget(&walled, &filed, (2, 4), (18, 4)).is_empty());
     }
 }

@@ -106,6 +106,8 @@ pub struct NavReport {
     pub recoveries: usize,
     /// Pose corrections from the robot's readings against the map.
     pub pose_corrections: usize,
+    /// Reported obstacles forgotten again because no route existed with them.
+    pub forgotten: usize,
     /// Free cells given up as too tight for the robot: route cells next to known obstacles it
     /// stopped for twice in a row (they are on the planner's map from then on).
     pub tight_cells: Vec<Cell>,
@@ -138,6 +140,9 @@ pub fn footprint(radius_cm: f64, map: &GridMap) -> String {
     )
 }
 
+/// How often a navigation may forget reported obstacles that sealed every route.
+const MAX_FORGET_ROUNDS: usize = 12;
+
 /// Obstacle stops in a row without a new cell before the navigator gives up.
 const STALE_LIMIT: usize = 8;
 
@@ -168,6 +173,16 @@ pub struct Navigator {
     stale_reports: usize,
     route_cells: Vec<Cell>,
     seen_known: Vec<Cell>,
+    /// The map before any report: what the robot's reports may be forgotten down to.
+    base: GridMap,
+    /// Every reported obstacle on the planner's map (and the cells given up as too tight): the
+    /// cell, the stop it was last seen at, and how many stops saw it.
+    filed: Vec<(Cell, usize, u32)>,
+    /// Obstacle stops so far.
+    stops: usize,
+    /// Cells forgotten once (reported again, they stay) and how often reports were forgotten.
+    forgotten_cells: Vec<Cell>,
+    forget_rounds: usize,
     link_name: String,
     t0: Instant,
     report: NavReport,
@@ -200,6 +215,11 @@ impl Navigator {
             stale_reports: 0,
             route_cells: Vec::new(),
             seen_known: Vec::new(),
+            base: map.clone(),
+            filed: Vec::new(),
+            stops: 0,
+            forgotten_cells: Vec::new(),
+            forget_rounds: 0,
             link_name: String::new(),
             t0: Instant::now(),
             report: NavReport {
@@ -216,6 +236,7 @@ impl Navigator {
                 repeated_requests: 0,
                 recoveries: 0,
                 pose_corrections: 0,
+                forgotten: 0,
                 tight_cells: Vec::new(),
                 elapsed_s: 0.0,
                 map: map.clone(),
@@ -266,12 +287,15 @@ impl Navigator {
         if cs.is_free(c) {
             return c;
         }
+        // The free cell whose centre lies nearest to where the robot stands (in cm: a robot at
+        // an obstacle's face is planned from the side it is on).
         let mut best = c;
         let mut best_d = f64::INFINITY;
         for dy in -3..=3 {
             for dx in -3..=3 {
                 let n = (c.0 + dx, c.1 + dy);
-                let d = f64::from(dx * dx + dy * dy);
+                let (nx, ny) = crate::map::cell_centre_cm(n, self.cell_cm());
+                let d = (nx - x).hypot(ny - y);
                 if cs.is_free(n) && d < best_d {
                     best = n;
                     best_d = d;
@@ -279,6 +303,77 @@ impl Navigator {
             }
         }
         best
+    }
+
+    /// After stopping again and again for what the map holds: the robot stands on its cell, so
+    /// no reported obstacle blocks it there. When reports (filed from drifting pose estimates)
+    /// block the robot's cell for it while the map before them did not, they are forgotten and
+    /// the robot is planned from where it stands rather than sent to a free cell through them.
+    /// (Not at the first stop: a point robot stands right at the face of what it touched, and
+    /// that cell is an obstacle.)
+    fn free_robot_cell(&mut self, on_event: &mut dyn FnMut(&NavEvent)) {
+        let Some([x, y]) = self.pose else { return };
+        let rc = self.cell_of(x, y);
+        if self.colony.cspace().is_free(rc) || !crate::map::CSpace::new(&self.base).is_free(rc) {
+            return;
+        }
+        let r = self.base.robot_radius();
+        let forget: Vec<Cell> = self
+            .filed
+            .iter()
+            .map(|f| f.0)
+            .filter(|c| f64::from((c.0 - rc.0).pow(2) + (c.1 - rc.1).pow(2)) <= r * r + 1e-9)
+            .collect();
+        if !forget.is_empty() {
+            self.forget(forget, on_event);
+        }
+    }
+
+    fn forget(&mut self, cells: Vec<Cell>, on_event: &mut dyn FnMut(&NavEvent)) {
+        self.forget_rounds += 1;
+        self.forgotten_cells.extend(&cells);
+        self.colony.remove_obstacles(&cells);
+        self.filed.retain(|f| !cells.contains(&f.0));
+        self.report.tight_cells.retain(|c| !cells.contains(c));
+        self.report.forgotten += cells.len();
+        self.emit(on_event, NavEvent::Forgotten { cells });
+    }
+
+    /// A cell within `reach` cells of the robot that keeps clearly further from the obstacles
+    /// around it than the robot's own cell (free for the robot, the nearest such one when several
+    /// keep as far): where to back off to after stopping again for obstacles the map holds.
+    fn backoff_from(&self, reach: i32) -> Option<Cell> {
+        let [x, y] = self.pose?;
+        let rc = self.cell_of(x, y);
+        let (map, cs) = (self.colony.map(), self.colony.cspace());
+        let look = reach + 3;
+        let clearance = |c: Cell| -> f64 {
+            let mut best = f64::from(look);
+            for dy in -look..=look {
+                for dx in -look..=look {
+                    let n = (c.0 + dx, c.1 + dy);
+                    if !map.contains(n) || map.is_obstacle(n) {
+                        best = best.min(f64::from(dx * dx + dy * dy).sqrt());
+                    }
+                }
+            }
+            best
+        };
+        let here = clearance(rc);
+        let mut best: Option<(f64, i32, Cell)> = None;
+        for dy in -reach..=reach {
+            for dx in -reach..=reach {
+                let c = (rc.0 + dx, rc.1 + dy);
+                if (dx, dy) == (0, 0) || !cs.is_free(c) {
+                    continue;
+                }
+                let (k, d) = (clearance(c), dx * dx + dy * dy);
+                if k > here + 0.5 && best.is_none_or(|(bk, bd, _)| k > bk + 1e-9 || ((k - bk).abs() < 1e-9 && d < bd)) {
+                    best = Some((k, d, c));
+                }
+            }
+        }
+        best.map(|b| b.2)
     }
 
     /// Plans from `from`; on success the route becomes the current one and `ROUTE`, `GO` are queued.
@@ -293,6 +388,11 @@ impl Navigator {
         self.route_id = self.route_id.wrapping_add(1);
         let path = crate::map::drive::drivable(self.colony.cspace(), &r.path, self.cfg.margin_cells, self.cell_cm());
         self.waypoints = path.waypoints.iter().map(|w| self.centre_cm(w.cell)).collect();
+        // Planned from the cell the robot stands on: it drives on from where it is, not back
+        // to the cell's centre first (a detour that can graze what it just stopped for).
+        if replan && self.waypoints.len() > 1 && self.pose.is_some_and(|[x, y]| self.cell_of(x, y) == from) {
+            self.waypoints.remove(0);
+        }
         self.report.paths.push(path);
         self.route_cells = r.path.clone();
         self.pending.retain(|m| !matches!(m, ToRobot::Route { .. } | ToRobot::Go { .. }));
@@ -308,6 +408,59 @@ impl Navigator {
         };
         self.emit(on_event, e);
         Ok(())
+    }
+
+    /// Replans from `from`; when no route exists with every reported obstacle, forgets the
+    /// lightest set of them that opens one ([`super::localize::obstacles_to_forget`]: a drifting
+    /// robot files obstacles where they are not) and plans again, a few times at most.
+    fn plan_or_forget(
+        &mut self,
+        mut from: Cell,
+        cancel: &AtomicBool,
+        on_event: &mut dyn FnMut(&NavEvent),
+    ) -> Result<(), String> {
+        let mut tries = 0;
+        loop {
+            let why = match self.plan(from, true, cancel, on_event) {
+                Ok(()) => return Ok(()),
+                Err(why) => why,
+            };
+            tries += 1;
+            // A robot without drift files obstacles where they are; and a navigation forgets
+            // only so often (a world that is truly closed is not explored forever).
+            if tries > 4
+                || self.cfg.drift <= 0.0
+                || self.forget_rounds >= MAX_FORGET_ROUNDS
+                || cancel.load(Ordering::Relaxed)
+            {
+                return Err(why);
+            }
+            // What was forgotten once and reported again where it was is there: it stays.
+            let mut permanent = self.base.clone();
+            for &(c, _, _) in self.filed.iter().filter(|f| self.forgotten_cells.contains(&f.0)) {
+                permanent.set_obstacle(c, true);
+            }
+            let stop = self.stops.saturating_sub(1);
+            let weighted: Vec<(Cell, u32)> = self
+                .filed
+                .iter()
+                .filter(|f| !self.forgotten_cells.contains(&f.0))
+                .map(|&(c, at, hits)| (c, hits + if at == stop { 4 } else { 0 }))
+                .collect();
+            let target = self.colony.map().target();
+            let mut forget = super::localize::obstacles_to_forget(&permanent, &weighted, from, target);
+            if forget.is_empty() {
+                // The robot's cell itself may be walled in by reports: plan from its cell as
+                // the map was before them.
+                let robot = self.pose.map_or(from, |[x, y]| self.cell_of(x, y));
+                forget = super::localize::obstacles_to_forget(&permanent, &weighted, robot, target);
+                if forget.is_empty() {
+                    return Err(why);
+                }
+            }
+            self.forget(forget, on_event);
+            from = self.plan_from();
+        }
     }
 
     /// Runs the navigation over `link` until the robot arrives, no route is left, the link fails
@@ -484,13 +637,10 @@ impl Navigator {
         let mut readings = std::mem::take(&mut self.readings);
         self.seen_known.clear();
         let bound = super::localize::plausible_error(self.report.distance_cm - self.driven_at_fix, self.cfg.drift);
-        // Only after a stop for obstacles the map already held: readings that mix known and
-        // new cells are explained by the new cells unless the pose is already in doubt.
-        let k = if self.stale_reports > 0 {
-            super::localize::match_scan(self.colony.map(), &readings, at, bound)
-        } else {
-            None
-        };
+        // Against the map as it was before any report (its obstacles and its edge): the
+        // obstacles the robot reported were filed from drifting pose estimates themselves, so
+        // readings that fit them say nothing about the pose.
+        let k = super::localize::match_scan(&self.base, &readings, at, bound);
         if let Some(k) = &k {
             let to = k.apply(at);
             let heading = (self.heading + k.dtheta.to_degrees()).rem_euclid(360.0);
@@ -527,14 +677,20 @@ impl Navigator {
             let d = dx.hypot(dy).max(1e-9);
             let deeper = 0.25 * self.cell_cm();
             let cell = self.cell_of(x + deeper * dx / d, y + deeper * dy / d);
-            // The target is free by definition and the robot stands on its own cell: a reading
-            // there is misplaced by the pose error, not an obstacle.
-            if cell == self.colony.map().target() || cell == self.cell_of(eye[0], eye[1]) {
+            // The target is free by definition: a reading there is misplaced by the pose error.
+            // A reading on the robot's own cell is kept: a point robot stands right at the face
+            // of what it touched (it is planned from the nearest free cell then).
+            if cell == self.colony.map().target() {
                 continue;
             }
             let map = self.colony.map();
             if map.contains(cell) && map.is_obstacle(cell) && !self.seen_known.contains(&cell) {
                 self.seen_known.push(cell);
+                let stop = self.stops;
+                if let Some(f) = self.filed.iter_mut().find(|f| f.0 == cell && f.1 != stop) {
+                    f.1 = stop;
+                    f.2 += 1;
+                }
             }
             let new = map.contains(cell) && !map.is_obstacle(cell) && !self.new_obstacles.contains(&cell);
             if new {
@@ -585,6 +741,8 @@ impl Navigator {
                 cells = tight;
             }
             let blocked = self.colony.add_obstacles(&cells).len();
+            self.filed.extend(cells.iter().map(|&c| (c, self.stops, 1)));
+            self.stops += 1;
             self.report.replans += 1;
             self.stale_reports = if stale { self.stale_reports + 1 } else { 0 };
             if self.stale_reports >= STALE_LIMIT {
@@ -594,14 +752,19 @@ impl Navigator {
                 let (o, _) = self.stop_robot(Outcome::NoRoute(why));
                 return (self.next_pending(), Some((o, false)));
             }
-            let from = self.plan_from();
+            if self.stale_reports >= 2 {
+                self.free_robot_cell(on_event);
+            }
+            // Stopped again for what the map holds: back off, away from it, before going on.
+            let backoff = if stale { self.backoff_from(1 + self.stale_reports as i32 / 2) } else { None };
+            let from = backoff.unwrap_or_else(|| self.plan_from());
             self.emit(on_event, NavEvent::Replanning { from, blocked });
             if self.report.replans > self.cfg.max_replans {
                 let (o, _) =
                     self.stop_robot(Outcome::NoRoute(format!("gave up after {} replans", self.cfg.max_replans)));
                 return (self.next_pending(), Some((o, false)));
             }
-            if let Err(why) = self.plan(from, true, cancel, on_event) {
+            if let Err(why) = self.plan_or_forget(from, cancel, on_event) {
                 let (o, _) = self.stop_robot(Outcome::NoRoute(format!("after the reported obstacles: {why}")));
                 return (self.next_pending(), Some((o, false)));
             }
@@ -627,7 +790,7 @@ impl Navigator {
                         heading_deg: self.heading.round() as i32,
                     });
                     let from = self.plan_from();
-                    if let Err(why) = self.plan(from, true, cancel, on_event) {
+                    if let Err(why) = self.plan_or_forget(from, cancel, on_event) {
                         let (o, _) = self.stop_robot(Outcome::NoRoute(why));
                         self.pending.push_front(ToRobot::Welcome { version: VERSION });
                         return (self.next_pending(), Some((o, false)));
@@ -697,7 +860,7 @@ impl Navigator {
                     (ToRobot::Ok, Some((Outcome::Reached, true)))
                 } else {
                     let from = self.plan_from();
-                    match self.plan(from, true, cancel, on_event) {
+                    match self.plan_or_forget(from, cancel, on_event) {
                         Ok(()) => (self.next_pending(), None),
                         Err(why) => {
                             let (o, _) = self.stop_robot(Outcome::NoRoute(why));

@@ -137,6 +137,8 @@ pub struct Pose {
 pub struct SimStatus {
     /// Its true pose.
     pub pose: Pose,
+    /// Its pose estimate (odometry, what it reports); differs from `pose` by the drift.
+    pub odometry: Pose,
     /// Its state.
     pub state: Option<RobotState>,
     /// Every reply it accepted.
@@ -283,6 +285,26 @@ impl SimRobot {
             .is_some_and(|(_, d, _)| d < self.cfg.body_radius_cm - self.grace())
     }
 
+    /// How deep (x, y), inside the obstacle cell `g`, lies in the obstacle: the distance to the
+    /// nearest free cell around (not to the cell's own faces, which may be shared with more
+    /// obstacle: a point beside the seam of two obstacle cells is deep inside), at most a cell.
+    fn depth(&self, x: f64, y: f64, g: Cell) -> f64 {
+        let c = self.cfg.world.cell_size_cm();
+        let mut best = c;
+        for dy in -1..=1 {
+            for dx in -1..=1 {
+                let n = (g.0 + dx, g.1 + dy);
+                if (dx, dy) == (0, 0) || self.cfg.world.is_obstacle(n) {
+                    continue;
+                }
+                let (x0, y0) = (f64::from(n.0) * c, f64::from(n.1) * c);
+                let (px, py) = (x.clamp(x0, x0 + c), y.clamp(y0, y0 + c));
+                best = best.min((x - px).hypot(y - py));
+            }
+        }
+        best
+    }
+
     /// The obstacle cell (off-map cells count) nearest to (x, y) within `reach` cm: the cell, the
     /// signed distance to it (negative inside) and its point nearest to (x, y).
     fn nearest_obstacle(&self, x: f64, y: f64, reach: f64) -> Option<(Cell, f64, (f64, f64))> {
@@ -298,7 +320,7 @@ impl SimRobot {
                 let (x0, y0) = (f64::from(gx) * c, f64::from(gy) * c);
                 let (px, py) = (x.clamp(x0, x0 + c), y.clamp(y0, y0 + c));
                 let out = (x - px).hypot(y - py);
-                let d = if out > 0.0 { out } else { -(x - x0).min(x0 + c - x).min(y - y0).min(y0 + c - y) };
+                let d = if out > 0.0 { out } else { -self.depth(x, y, (gx, gy)) };
                 if best.is_none_or(|(_, b, _)| d < b) {
                     best = Some(((gx, gy), d, (px, py)));
                 }
@@ -360,6 +382,7 @@ impl SimRobot {
     fn publish(&self, link: &Framed<ToRobot>) {
         if let Ok(mut s) = self.handle.status.lock() {
             s.pose = self.truth;
+            s.odometry = self.odo;
             s.state = Some(self.state);
             s.rejected = link.decoder().rejected();
         }
@@ -681,7 +704,8 @@ impl SimRobot {
         let body = self.cfg.body_radius_cm;
         let range = self.cfg.sensor_range_cm;
         let step = (self.cfg.world.cell_size_cm() / 4.0).min(1.0);
-        let look = dist.min(range);
+        // At least one step ahead: the last cm before a waypoint is driven too.
+        let look = dist.min(range).max(step);
         let mut s = step;
         let mut hit = false;
         while s <= look {
@@ -775,6 +799,21 @@ pub fn spawn(cfg: SimConfig, transport: Box<dyn Transport>) -> (SimHandle, std::
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_point_beside_the_seam_of_two_obstacle_cells_is_deep_inside() {
+        // Cells (5, 5) and (5, 6) are obstacles (4 cm cells): a point 0.2 cm above their shared
+        // face lies 1 cm inside the block, not 0.2 cm.
+        let mut world = GridMap::new(10, 10).expect("valid size");
+        world.set_obstacle((5, 5), true);
+        world.set_obstacle((5, 6), true);
+        let robot = SimRobot::new(SimConfig::new(world));
+        assert!(robot.world_blocked(21.0, 23.8), "1 cm inside, beside the seam");
+        assert!(!robot.world_blocked(20.2, 23.8), "0.2 cm inside the block's face: within the grace");
+        assert!(!robot.world_blocked(19.0, 23.8), "outside");
+        // The map's edge is a wall of the same kind: just past it along another edge cell.
+        assert!(robot.world_blocked(41.0, 10.1));
+    }
 
     #[test]
     fn drives_straight_at_top_speed() {
