@@ -26,6 +26,8 @@ use crate::aco::{Colony, Observer, Params, PlanError};
 use crate::experiment::SeededRng;
 use crate::map::{Cell, GridMap};
 
+mod drift;
+
 /// Errors of the navigator set-up.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NavError {
@@ -139,9 +141,6 @@ pub fn footprint(radius_cm: f64, map: &GridMap) -> String {
         map.robot_radius()
     )
 }
-
-/// How often a navigation may forget reported obstacles that sealed every route.
-const MAX_FORGET_ROUNDS: usize = 12;
 
 /// Obstacle stops in a row without a new cell before the navigator gives up.
 const STALE_LIMIT: usize = 8;
@@ -279,103 +278,6 @@ impl Navigator {
         self.pose = Some([x, y]);
     }
 
-    /// The robot's cell, or the nearest cell it may stand on (within 3 cells).
-    fn plan_from(&self) -> Cell {
-        let Some([x, y]) = self.pose else { return self.colony.map().start() };
-        let c = self.cell_of(x, y);
-        let cs = self.colony.cspace();
-        if cs.is_free(c) {
-            return c;
-        }
-        // The free cell whose centre lies nearest to where the robot stands (in cm: a robot at
-        // an obstacle's face is planned from the side it is on).
-        let mut best = c;
-        let mut best_d = f64::INFINITY;
-        for dy in -3..=3 {
-            for dx in -3..=3 {
-                let n = (c.0 + dx, c.1 + dy);
-                let (nx, ny) = crate::map::cell_centre_cm(n, self.cell_cm());
-                let d = (nx - x).hypot(ny - y);
-                if cs.is_free(n) && d < best_d {
-                    best = n;
-                    best_d = d;
-                }
-            }
-        }
-        best
-    }
-
-    /// After stopping again and again for what the map holds: the robot stands on its cell, so
-    /// no reported obstacle blocks it there. When reports (filed from drifting pose estimates)
-    /// block the robot's cell for it while the map before them did not, they are forgotten and
-    /// the robot is planned from where it stands rather than sent to a free cell through them.
-    /// (Not at the first stop: a point robot stands right at the face of what it touched, and
-    /// that cell is an obstacle.)
-    fn free_robot_cell(&mut self, on_event: &mut dyn FnMut(&NavEvent)) {
-        let Some([x, y]) = self.pose else { return };
-        let rc = self.cell_of(x, y);
-        if self.colony.cspace().is_free(rc) || !crate::map::CSpace::new(&self.base).is_free(rc) {
-            return;
-        }
-        let r = self.base.robot_radius();
-        let forget: Vec<Cell> = self
-            .filed
-            .iter()
-            .map(|f| f.0)
-            .filter(|c| f64::from((c.0 - rc.0).pow(2) + (c.1 - rc.1).pow(2)) <= r * r + 1e-9)
-            .collect();
-        if !forget.is_empty() {
-            self.forget(forget, on_event);
-        }
-    }
-
-    fn forget(&mut self, cells: Vec<Cell>, on_event: &mut dyn FnMut(&NavEvent)) {
-        self.forget_rounds += 1;
-        self.forgotten_cells.extend(&cells);
-        self.colony.remove_obstacles(&cells);
-        self.filed.retain(|f| !cells.contains(&f.0));
-        self.report.tight_cells.retain(|c| !cells.contains(c));
-        self.report.forgotten += cells.len();
-        self.emit(on_event, NavEvent::Forgotten { cells });
-    }
-
-    /// A cell within `reach` cells of the robot that keeps clearly further from the obstacles
-    /// around it than the robot's own cell (free for the robot, the nearest such one when several
-    /// keep as far): where to back off to after stopping again for obstacles the map holds.
-    fn backoff_from(&self, reach: i32) -> Option<Cell> {
-        let [x, y] = self.pose?;
-        let rc = self.cell_of(x, y);
-        let (map, cs) = (self.colony.map(), self.colony.cspace());
-        let look = reach + 3;
-        let clearance = |c: Cell| -> f64 {
-            let mut best = f64::from(look);
-            for dy in -look..=look {
-                for dx in -look..=look {
-                    let n = (c.0 + dx, c.1 + dy);
-                    if !map.contains(n) || map.is_obstacle(n) {
-                        best = best.min(f64::from(dx * dx + dy * dy).sqrt());
-                    }
-                }
-            }
-            best
-        };
-        let here = clearance(rc);
-        let mut best: Option<(f64, i32, Cell)> = None;
-        for dy in -reach..=reach {
-            for dx in -reach..=reach {
-                let c = (rc.0 + dx, rc.1 + dy);
-                if (dx, dy) == (0, 0) || !cs.is_free(c) {
-                    continue;
-                }
-                let (k, d) = (clearance(c), dx * dx + dy * dy);
-                if k > here + 0.5 && best.is_none_or(|(bk, bd, _)| k > bk + 1e-9 || ((k - bk).abs() < 1e-9 && d < bd)) {
-                    best = Some((k, d, c));
-                }
-            }
-        }
-        best.map(|b| b.2)
-    }
-
     /// Plans from `from`; on success the route becomes the current one and `ROUTE`, `GO` are queued.
     fn plan(
         &mut self,
@@ -408,59 +310,6 @@ impl Navigator {
         };
         self.emit(on_event, e);
         Ok(())
-    }
-
-    /// Replans from `from`; when no route exists with every reported obstacle, forgets the
-    /// lightest set of them that opens one ([`super::localize::obstacles_to_forget`]: a drifting
-    /// robot files obstacles where they are not) and plans again, a few times at most.
-    fn plan_or_forget(
-        &mut self,
-        mut from: Cell,
-        cancel: &AtomicBool,
-        on_event: &mut dyn FnMut(&NavEvent),
-    ) -> Result<(), String> {
-        let mut tries = 0;
-        loop {
-            let why = match self.plan(from, true, cancel, on_event) {
-                Ok(()) => return Ok(()),
-                Err(why) => why,
-            };
-            tries += 1;
-            // A robot without drift files obstacles where they are; and a navigation forgets
-            // only so often (a world that is truly closed is not explored forever).
-            if tries > 4
-                || self.cfg.drift <= 0.0
-                || self.forget_rounds >= MAX_FORGET_ROUNDS
-                || cancel.load(Ordering::Relaxed)
-            {
-                return Err(why);
-            }
-            // What was forgotten once and reported again where it was is there: it stays.
-            let mut permanent = self.base.clone();
-            for &(c, _, _) in self.filed.iter().filter(|f| self.forgotten_cells.contains(&f.0)) {
-                permanent.set_obstacle(c, true);
-            }
-            let stop = self.stops.saturating_sub(1);
-            let weighted: Vec<(Cell, u32)> = self
-                .filed
-                .iter()
-                .filter(|f| !self.forgotten_cells.contains(&f.0))
-                .map(|&(c, at, hits)| (c, hits + if at == stop { 4 } else { 0 }))
-                .collect();
-            let target = self.colony.map().target();
-            let mut forget = super::localize::obstacles_to_forget(&permanent, &weighted, from, target);
-            if forget.is_empty() {
-                // The robot's cell itself may be walled in by reports: plan from its cell as
-                // the map was before them.
-                let robot = self.pose.map_or(from, |[x, y]| self.cell_of(x, y));
-                forget = super::localize::obstacles_to_forget(&permanent, &weighted, robot, target);
-                if forget.is_empty() {
-                    return Err(why);
-                }
-            }
-            self.forget(forget, on_event);
-            from = self.plan_from();
-        }
     }
 
     /// Runs the navigation over `link` until the robot arrives, no route is left, the link fails
@@ -627,79 +476,6 @@ impl Navigator {
         self.pending.push_back(ToRobot::Stop);
         self.route_active = false;
         (outcome, Instant::now() + self.cfg.stop_timeout)
-    }
-
-    /// Matches the readings of a stop against the map; when they show the pose estimate is off,
-    /// queues `SETPOSE` with the corrected pose (before the new route) and moves the readings
-    /// with it. Then files every reading on a cell the map lacks as a new obstacle. Returns
-    /// whether the pose was corrected.
-    fn correct_pose(&mut self, at: [f64; 2], on_event: &mut dyn FnMut(&NavEvent)) -> bool {
-        let mut readings = std::mem::take(&mut self.readings);
-        self.seen_known.clear();
-        let bound = super::localize::plausible_error(self.report.distance_cm - self.driven_at_fix, self.cfg.drift);
-        // Against the map as it was before any report (its obstacles and its edge): the
-        // obstacles the robot reported were filed from drifting pose estimates themselves, so
-        // readings that fit them say nothing about the pose.
-        let k = super::localize::match_scan(&self.base, &readings, at, bound);
-        if let Some(k) = &k {
-            let to = k.apply(at);
-            let heading = (self.heading + k.dtheta.to_degrees()).rem_euclid(360.0);
-            let from = [at[0], at[1], self.heading];
-            self.pending.retain(|m| !matches!(m, ToRobot::SetPose { .. }));
-            self.pending.push_front(ToRobot::SetPose {
-                x_cm: to[0].round() as i32,
-                y_cm: to[1].round() as i32,
-                heading_deg: heading.round() as i32,
-            });
-            // The estimate jumps: no distance is driven by it.
-            self.pose = Some([to[0].round(), to[1].round()]);
-            self.heading = heading.round();
-            self.report.pose_corrections += 1;
-            self.driven_at_fix = self.report.distance_cm;
-            let e = NavEvent::PoseCorrected {
-                from,
-                to: [to[0].round(), to[1].round(), self.heading],
-                matched: k.matched,
-                readings: k.points,
-            };
-            self.emit(on_event, e);
-            for r in &mut readings {
-                *r = k.apply(*r);
-            }
-        } else {
-            self.record_pose(at[0], at[1]);
-        }
-        // A reading lies on the face of what was seen: its cell is a little further along the
-        // line of sight from the robot.
-        let eye = k.as_ref().map_or(at, |k| k.apply(at));
-        for [x, y] in readings {
-            let (dx, dy) = (x - eye[0], y - eye[1]);
-            let d = dx.hypot(dy).max(1e-9);
-            let deeper = 0.25 * self.cell_cm();
-            let cell = self.cell_of(x + deeper * dx / d, y + deeper * dy / d);
-            // The target is free by definition: a reading there is misplaced by the pose error.
-            // A reading on the robot's own cell is kept: a point robot stands right at the face
-            // of what it touched (it is planned from the nearest free cell then).
-            if cell == self.colony.map().target() {
-                continue;
-            }
-            let map = self.colony.map();
-            if map.contains(cell) && map.is_obstacle(cell) && !self.seen_known.contains(&cell) {
-                self.seen_known.push(cell);
-                let stop = self.stops;
-                if let Some(f) = self.filed.iter_mut().find(|f| f.0 == cell && f.1 != stop) {
-                    f.1 = stop;
-                    f.2 += 1;
-                }
-            }
-            let new = map.contains(cell) && !map.is_obstacle(cell) && !self.new_obstacles.contains(&cell);
-            if new {
-                self.new_obstacles.push(cell);
-                self.report.obstacles_reported += 1;
-            }
-            self.emit(on_event, NavEvent::Obstacle { cell, new });
-        }
-        k.is_some()
     }
 
     fn next_pending(&mut self) -> ToRobot {
