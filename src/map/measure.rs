@@ -47,6 +47,14 @@ pub fn cell_centre_cm(c: Cell, cell_cm: f64) -> (f64, f64) {
     ((f64::from(c.0) + 0.5) * cell_cm, (f64::from(c.1) + 0.5) * cell_cm)
 }
 
+/// The point of cell `c`'s square (cells of `cell_cm`, map frame) nearest to `(x_cm, y_cm)`:
+/// the point itself when it lies in the cell.
+#[must_use]
+pub fn nearest_point_of_cell_cm(x_cm: f64, y_cm: f64, c: Cell, cell_cm: f64) -> (f64, f64) {
+    let (x0, y0) = (f64::from(c.0) * cell_cm, f64::from(c.1) * cell_cm);
+    (x_cm.clamp(x0, x0 + cell_cm), y_cm.clamp(y0, y0 + cell_cm))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

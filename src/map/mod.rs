@@ -15,7 +15,7 @@ pub use grid::{
     Cell, DEFAULT_CELL_CM, DEFAULT_SIDE, GridMap, MAX_CELL_CM, MAX_SIDE, MIN_CELL_CM, MIN_SIDE, default_endpoints,
     max_robot_radius,
 };
-pub use measure::{cell_centre_cm, cell_of_cm, distance, route_length, step_length};
+pub use measure::{cell_centre_cm, cell_of_cm, distance, nearest_point_of_cell_cm, route_length, step_length};
 
 use std::path::PathBuf;
 

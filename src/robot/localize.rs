@@ -10,7 +10,7 @@
 
 use std::collections::HashMap;
 
-use crate::map::{CSpace, Cell, DIRS, GridMap, cell_centre_cm, cell_of_cm};
+use crate::map::{CSpace, Cell, DIRS, GridMap, cell_of_cm, nearest_point_of_cell_cm};
 
 /// Largest translation ever searched, cm.
 pub const MAX_SHIFT_CM: f64 = 24.0;
@@ -69,10 +69,8 @@ fn residual(map: &GridMap, p: [f64; 2], cap: f64) -> f64 {
     let blocked = |c: Cell| !map.contains(c) || map.is_obstacle(c);
     // The distance from p to cell c's square.
     let to_cell = |c: Cell| {
-        let (ox, oy) = cell_centre_cm(c, s);
-        let ex = ((p[0] - ox).abs() - s / 2.0).max(0.0);
-        let ey = ((p[1] - oy).abs() - s / 2.0).max(0.0);
-        ex.hypot(ey)
+        let (nx, ny) = nearest_point_of_cell_cm(p[0], p[1], c, s);
+        (p[0] - nx).hypot(p[1] - ny)
     };
     // Inside an obstacle, how deep: the distance to the nearest free cell (a reading lies on a
     // face, so deep inside is as wrong as far outside). Outside, the distance to the nearest
@@ -266,6 +264,7 @@ pub fn obstacles_to_forget(base: &GridMap, filed: &[(Cell, u32)], from: Cell, ta
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::map::cell_centre_cm;
 
     fn wall_map() -> GridMap {
         // An L-shaped known wall: column 20 for rows 5..25 and row 25 for columns 5..21.
