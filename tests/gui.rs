@@ -2,31 +2,14 @@
 
 use std::time::{Duration, Instant};
 
-use acotc::app::{App, Command, EditCommand, FileCommand, Persisted};
+use acotc::app::{App, Command, EditCommand, FileCommand};
 use acotc::map::{Cell, GridMap};
 use egui::{Key, Modifiers, Pos2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
 
-fn harness() -> Harness<'static, App> {
-    Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .with_accessibility_check(false)
-        .with_max_steps(20)
-        .build_eframe(|cc| App::with_state(cc.egui_ctx.clone(), Persisted::default(), Vec::new()))
-}
-
-/// Steps the harness until `done` holds, at most `limit` (real time); panics on timeout.
-fn wait_until(h: &mut Harness<'static, App>, limit: Duration, done: impl Fn(&App) -> bool) {
-    let t0 = Instant::now();
-    while !done(h.state()) {
-        assert!(t0.elapsed() < limit, "timed out after {limit:?}");
-        h.step();
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    h.step();
-    h.step();
-}
+mod gui_common;
+use gui_common::{harness, wait_until};
 
 fn label_text(h: &Harness<'static, App>, prefix: &str) -> String {
     let node = h.get_by_label_contains(prefix).accesskit_node();
@@ -56,7 +39,7 @@ fn press_release(h: &mut Harness<'static, App>, p: Pos2) {
 
 #[test]
 fn paint_by_dragging_then_undo_and_redo() {
-    let mut h = harness();
+    let mut h = harness(Vec::new());
     h.get_by_label("Paint").click();
     h.run_ok();
     let (a, b) = free_run(h.state().document().map(), 6);
@@ -93,7 +76,7 @@ fn paint_by_dragging_then_undo_and_redo() {
 
 #[test]
 fn set_start_and_target_by_clicking() {
-    let mut h = harness();
+    let mut h = harness(Vec::new());
     let (a, b) = free_run(h.state().document().map(), 8);
     h.get_by_label("Set start").click();
     h.run_ok();
@@ -113,7 +96,7 @@ fn set_start_and_target_by_clicking() {
 
 #[test]
 fn preset_run_shows_the_result() {
-    let mut h = harness();
+    let mut h = harness(Vec::new());
     assert!(label_text(&h, "Length: ").contains('—'));
     h.get_by_label("Exp 3b").click();
     h.run_ok();
@@ -135,7 +118,7 @@ fn preset_run_shows_the_result() {
 
 #[test]
 fn step_runs_one_epoch_at_a_time() {
-    let mut h = harness();
+    let mut h = harness(Vec::new());
     h.get_by_label("Exp 3c").click();
     h.run_ok();
     for n in 1..=2 {
@@ -149,7 +132,7 @@ fn step_runs_one_epoch_at_a_time() {
 
 #[test]
 fn stop_ends_a_long_run_quickly() {
-    let mut h = harness();
+    let mut h = harness(Vec::new());
     {
         let p = &mut h.state_mut().state_mut().params;
         p.epochs = 1_000_000;
@@ -174,7 +157,7 @@ fn stop_ends_a_long_run_quickly() {
 
 #[test]
 fn errors_show_in_the_window() {
-    let mut h = harness();
+    let mut h = harness(Vec::new());
     // Put the start on an obstacle: the run must report it, not panic.
     let map = h.state().document().map().clone();
     let blocked =
@@ -191,7 +174,7 @@ fn errors_show_in_the_window() {
 fn save_and_open_maps_in_a_temp_dir() {
     let dir = tempfile::tempdir().expect("temp dir");
     let saved = dir.path().join("mine.json");
-    let mut h = harness();
+    let mut h = harness(Vec::new());
     h.get_by_role(egui::accesskit::Role::TextInput).set_text_value_accesskit(&saved.display().to_string());
     h.run_ok();
     h.get_by_label("Save to path").click();
@@ -232,7 +215,7 @@ fn save_and_open_maps_in_a_temp_dir() {
 
 #[test]
 fn experiment_batch_fills_the_table() {
-    let mut h = harness();
+    let mut h = harness(Vec::new());
     {
         let s = h.state_mut().state_mut();
         s.params = acotc::aco::Preset::Exp3c.params();
@@ -266,7 +249,7 @@ fn experiment_batch_fills_the_table() {
 fn export_png_writes_an_image() {
     let dir = tempfile::tempdir().expect("temp dir");
     let png = dir.path().join("canvas.png");
-    let mut h = harness();
+    let mut h = harness(Vec::new());
     h.state_mut().apply(Command::File(FileCommand::ExportPng(png.clone())));
     let bytes = std::fs::read(&png).expect("png written");
     assert_eq!(&bytes[1..4], b"PNG");
@@ -286,7 +269,7 @@ fn drag_to(h: &mut Harness<'static, App>, a: Pos2, b: Pos2, n: usize) {
 
 #[test]
 fn painting_a_512_map_patches_the_texture_and_updates_the_cspace_after_the_stroke() {
-    let mut h = harness();
+    let mut h = harness(Vec::new());
     h.state_mut().apply(Command::File(FileCommand::New(512, 512)));
     h.state_mut().apply(Command::Edit(EditCommand::SetRadius(1.0)));
     h.run_ok();
@@ -324,7 +307,7 @@ fn painting_a_512_map_patches_the_texture_and_updates_the_cspace_after_the_strok
 
 #[test]
 fn the_heat_map_follows_the_run_epoch_by_epoch() {
-    let mut h = harness();
+    let mut h = harness(Vec::new());
     h.state_mut().state_mut().layers.pheromone = true;
     h.get_by_label("Exp 3b").click();
     h.run_ok();
@@ -348,7 +331,7 @@ fn open_accepts_the_new_formats_or_shows_the_loader_error() {
     std::fs::write(&pgm, "P2\n6 4\n255\n255 255 255 255 255 255\n255 0 0 255 255 255\n255 255 255 255 255 255\n255 255 255 255 255 255\n").unwrap();
     let bmp = dir.path().join("tiny.bmp");
     std::fs::write(&bmp, "BM").unwrap();
-    let mut h = harness();
+    let mut h = harness(Vec::new());
     h.state_mut().apply(Command::File(FileCommand::Open(pgm.clone())));
     h.run_ok();
     let m = h.state().status().message().unwrap_or_default().to_string();
@@ -368,7 +351,7 @@ fn a_big_maze_opens_whole_with_usable_endpoints() {
         eprintln!("skipped: {} not here", maze.display());
         return;
     }
-    let mut h = harness();
+    let mut h = harness(Vec::new());
     h.state_mut().apply(Command::File(FileCommand::Open(maze.to_path_buf())));
     h.run_ok();
     let app = h.state();

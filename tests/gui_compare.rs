@@ -1,7 +1,7 @@
 //! The Experiments tab's comparison of colonies, driven through egui_kittest: tick algorithms,
 //! compare on a small map, read the table and the curves, cancel a long comparison.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use acotc::aco::Algorithm;
 use acotc::app::{App, BatchCommand, Command, FileCommand, Persisted};
@@ -9,25 +9,8 @@ use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
-fn harness() -> Harness<'static, App> {
-    Harness::builder()
-        .with_size(egui::vec2(1280.0, 900.0))
-        .with_accessibility_check(false)
-        .with_max_steps(20)
-        .build_eframe(|cc| App::with_state(cc.egui_ctx.clone(), Persisted::default(), Vec::new()))
-}
-
-/// Steps until `done` holds (a hang guard, not a timing assertion).
-fn wait_until(h: &mut Harness<'static, App>, done: impl Fn(&App) -> bool) {
-    let t0 = Instant::now();
-    while !done(h.state()) {
-        assert!(t0.elapsed() < Duration::from_secs(120), "timed out");
-        h.step();
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    h.step();
-    h.step();
-}
+mod gui_common;
+use gui_common::{harness_with, wait_until};
 
 /// Text labels (not buttons, radios or check boxes) reading exactly `text`.
 fn labels(h: &Harness<'static, App>, text: &'static str) -> usize {
@@ -42,7 +25,7 @@ fn open_experiments(h: &mut Harness<'static, App>) {
 
 #[test]
 fn two_ticked_algorithms_give_two_table_rows_and_two_curves() {
-    let mut h = harness();
+    let mut h = harness_with(egui::vec2(1280.0, 900.0), Persisted::default(), Vec::new());
     h.state_mut().apply(Command::File(FileCommand::New(16, 16)));
     h.state_mut().apply(Command::Batch(BatchCommand::Runs(3)));
     open_experiments(&mut h);
@@ -58,7 +41,7 @@ fn two_ticked_algorithms_give_two_table_rows_and_two_curves() {
     h.get_by_label("Compare").click();
     h.step();
     assert!(h.state().batch().is_running());
-    wait_until(&mut h, |a| !a.batch().is_running());
+    wait_until(&mut h, Duration::from_secs(120), |a| !a.batch().is_running());
     h.run_ok();
 
     let c = h.state().batch().comparison().expect("the comparison finished");
@@ -83,16 +66,16 @@ fn two_ticked_algorithms_give_two_table_rows_and_two_curves() {
 
 #[test]
 fn cancel_keeps_the_finished_runs() {
-    let mut h = harness();
+    let mut h = harness_with(egui::vec2(1280.0, 900.0), Persisted::default(), Vec::new());
     h.state_mut().apply(Command::Batch(BatchCommand::Runs(5000)));
     h.state_mut().state_mut().batch.jobs = 1;
     open_experiments(&mut h);
     h.get_by_label("Compare").click();
     h.step();
-    wait_until(&mut h, |a| a.batch().state().progress.0 >= 1);
+    wait_until(&mut h, Duration::from_secs(120), |a| a.batch().state().progress.0 >= 1);
     assert!(h.state().batch().is_running(), "20 000 runs cannot all be done yet");
     h.get_by_label("Cancel").click();
-    wait_until(&mut h, |a| !a.batch().is_running());
+    wait_until(&mut h, Duration::from_secs(120), |a| !a.batch().is_running());
     h.run_ok();
 
     let state = h.state().batch().state();

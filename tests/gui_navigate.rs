@@ -1,22 +1,20 @@
 //! Mode II in the window, driven through egui_kittest: Navigate with the simulated Boe-Bot, see it
 //! arrive; drop an obstacle in its way during a navigation and see the replan.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use acotc::app::{App, LinkKind, Persisted};
 use acotc::robot::navigator::Outcome;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
+mod gui_common;
+
 fn harness(time_scale: f64) -> Harness<'static, App> {
     let mut state = Persisted::default();
     state.nav.kind = LinkKind::Simulated;
     state.nav.time_scale = time_scale;
-    Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .with_accessibility_check(false)
-        .with_max_steps(20)
-        .build_eframe(move |cc| App::with_state(cc.egui_ctx.clone(), state.clone(), Vec::new()))
+    gui_common::harness_with(egui::vec2(1280.0, 800.0), state, Vec::new())
 }
 
 /// The robot's cell from its last reported pose.
@@ -24,20 +22,11 @@ fn robot_cell(app: &App) -> Option<acotc::map::Cell> {
     app.robot().robot_cell(app.document().map().cell_size_cm())
 }
 
-/// Steps until `done` holds, at most `limit` of real time.
+/// Steps until `done` holds, at most `limit` of real time; the timeout names `what` and shows the
+/// navigation log.
 fn wait_until(h: &mut Harness<'static, App>, limit: Duration, what: &str, done: impl Fn(&App) -> bool) {
-    let t0 = Instant::now();
-    while !done(h.state()) {
-        assert!(
-            t0.elapsed() < limit,
-            "timed out after {limit:?} waiting for {what}; log:\n{}",
-            h.state().robot().log.join("\n")
-        );
-        h.step();
-        std::thread::sleep(Duration::from_millis(15));
-    }
-    h.step();
-    h.step();
+    let explain = |a: &App| format!(" waiting for {what}; log:\n{}", a.robot().log.join("\n"));
+    gui_common::wait_explained(h, limit, explain, done);
 }
 
 fn open_chooser_and_connect(h: &mut Harness<'static, App>) {

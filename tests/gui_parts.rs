@@ -1,34 +1,16 @@
 //! The window's parts driven through egui_kittest: keyboard input becomes commands, start-up hooks
 //! are replayed through the same path, and the document, planning and batch sessions answer.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use acotc::aco::{Algorithm, Preset};
-use acotc::app::{
-    App, BatchCommand, Command, EditCommand, FileCommand, Layer, Persisted, PlanCommand, Tab, ViewCommand,
-};
+use acotc::app::{App, BatchCommand, EditCommand, FileCommand, Layer, PlanCommand, Tab, ViewCommand};
 use egui::{Key, Modifiers};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
-fn harness(startup: Vec<Command>) -> Harness<'static, App> {
-    Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .with_accessibility_check(false)
-        .with_max_steps(20)
-        .build_eframe(move |cc| App::with_state(cc.egui_ctx.clone(), Persisted::default(), startup.clone()))
-}
-
-/// Steps until `done` holds (a hang guard, not a timing assertion).
-fn wait_until(h: &mut Harness<'static, App>, done: impl Fn(&App) -> bool) {
-    let t0 = Instant::now();
-    while !done(h.state()) {
-        assert!(t0.elapsed() < Duration::from_secs(60), "timed out");
-        h.step();
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    h.step();
-}
+mod gui_common;
+use gui_common::{harness, wait_until};
 
 #[test]
 fn plain_keys_toggle_layers_pick_tools_and_size_the_brush() {
@@ -60,7 +42,7 @@ fn f6_steps_and_the_arrow_keys_replay_epochs() {
     for n in 1..=3 {
         h.key_press(Key::F6);
         h.step();
-        wait_until(&mut h, |a| !a.planning().is_running());
+        wait_until(&mut h, Duration::from_secs(60), |a| !a.planning().is_running());
         assert_eq!(h.state().planning().run().epochs.len(), n);
     }
     assert_eq!(h.state().planning().replay().epoch, 2);
@@ -88,7 +70,7 @@ fn start_up_commands_run_at_the_first_frame() {
     assert!(h.state().state().layers.pheromone);
     assert_eq!(h.state().state().tab, Tab::Experiments);
     assert_eq!(h.state().state().batch.runs, 2);
-    wait_until(&mut h, |a| !a.batch().is_running());
+    wait_until(&mut h, Duration::from_secs(60), |a| !a.batch().is_running());
     h.run_ok();
     assert_eq!(h.state().batch().algorithms(), &[Algorithm::Saco, Algorithm::Sacodm]);
     assert!(h.state().batch().result(Algorithm::Sacodm).is_some());
@@ -106,7 +88,7 @@ fn the_start_up_hooks_of_the_environment_parse_into_the_same_commands() {
     h.step();
     assert_eq!(h.state().state().tab, Tab::Fuzzy);
     assert_eq!(h.state().state().params, Preset::Exp3c.params());
-    wait_until(&mut h, |a| !a.planning().is_running());
+    wait_until(&mut h, Duration::from_secs(60), |a| !a.planning().is_running());
     assert!(h.state().planning().outcome().is_some());
 }
 
@@ -140,7 +122,7 @@ fn an_edit_makes_the_document_dirty_and_open_asks_first_then_save_first_saves() 
 fn ctrl_z_goes_through_the_document_and_a_step_colony_is_forgotten_on_an_edit() {
     let mut h = harness(vec![PlanCommand::Preset(Preset::Exp3c).into(), PlanCommand::Step.into()]);
     h.step();
-    wait_until(&mut h, |a| !a.planning().is_running());
+    wait_until(&mut h, Duration::from_secs(60), |a| !a.planning().is_running());
     assert!(h.state().planning().run().stepping);
     h.state_mut().apply(EditCommand::Clear.into());
     assert!(!h.state().planning().run().stepping, "the kept colony was for the old map");

@@ -1,30 +1,13 @@
 //! The Tune window and File → Load / Save parameters (issue 11), driven through egui_kittest.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
+use acotc::app::FileCommand;
 use acotc::app::tune::Source;
-use acotc::app::{App, Command, FileCommand, Persisted};
-use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
-fn harness(startup: Vec<Command>) -> Harness<'static, App> {
-    Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .with_accessibility_check(false)
-        .with_max_steps(20)
-        .build_eframe(move |cc| App::with_state(cc.egui_ctx.clone(), Persisted::default(), startup.clone()))
-}
-
-/// Steps until `done` holds (a hang guard, not a timing assertion).
-fn wait_until(h: &mut Harness<'static, App>, done: impl Fn(&App) -> bool) {
-    let t0 = Instant::now();
-    while !done(h.state()) {
-        assert!(t0.elapsed() < Duration::from_secs(300), "timed out");
-        h.step();
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    h.step();
-}
+mod gui_common;
+use gui_common::{harness, wait_until};
 
 #[test]
 fn the_tune_window_searches_and_applies_the_best_parameters() {
@@ -42,7 +25,7 @@ fn the_tune_window_searches_and_applies_the_best_parameters() {
     h.get_by_label("Start tuning").click();
     h.step();
     assert!(h.state().tune().is_running() || h.state().tune().best.is_some(), "{}", h.state().tune().note);
-    wait_until(&mut h, |a| !a.tune().is_running());
+    wait_until(&mut h, Duration::from_secs(300), |a| !a.tune().is_running());
     let t = h.state().tune();
     assert_eq!(t.log.len(), 3, "the defaults and two trials: {:?}", t.log);
     assert!(t.note.starts_with("done"), "{}", t.note);
@@ -67,9 +50,9 @@ fn cancel_keeps_the_best_so_far() {
     }
     h.step();
     h.get_by_label("Start tuning").click();
-    wait_until(&mut h, |a| a.tune().best.is_some());
+    wait_until(&mut h, Duration::from_secs(300), |a| a.tune().best.is_some());
     h.get_by_label("Cancel").click();
-    wait_until(&mut h, |a| !a.tune().is_running());
+    wait_until(&mut h, Duration::from_secs(300), |a| !a.tune().is_running());
     let t = h.state().tune();
     assert!(t.note.contains("cancelled"), "{}", t.note);
     assert!(t.log.len() < 201);
