@@ -41,3 +41,24 @@ fn optimal_routes_become_fewer_clear_segments() {
         }
     }
 }
+
+/// A replan starts anywhere: from every few free cells of the shipped maps, the drivable path of
+/// the optimal route to the target never has two waypoints on one cell (a segment of length 0,
+/// which would make the robot turn towards nowhere and back).
+#[test]
+fn no_waypoint_is_repeated_from_any_start() {
+    for map in maps() {
+        let mut m = map.clone();
+        m.set_robot_radius(1.0).expect("radius");
+        let cs = CSpace::new(&m);
+        for y in (0..m.height() as i32).step_by(3) {
+            for x in (0..m.width() as i32).step_by(3) {
+                let Some(best) = acotc::baseline::optimal(&cs, (x, y), m.target()) else { continue };
+                let p = drive::drivable(&cs, &best.path, 1.0, m.cell_size_cm());
+                let cells = p.cells();
+                assert!(cells.windows(2).all(|w| w[0] != w[1]), "{} from ({x},{y}): {cells:?}", m.name());
+                assert!(p.waypoints.iter().all(|w| w.turn_deg.is_finite()));
+            }
+        }
+    }
+}

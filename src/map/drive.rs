@@ -127,7 +127,9 @@ pub fn ease_off(cs: &CSpace, waypoints: &[Cell], margin: f64, reach: i32) -> Vec
         for dy in -reach..=reach {
             for dx in -reach..=reach {
                 let c = (w.0 + dx, w.1 + dy);
-                if c == w || !cs.is_free(c) {
+                // Onto a neighbouring waypoint would make a segment of length 0 (a turn to
+                // nowhere and back).
+                if c == w || c == p || c == n || !cs.is_free(c) {
                     continue;
                 }
                 let cand = (clear(c), -(len(p, c) + len(c, n)), c);
@@ -138,6 +140,7 @@ pub fn ease_off(cs: &CSpace, waypoints: &[Cell], margin: f64, reach: i32) -> Vec
         }
         out[i] = best.2;
     }
+    out.dedup();
     out
 }
 
