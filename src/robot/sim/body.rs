@@ -162,9 +162,12 @@ impl SimRobot {
     pub(super) fn sense_ahead(&mut self, bearing: f64, dist: f64) -> bool {
         let body = self.cfg.body_radius_cm;
         let range = self.cfg.sensor_range_cm;
-        let step = (self.cfg.world.cell_size_cm() / 4.0).min(1.0);
-        // At least one step ahead: the last cm before a waypoint is driven too.
-        let look = dist.min(range).max(step);
+        // Samples half a contact grace apart: a line that cuts an obstacle's corner deeper than
+        // the grace and a tenth of a mm more meets a sample (with 1 cm samples, lines that cut a
+        // corner half a cm deep were missed, and the body touched corners it had not seen).
+        let step = self.grace() / 2.0;
+        // At least the last cm before a waypoint is driven too.
+        let look = dist.min(range).max(1.0f64.min(self.cfg.world.cell_size_cm() / 4.0));
         let mut s = step;
         let mut hit = false;
         while s <= look {
@@ -262,6 +265,39 @@ mod tests {
         assert!(!robot.world_blocked(19.0, 23.8), "outside");
         // The map's edge is a wall of the same kind: just past it along another edge cell.
         assert!(robot.world_blocked(41.0, 10.1));
+    }
+
+    #[test]
+    fn the_look_ahead_misses_no_real_contact_on_its_line() {
+        // A point robot beside one obstacle cell, (5, 5) on 4 cm cells, looking along many lines
+        // that pass by or clip its corners: when the look-ahead sees nothing, no point of the line
+        // (every 0.01 cm, within the sensor range) lies deeper in the obstacle than the grace and
+        // half a sample. With 1 cm samples, lines that cut a corner 0.3 cm deep were missed.
+        let mut world = GridMap::new(10, 10).expect("valid size");
+        world.set_obstacle((5, 5), true);
+        let mut missed = Vec::new();
+        for i in 0..40 {
+            for k in 0..36 {
+                let mut robot = SimRobot::new(SimConfig::new(world.clone()));
+                let (x, y) = (15.0 + 0.37 * f64::from(i % 8), 15.0 + 0.41 * f64::from(i / 8));
+                robot.truth = Pose { x, y, theta: 0.0 };
+                let bearing = f64::from(k) * 2.5f64.to_radians();
+                let range = robot.cfg.sensor_range_cm.min(12.0);
+                if robot.sense_ahead(bearing, range) {
+                    continue;
+                }
+                let deepest = (1..=(range * 100.0) as i32)
+                    .filter_map(|j| {
+                        let s = f64::from(j) * 0.01;
+                        robot.nearest_obstacle(x + s * bearing.cos(), y + s * bearing.sin(), 0.0).map(|(_, d, _)| -d)
+                    })
+                    .fold(0.0f64, f64::max);
+                if deepest > robot.grace() + 0.11 {
+                    missed.push((x, y, k, deepest));
+                }
+            }
+        }
+        assert!(missed.is_empty(), "contacts the look-ahead did not see: {missed:?}");
     }
 
     #[test]
