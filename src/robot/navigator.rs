@@ -145,6 +145,10 @@ pub fn footprint(radius_cm: f64, map: &GridMap) -> String {
 /// Obstacle stops in a row without a new cell before the navigator gives up.
 const STALE_LIMIT: usize = 8;
 
+/// Resumes in a row of a robot that waits in front of an obstacle it did not report, before the
+/// stop counts as one for known obstacles (see `Navigator::waiting_resumes`).
+const WAIT_RESUME_LIMIT: usize = 3;
+
 struct CancelObserver<'a>(&'a AtomicBool);
 impl Observer for CancelObserver<'_> {
     fn cancelled(&self) -> bool {
@@ -170,6 +174,11 @@ pub struct Navigator {
     heading: f64,
     welcomed: bool,
     stale_reports: usize,
+    /// Times in a row the robot was found waiting in front of an obstacle without reporting one
+    /// (a lost `OBST` line, or a firmware that stops short): after [`WAIT_RESUME_LIMIT`] resumes
+    /// the stop counts as one for known obstacles, so the navigation backs off and replans
+    /// instead of resuming for ever.
+    waiting_resumes: usize,
     route_cells: Vec<Cell>,
     seen_known: Vec<Cell>,
     /// The map before any report: what the robot's reports may be forgotten down to.
@@ -212,6 +221,7 @@ impl Navigator {
             heading: 0.0,
             welcomed: false,
             stale_reports: 0,
+            waiting_resumes: 0,
             route_cells: Vec::new(),
             seen_known: Vec::new(),
             base: map.clone(),
@@ -496,6 +506,7 @@ impl Navigator {
             && let FromRobot::Pose { x_cm, y_cm, heading_deg, .. } = msg
         {
             self.replan_needed = false;
+            self.waiting_resumes = 0;
             self.heading = f64::from(*heading_deg);
             let corrected = self.correct_pose([f64::from(*x_cm), f64::from(*y_cm)], on_event);
             let mut cells = std::mem::take(&mut self.new_obstacles);
@@ -592,6 +603,15 @@ impl Navigator {
                     .iter()
                     .any(|m| matches!(m, ToRobot::Go { .. } | ToRobot::Route { .. } | ToRobot::Stop));
                 if self.route_active && *state != RobotState::Following && !queued {
+                    if *state == RobotState::Waiting {
+                        self.waiting_resumes += 1;
+                        if self.waiting_resumes > WAIT_RESUME_LIMIT {
+                            // It keeps stopping for something it does not report: replan from
+                            // here at its next pose report, as after a stop for known obstacles.
+                            self.replan_needed = true;
+                            return (self.next_pending(), None);
+                        }
+                    }
                     let why = match state {
                         RobotState::Halted => "it lost the heartbeat",
                         RobotState::Waiting => "it waits in front of an obstacle",
@@ -611,6 +631,7 @@ impl Navigator {
                 (self.next_pending(), None)
             }
             FromRobot::Reached { route, index, x_cm, y_cm } => {
+                self.waiting_resumes = 0;
                 self.record_pose(f64::from(*x_cm), f64::from(*y_cm));
                 if *route == self.route_id {
                     self.emit(on_event, NavEvent::Reached { index: *index });
