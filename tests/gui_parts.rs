@@ -20,6 +20,10 @@ fn plain_keys_toggle_layers_pick_tools_and_size_the_brush() {
     h.key_press(Key::M);
     h.run_ok();
     assert_eq!(h.state().state().layers.pheromone, !before);
+    assert!(!h.state().state().layers.clearance, "the clearance layer starts off");
+    h.key_press(Key::L);
+    h.run_ok();
+    assert!(h.state().state().layers.clearance);
     h.key_press(Key::E);
     h.run_ok();
     assert_eq!(h.state().state().editor.tool, acotc::app::Tool::Erase);

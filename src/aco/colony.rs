@@ -51,6 +51,9 @@ pub struct Colony {
     pub(super) scratch: super::local::Scratch,
     /// Connected-component label per cell (0 = blocked), computed on first use.
     components: Option<Vec<u32>>,
+    /// `Params::clearance` × [`crate::map::ClearanceLayer::penalty`] per cell, row-major; empty
+    /// when the weight is 0 (the paper), so nothing changes then.
+    pub(super) clear: Vec<f64>,
 }
 
 impl Colony {
@@ -84,7 +87,9 @@ impl Colony {
             back: Box::default(),
             scratch: super::local::Scratch::default(),
             components: None,
+            clear: Vec::new(),
         };
+        colony.refresh_clearance();
         colony.refresh_tau_alpha();
         Ok(colony)
     }
@@ -127,6 +132,7 @@ impl Colony {
         }
         let newly = self.cs.block(&cells);
         self.components = None;
+        self.refresh_clearance();
         let free = self.cs.free_mask();
         let min = self.tau.iter().zip(free).filter(|(_, f)| **f).map(|(t, _)| *t).fold(f64::INFINITY, f64::min);
         let min = if min.is_finite() { min } else { self.params.tau0 };
@@ -162,7 +168,42 @@ impl Colony {
         }
         self.cs = CSpace::new(&self.map);
         self.components = None;
+        self.refresh_clearance();
         freed
+    }
+
+    /// The clearance cost per cell of the current map (see `clear`).
+    fn refresh_clearance(&mut self) {
+        let w = self.params.clearance;
+        self.clear.clear();
+        if w > 0.0 {
+            let layer = crate::map::ClearanceLayer::new(&self.map, crate::map::DEFAULT_DECAY_CELLS);
+            self.clear.extend((0..self.map.len()).map(|i| w * layer.penalty(self.map.cell(i))));
+        }
+    }
+
+    /// The cost of the step from node `a` to its neighbour `b`, `len` long: the length, and with a
+    /// clearance weight the length times the mean clearance cost of both cells on top (what
+    /// [`crate::map::ClearanceLayer::route_penalty`] sums).
+    #[inline]
+    pub(super) fn step_cost(&self, a: usize, b: usize, len: f64) -> f64 {
+        if self.clear.is_empty() { len } else { len * (1.0 + 0.5 * (self.clear[a] + self.clear[b])) }
+    }
+
+    /// A route's cost parts: its length and Effort through the FIS, and the clearance term.
+    pub(super) fn judge(&self, route: &[u32], cells: &[Cell], d0: f64) -> CostParts {
+        let parts = self.cost.evaluate_parts(crate::fuzzy::route_length(cells), crate::fuzzy::effort(cells), d0);
+        if self.clear.is_empty() {
+            return parts;
+        }
+        let extra: f64 = route
+            .windows(2)
+            .zip(cells.windows(2))
+            .map(|(i, c)| {
+                0.5 * (self.clear[i[0] as usize] + self.clear[i[1] as usize]) * crate::map::step_length(c[0], c[1])
+            })
+            .sum();
+        parts.with_clearance(1.0, extra)
     }
 
     pub(super) fn refresh_tau_alpha(&mut self) {
@@ -299,9 +340,7 @@ impl Colony {
                 costs[k] = if walk.reached {
                     cells.clear();
                     cells.extend(self.paths[k].iter().map(|&i| self.map.cell(i as usize)));
-                    let length = crate::fuzzy::route_length(&cells);
-                    let effort = crate::fuzzy::effort(&cells);
-                    Some(self.cost.evaluate_parts(length, effort, d0))
+                    Some(self.judge(&self.paths[k], &cells, d0))
                 } else {
                     None
                 };
@@ -456,7 +495,7 @@ impl Colony {
         let own = std::mem::replace(&mut self.paths[kb], route);
         self.straighten(kb);
         let cells: Vec<Cell> = self.paths[kb].iter().map(|&i| self.map.cell(i as usize)).collect();
-        let c = self.cost.evaluate_parts(crate::fuzzy::route_length(&cells), crate::fuzzy::effort(&cells), d0);
+        let c = self.judge(&self.paths[kb], &cells, d0);
         let objective = self.params.objective;
         if costs[kb].is_some_and(|own_cost| objective.better(&c, &own_cost)) {
             costs[kb] = Some(c);

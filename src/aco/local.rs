@@ -92,13 +92,14 @@ impl Colony {
         self.straighten(k);
     }
 
+    /// The route's length, with the clearance term when there is one ([`Colony::step_cost`]).
     pub(super) fn route_len(&self, route: &[u32]) -> f64 {
         let w = self.map.width();
         route
             .windows(2)
             .map(|p| {
                 let (a, b) = (p[0] as usize, p[1] as usize);
-                if a % w != b % w && a / w != b / w { crate::map::SQRT2 } else { 1.0 }
+                self.step_cost(a, b, if a % w != b % w && a / w != b / w { crate::map::SQRT2 } else { 1.0 })
             })
             .sum()
     }
@@ -144,7 +145,8 @@ impl Colony {
     }
 
     /// A* from `s` to `t` over the cells whose tube mark is `stamp` (or, with `memory`, over the
-    /// remembered cells).
+    /// remembered cells), each step costing [`Colony::step_cost`] (the octile distance stays a
+    /// lower bound).
     fn shortest_in_tube(&mut self, s: u32, t: u32, stamp: u32, memory: bool) -> Option<(Vec<u32>, f64)> {
         let w = self.map.width() as i32;
         let cell = |i: u32| -> Cell { ((i as usize % w as usize) as i32, (i as usize / w as usize) as i32) };
@@ -176,7 +178,11 @@ impl Colony {
                 if !inside || sc.closed[j] == stamp {
                     continue;
                 }
-                let nd = g + step_len(d);
+                let nd = g + if self.clear.is_empty() {
+                    step_len(d)
+                } else {
+                    step_len(d) * (1.0 + 0.5 * (self.clear[iu] + self.clear[j]))
+                };
                 if sc.seen[j] != stamp || nd + 1e-12 < sc.dist[j] {
                     sc.seen[j] = stamp;
                     sc.dist[j] = nd;
@@ -228,7 +234,8 @@ impl Colony {
         for pair in path.windows(2) {
             let (a, b) = (cell(pair[0]), cell(pair[1]));
             let diag = a.0 != b.0 && a.1 != b.1;
-            cum.push(cum.last().copied().unwrap_or(0.0) + if diag { crate::map::SQRT2 } else { 1.0 });
+            let step = self.step_cost(pair[0] as usize, pair[1] as usize, if diag { crate::map::SQRT2 } else { 1.0 });
+            cum.push(cum.last().copied().unwrap_or(0.0) + step);
         }
         let mut out: Vec<u32> = Vec::with_capacity(n);
         let mut line: Vec<u32> = Vec::new();
@@ -242,7 +249,18 @@ impl Colony {
                 if if equal { direct > along + 1e-9 } else { direct + 1e-9 >= along } {
                     continue;
                 }
-                if self.octile_stretch(a, b, true, &mut line) || self.octile_stretch(a, b, false, &mut line) {
+                // The octile distance is a lower bound of a stretch's cost; with a clearance term the
+                // stretch itself must still beat (or, with `equal`, match) the route.
+                let takes = |line: &[u32]| {
+                    if self.clear.is_empty() {
+                        return true;
+                    }
+                    let cost = self.route_len(&[&[path[i]], line].concat());
+                    if equal { cost <= along + 1e-9 } else { cost + 1e-9 < along }
+                };
+                if (self.octile_stretch(a, b, true, &mut line) && takes(&line))
+                    || (self.octile_stretch(a, b, false, &mut line) && takes(&line))
+                {
                     out.extend_from_slice(&line);
                     i = j;
                     jumped = true;

@@ -131,7 +131,8 @@ pub enum Objective {
     #[default]
     Fuzzy,
     /// The shorter route; between routes of the same length (within 10⁻⁹ cells), the lower fuzzy
-    /// cost — the paper's Fig. 8 case, two routes of equal length and different effort.
+    /// cost — the paper's Fig. 8 case, two routes of equal length and different effort. With a
+    /// clearance weight, "length" is the length plus the clearance term.
     Length,
 }
 
@@ -152,8 +153,10 @@ impl Objective {
         let by_cost = a.cost.total_cmp(&b.cost);
         match self {
             Objective::Fuzzy => by_cost,
-            Objective::Length if (a.length - b.length).abs() <= 1e-9 => by_cost,
-            Objective::Length => a.length.total_cmp(&b.length),
+            Objective::Length => {
+                let (la, lb) = (a.length + a.clearance, b.length + b.clearance);
+                if (la - lb).abs() <= 1e-9 { by_cost } else { la.total_cmp(&lb) }
+            }
         }
     }
 

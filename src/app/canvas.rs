@@ -26,11 +26,13 @@ pub struct Layers {
     pub best: bool,
     /// Grid lines when zoomed in.
     pub grid: bool,
+    /// The clearance penalty of every free cell (what `Params::clearance` weighs), shaded blue.
+    pub clearance: bool,
 }
 
 impl Default for Layers {
     fn default() -> Self {
-        Self { cspace: true, pheromone: false, optimal: true, ants: true, best: true, grid: true }
+        Self { cspace: true, pheromone: false, optimal: true, ants: true, best: true, grid: true, clearance: false }
     }
 }
 
@@ -49,6 +51,8 @@ pub enum Layer {
     Best,
     /// [`Layers::grid`].
     Grid,
+    /// [`Layers::clearance`].
+    Clearance,
 }
 
 impl Layers {
@@ -61,6 +65,7 @@ impl Layers {
             Layer::Ants => &mut self.ants,
             Layer::Best => &mut self.best,
             Layer::Grid => &mut self.grid,
+            Layer::Clearance => &mut self.clearance,
         }
     }
 }
@@ -105,6 +110,9 @@ pub const FREE: Color32 = Color32::from_rgb(246, 245, 240);
 /// Obstacle colour.
 pub const OBSTACLE: Color32 = Color32::from_rgb(48, 52, 64);
 /// Inflated (not in C-space) colour.
+/// A free cell at the C-space border on the clearance layer (penalty 1; further out it fades
+/// to [`FREE`]).
+pub const CLEARANCE: Color32 = Color32::from_rgb(120, 160, 220);
 pub const INFLATED: Color32 = Color32::from_rgb(200, 186, 168);
 /// Best route colour.
 pub const BEST: Color32 = Color32::from_rgb(20, 70, 200);
@@ -190,6 +198,7 @@ pub fn map_image_region(
     let obstacles = map.obstacles();
     let pher = pheromone.filter(|p| layers.pheromone && p.len() == map.len());
     let span = (hi - lo).max(1e-9);
+    let clear = layers.clearance.then(|| crate::map::ClearanceLayer::new(map, crate::map::DEFAULT_DECAY_CELLS));
     let mut pixels = Vec::with_capacity(w * h);
     for y in y0..y0 + h {
         for x in x0..x0 + w {
@@ -201,6 +210,8 @@ pub fn map_image_region(
             } else if let Some(p) = pher {
                 let v = ((p[i].max(1e-12).ln() - lo) / span) as f32;
                 lerp(FREE, heat(v), (v * 1.6).min(1.0))
+            } else if let Some(l) = &clear {
+                lerp(FREE, CLEARANCE, l.penalty((x as i32, y as i32)) as f32)
             } else {
                 FREE
             };
@@ -213,7 +224,7 @@ pub fn map_image_region(
 /// View and interaction state of the canvas.
 pub struct Canvas {
     texture: Option<egui::TextureHandle>,
-    texture_key: Option<(u64, u64, bool, bool, usize, usize)>,
+    texture_key: Option<(u64, u64, [bool; 3], usize, usize)>,
     /// The pheromone normalisation of the last full texture build.
     norm: (f64, f64),
     /// Screen points per cell.
@@ -311,8 +322,7 @@ impl Canvas {
         let key = (
             scene.texture_version,
             scene.pheromone.map_or(0, |p| p.1),
-            scene.layers.cspace,
-            scene.layers.pheromone,
+            [scene.layers.cspace, scene.layers.pheromone, scene.layers.clearance],
             w,
             h,
         );
@@ -643,6 +653,25 @@ mod tests {
 
     fn at(c: Cell) -> Pos2 {
         pos2(c.0 as f32 * 10.0, c.1 as f32 * 10.0)
+    }
+
+    #[test]
+    fn the_clearance_layer_shades_the_cells_near_obstacles() {
+        let mut map = GridMap::new(12, 12).expect("size");
+        for y in 0..12 {
+            map.set_obstacle((3, y), true);
+        }
+        let cs = CSpace::new(&map);
+        let plain = map_image(&map, &cs, &Layers::default(), None);
+        let layers = Layers { clearance: true, ..Layers::default() };
+        let shaded = map_image(&map, &cs, &layers, None);
+        let px = |img: &egui::ColorImage, x: usize| img.pixels[6 * 12 + x];
+        assert_eq!(px(&plain, 4), FREE);
+        assert_eq!(px(&shaded, 3), OBSTACLE);
+        // Beside the wall: the full shade; further out it fades towards the free colour.
+        assert_eq!(px(&shaded, 4), CLEARANCE);
+        let blue = |c: Color32| i32::from(c.b()) - i32::from(c.r());
+        assert!(blue(px(&shaded, 5)) > blue(px(&shaded, 7)) && blue(px(&shaded, 7)) >= blue(FREE));
     }
 
     #[test]

@@ -148,6 +148,9 @@ impl FilesPanel {
         ui.checkbox(&mut layers.best, "Best route").on_hover_text("The best route, bold (B)");
         ui.checkbox(&mut layers.optimal, "Optimal route").on_hover_text("The exact shortest route, dashed (O)");
         ui.checkbox(&mut layers.grid, "Grid").on_hover_text("Cell lines when zoomed in (G)");
+        ui.checkbox(&mut layers.clearance, "Clearance").on_hover_text(
+            "How close each free cell lies to an obstacle: the penalty the Clearance weight multiplies, darkest at the C-space border (L)",
+        );
     }
 
     /// The location bar: the current file, editable, with Open / Save buttons.

@@ -45,6 +45,7 @@ pub fn plain_key(key: Key) -> Option<Command> {
         Key::B => layer(Layer::Best),
         Key::O => layer(Layer::Optimal),
         Key::G => layer(Layer::Grid),
+        Key::L => layer(Layer::Clearance),
         _ => None,
     }
 }

@@ -98,6 +98,8 @@ pub const ESCAPE_AFTER: Limit = Limit::closed(0.0, 1e8, "steps");
 pub const BETA_DECAY: Limit = Limit::closed(0.0, 0.99, "");
 /// Share of the epochs without a better route that ends a run (`--patience`).
 pub const PATIENCE: Limit = Limit::closed(0.0, 1.0, "");
+/// Weight of the clearance term (`--clearance`).
+pub const CLEARANCE: Limit = Limit::closed(0.0, 100.0, "");
 /// ACS greedy probability (`--q0`).
 pub const Q0: Limit = Limit::closed(0.0, 1.0, "");
 /// ACS local evaporation (`--local-rho`).
@@ -181,7 +183,8 @@ parsers!(
     time_scale: TIME_SCALE as f64, sensor_range: SENSOR_RANGE as f64, noise: NOISE as f64,
     fault_rate: FAULT_RATE as f64, fault_duration: FAULT_DURATION as f64, threshold: THRESHOLD as f64,
     cell_cm: CELL_CM as f64, query_ms: QUERY_MS as f64, beta_decay: BETA_DECAY as f64, q0: Q0 as f64,
-    local_rho: LOCAL_RHO as f64, p_best: P_BEST as f64, patience: PATIENCE as f64;
+    local_rho: LOCAL_RHO as f64, p_best: P_BEST as f64, patience: PATIENCE as f64,
+    clearance: CLEARANCE as f64;
     ants: ANTS as usize, epochs: EPOCHS as usize, gamma: GAMMA as usize, max_steps: MAX_STEPS as usize,
     escape_after: ESCAPE_AFTER as usize, runs: RUNS as usize, restart_after: RESTART_AFTER as usize,
     local_search: LOCAL_SEARCH as usize, escape_scale: ESCAPE_SCALE as usize

@@ -195,6 +195,9 @@ pub struct AcoArgs {
     /// Backward ants.
     #[arg(long, value_name = "true|false", action = clap::ArgAction::Set, help = "Every second ant walks from the target to the start (not in the paper; on in the recommended settings).")]
     pub bidirectional: Option<bool>,
+    /// Clearance weight.
+    #[arg(long, value_parser = limits::clearance, help = limits::CLEARANCE.help("Weight of the clearance term (not in the paper; 0 = off): each step near an obstacle costs this × a penalty that is 1 at the C-space border and decays by e⁻¹ per cell further out, so routes keep away from walls where that costs little (docs/ENGINE.md)."))]
+    pub clearance: Option<f64>,
     /// When "all ants on one route" ends a run: same-route (the paper) or pheromone (converged field).
     #[arg(long, value_parser = choice::<Convergence>(["same-route", "pheromone"]))]
     pub convergence: Option<Convergence>,
@@ -401,7 +404,8 @@ impl AcoArgs {
              gamma => gamma, k => k, deposit => deposit, distance => distance, max_steps => max_steps,
              escape_after => escape_after, escape_scale => escape_scale, beta_decay => beta_decay, q0 => q0, local_rho => local_rho,
              p_best => p_best, restart_after => restart_after, local_search => local_search,
-             relink => relink, bidirectional => bidirectional, patience => patience, objective => objective, convergence => convergence);
+             relink => relink, bidirectional => bidirectional, patience => patience, objective => objective, convergence => convergence,
+             clearance => clearance);
         if self.epsilon.is_some() {
             p.acceptable_cost = self.epsilon;
         }
@@ -480,6 +484,9 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let d0 = map::distance(map.start(), map.target());
     let opt_cost = optimal.as_ref().map(|o| crate::fuzzy::PathCost::paper(params.k).evaluate(&o.path, d0));
     let gap = opt_len.map(|o| experiment::BesideOptimum::new(result.cost.length, o).gap_percent);
+    let layer = map::ClearanceLayer::new(&map, map::DEFAULT_DECAY_CELLS);
+    let tight = layer.tight_share(&result.path);
+    let opt_tight = optimal.as_ref().map(|o| layer.tight_share(&o.path));
     if a.json {
         let v = json!({
             "map": map.name(),
@@ -492,7 +499,10 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
             "length": result.cost.length,
             "effort": result.cost.effort,
             "fuzzy_weight": result.cost.fuzzy_weight,
+            "clearance": result.cost.clearance,
             "cost": result.cost.cost,
+            "tight_share": tight,
+            "optimal_tight_share": opt_tight,
             "epochs_run": result.epochs_run,
             "best_epoch": result.best_epoch,
             "stop": result.stop,
@@ -531,6 +541,16 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
             out,
             "  length {:.3}  effort {:.3}  fuzzy weight {:.3}  cost {:.3}",
             c.length, c.effort, c.fuzzy_weight, c.cost
+        )
+        .map_err(io)?;
+        if params.clearance > 0.0 {
+            writeln!(out, "  clearance term {:.3} (weight {})", c.clearance, params.clearance).map_err(io)?;
+        }
+        writeln!(
+            out,
+            "  {:.0}% of the route runs beside an obstacle or the edge{}",
+            100.0 * tight,
+            opt_tight.map_or(String::new(), |o| format!(" (the optimal route: {:.0}%)", 100.0 * o))
         )
         .map_err(io)?;
         writeln!(

@@ -161,7 +161,11 @@ pub struct CostParts {
     pub effort: f64,
     /// FIS weight in cells (the FIS output multiplied by `D0`).
     pub fuzzy_weight: f64,
-    /// `length + fuzzy_weight`.
+    /// The clearance term in cells (not in the paper): `Params::clearance` × the route's
+    /// [`crate::map::ClearanceLayer::route_penalty`]; 0 without it (and in older files).
+    #[serde(default)]
+    pub clearance: f64,
+    /// `length + fuzzy_weight + clearance`.
     pub cost: f64,
 }
 
@@ -174,7 +178,8 @@ impl CostParts {
         if weight == 0.0 {
             return self;
         }
-        CostParts { cost: self.cost + weight * penalty, ..self }
+        let added = weight * penalty;
+        CostParts { clearance: self.clearance + added, cost: self.cost + added, ..self }
     }
 }
 
@@ -251,7 +256,7 @@ impl PathCost {
         let scale = if d0.is_nan() { 1.0 } else { d0.max(1.0) };
         let w = self.tuned.evaluate(&[effort / scale, length / scale]);
         let fuzzy_weight = w * scale;
-        CostParts { length, effort, fuzzy_weight, cost: length + fuzzy_weight }
+        CostParts { length, effort, fuzzy_weight, clearance: 0.0, cost: length + fuzzy_weight }
     }
 }
 

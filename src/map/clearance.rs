@@ -71,6 +71,22 @@ impl ClearanceLayer {
         route.windows(2).map(|s| super::step_length(s[0], s[1]) * 0.5 * (self.penalty(s[0]) + self.penalty(s[1]))).sum()
     }
 
+    /// The share of a route's length that runs along the C-space border, where the robot just
+    /// fits beside an obstacle or the map's edge (steps whose both cells have penalty 1): how
+    /// much of it hugs the walls. 0 for a route without steps.
+    pub fn tight_share(&self, route: &[Cell]) -> f64 {
+        let total = super::route_length(route);
+        if total <= 0.0 {
+            return 0.0;
+        }
+        let tight: f64 = route
+            .windows(2)
+            .filter(|s| self.penalty(s[0]) >= 1.0 && self.penalty(s[1]) >= 1.0)
+            .map(|s| super::step_length(s[0], s[1]))
+            .sum();
+        (tight / total).max(0.0) // an empty sum is −0
+    }
+
     /// The smallest distance to an obstacle along a route, in cells (∞ for an empty route).
     pub fn min_distance(&self, route: &[Cell]) -> f64 {
         route.iter().map(|&c| self.distance(c)).fold(f64::INFINITY, f64::min)
@@ -102,6 +118,10 @@ mod tests {
         let far: Vec<Cell> = (0..10).map(|y| (12, y)).collect();
         assert!(l.route_penalty(&near) > l.route_penalty(&far));
         assert_eq!(l.min_distance(&far), 1.0); // (12, 0) lies on the top edge
+        assert_eq!(l.tight_share(&near), 1.0);
+        // Only the step from (12, 0) to (12, 1) runs along the edge.
+        assert!((l.tight_share(&far) - 1.0 / 9.0).abs() < 1e-12);
+        assert_eq!(l.tight_share(&far[..1]), 0.0);
     }
 
     #[test]
