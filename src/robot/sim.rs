@@ -154,7 +154,9 @@ pub struct SimStatus {
     pub retransmissions: u32,
     /// Lines it rejected.
     pub rejected: u64,
-    /// Times its body touched an obstacle of the world (the whiskers closed).
+    /// Times its body touched an obstacle of the world (the whiskers closed). One touch counts
+    /// once: pressing on against the same obstacle (a turn on the spot beside it) counts again only
+    /// after the body was clear of every obstacle.
     pub collisions: u32,
     /// Distance its body truly drove, cm.
     pub distance_cm: f64,
@@ -210,6 +212,8 @@ pub struct SimRobot {
     last_request_sim: f64,
     sim_t: f64,
     reached_count: u16,
+    /// The body touched an obstacle and has not been clear of every obstacle since.
+    touching: bool,
     one_shot_done: bool,
     silent_until: Option<Instant>,
     handle: SimHandle,
@@ -250,6 +254,7 @@ impl SimRobot {
             last_request_sim: f64::NEG_INFINITY,
             sim_t: 0.0,
             reached_count: 0,
+            touching: false,
             one_shot_done: false,
             silent_until: None,
             handle,

@@ -129,10 +129,12 @@ impl SimRobot {
         integrate(&mut self.truth, tl, tr);
         if self.body_blocked(self.truth.x, self.truth.y) {
             // Whiskers: contact. Back to where it was and report the contact point.
-            if let Ok(mut s) = self.handle.status.lock() {
+            let new_touch = !self.touching;
+            self.touching = true;
+            if new_touch && let Ok(mut s) = self.handle.status.lock() {
                 s.collisions += 1;
             }
-            if self.cfg.verbose {
+            if new_touch && self.cfg.verbose {
                 eprintln!(
                     "sim-robot: collision: the body touched an obstacle at ({:.0}, {:.0}) cm",
                     self.truth.x, self.truth.y
@@ -151,8 +153,16 @@ impl SimRobot {
             self.events.push_back(FromRobot::Obstacle { x_cm: x.round() as i32, y_cm: y.round() as i32 });
             self.go = false;
             self.state = RobotState::Waiting;
-        } else if let Ok(mut s) = self.handle.status.lock() {
-            s.distance_cm += (self.truth.x - before.x).hypot(self.truth.y - before.y);
+        } else {
+            let body = self.cfg.body_radius_cm;
+            if self.touching
+                && self.nearest_obstacle(self.truth.x, self.truth.y, body).is_none_or(|(_, d, _)| d >= body)
+            {
+                self.touching = false;
+            }
+            if let Ok(mut s) = self.handle.status.lock() {
+                s.distance_cm += (self.truth.x - before.x).hypot(self.truth.y - before.y);
+            }
         }
     }
 
@@ -160,7 +170,6 @@ impl SimRobot {
     /// an obstacle? On a hit, stops and queues an `OBST` for every obstacle cell its IR fan (±45°,
     /// the range counted from the body's edge) sees.
     pub(super) fn sense_ahead(&mut self, bearing: f64, dist: f64) -> bool {
-        let body = self.cfg.body_radius_cm;
         let range = self.cfg.sensor_range_cm;
         // Samples half a contact grace apart: a line that cuts an obstacle's corner deeper than
         // the grace and a tenth of a mm more meets a sample (with 1 cm samples, lines that cut a
@@ -168,10 +177,18 @@ impl SimRobot {
         let step = self.grace() / 2.0;
         // At least the last cm before a waypoint is driven too.
         let look = dist.min(range).max(1.0f64.min(self.cfg.world.cell_size_cm() / 4.0));
+        // A hit: the body would touch an obstacle at all, and deeper than it does now (so a body
+        // already touching, within the grace, may drive or turn away); or it would go in deeper
+        // than the grace (a collision). The grace is left for the wheels' jitter.
+        let body = self.cfg.body_radius_cm;
+        let depth =
+            |r: &Self, x: f64, y: f64| r.nearest_obstacle(x, y, body).map_or(0.0, |(_, d, _)| (body - d).max(0.0));
+        let here = depth(self, self.truth.x, self.truth.y);
         let mut s = step;
         let mut hit = false;
         while s <= look {
-            if self.body_blocked(self.truth.x + s * bearing.cos(), self.truth.y + s * bearing.sin()) {
+            let d = depth(self, self.truth.x + s * bearing.cos(), self.truth.y + s * bearing.sin());
+            if d > self.grace() || (d > 0.0 && d > here + 0.01) {
                 hit = true;
                 break;
             }
