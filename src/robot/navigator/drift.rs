@@ -10,7 +10,7 @@ use crate::robot::protocol::ToRobot;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// How often a navigation may forget reported obstacles that sealed every route.
-const MAX_FORGET_ROUNDS: usize = 12;
+const MAX_FORGET_ROUNDS: usize = 40;
 
 impl Navigator {
     /// The robot's cell, or the nearest cell it may stand on (within 3 cells).
