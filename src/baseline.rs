@@ -68,6 +68,38 @@ pub fn optimal(cs: &CSpace, start: Cell, target: Cell) -> Option<Optimal> {
     Some(Optimal { path, length })
 }
 
+/// The route of least clearance-weighted length from `start` to `target` (the cost the colony
+/// minimises with `Params::clearance` = `weight`): every step of length `l` from `a` to `b` costs
+/// `l · (1 + weight · (p(a) + p(b)) / 2)`, `p` the [`crate::map::ClearanceLayer::penalty`]. A*
+/// with the octile distance (a lower bound, the penalty is never negative), fixed-point costs;
+/// `length` is the route's plain length. Weight 0 is [`optimal`]. `None` as for [`optimal`].
+pub fn optimal_with_clearance(
+    cs: &CSpace,
+    layer: &crate::map::ClearanceLayer,
+    weight: f64,
+    start: Cell,
+    target: Cell,
+) -> Option<Optimal> {
+    if weight <= 0.0 || !weight.is_finite() {
+        return optimal(cs, start, target);
+    }
+    if !cs.is_free(start) || !cs.is_free(target) {
+        return None;
+    }
+    let step = |a: Cell, b: Cell, base: u64| -> u64 {
+        let f = 1.0 + weight * 0.5 * (layer.penalty(a) + layer.penalty(b));
+        (base as f64 * f).round() as u64
+    };
+    let (path, _) = astar(
+        &start,
+        |&c| successors(cs, c).map(move |(n, base)| (n, step(c, n, base))),
+        |&c| octile_fixed(c, target),
+        |&c| c == target,
+    )?;
+    let length = path_length(&path);
+    Some(Optimal { path, length })
+}
+
 /// The cells reachable from `start` in the configuration space (a flood fill), row-major.
 pub fn reachable(cs: &CSpace, start: Cell) -> Vec<bool> {
     let mut seen = vec![false; cs.width() * cs.height()];

@@ -80,6 +80,15 @@ fn a_weight_keeps_the_route_off_the_walls_at_a_small_price() {
                     assert!((len - r.cost.length).abs() < 1e-9);
                     assert!(len <= 1.15 * optimum, "{name} r {radius} seed {seed}: {len} against {optimum}");
                 }
+                // The exact optimum of the weighted length bounds the colony from below, and is
+                // no worse than the shortest route judged the same way.
+                let best = acotc::baseline::optimal_with_clearance(&cs, &layer, 1.0, map.start(), map.target())
+                    .expect("reachable");
+                let weighted = |p: &[acotc::map::Cell]| acotc::map::route_length(p) + layer.route_penalty(p);
+                let shortest = acotc::baseline::optimal(&cs, map.start(), map.target()).expect("reachable");
+                assert!(cs.route_length(&best.path).is_ok());
+                assert!(weighted(&best.path) <= weighted(&shortest.path) + 1e-6);
+                assert!(kept.cost.length + kept.cost.clearance >= weighted(&best.path) - 1e-6, "{name} seed {seed}");
                 let expected = layer.route_penalty(&kept.path);
                 assert!((kept.cost.clearance - expected).abs() < 1e-6, "{} against {expected}", kept.cost.clearance);
                 tight0 += layer.tight_share(&plain.path);
@@ -136,6 +145,9 @@ fn the_run_command_takes_a_clearance_weight() {
     let share = |v: &serde_json::Value| v["tight_share"].as_f64().expect("number");
     assert!(share(&kept) < share(&plain), "{} against {}", share(&kept), share(&plain));
     assert!(plain["optimal_tight_share"].as_f64().is_some());
+    assert!(plain["weighted_gap_percent"].is_null());
+    let gap = kept["weighted_gap_percent"].as_f64().expect("a weighted optimum");
+    assert!(gap >= -1e-6, "the colony beat the exact optimum: {gap}");
     for bad in ["-1", "nan", "101"] {
         let out = std::process::Command::new(exe)
             .args(["run", map.to_str().expect("utf-8"), &format!("--clearance={bad}")])

@@ -487,6 +487,15 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let layer = map::ClearanceLayer::new(&map, map::DEFAULT_DECAY_CELLS);
     let tight = layer.tight_share(&result.path);
     let opt_tight = optimal.as_ref().map(|o| layer.tight_share(&o.path));
+    // With a clearance weight, the exact optimum of the cost the colony minimises too.
+    let weighted = (params.clearance > 0.0)
+        .then(|| {
+            baseline::optimal_with_clearance(&CSpace::new(&map), &layer, params.clearance, map.start(), map.target())
+        })
+        .flatten()
+        .map(|o| o.length + params.clearance * layer.route_penalty(&o.path));
+    let ours_weighted = result.cost.length + result.cost.clearance;
+    let weighted_gap = weighted.map(|w| 100.0 * (ours_weighted / w - 1.0));
     if a.json {
         let v = json!({
             "map": map.name(),
@@ -503,6 +512,9 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
             "cost": result.cost.cost,
             "tight_share": tight,
             "optimal_tight_share": opt_tight,
+            "weighted_length": ours_weighted,
+            "optimal_weighted_length": weighted,
+            "weighted_gap_percent": weighted_gap,
             "epochs_run": result.epochs_run,
             "best_epoch": result.best_epoch,
             "stop": result.stop,
@@ -545,6 +557,10 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
         .map_err(io)?;
         if params.clearance > 0.0 {
             writeln!(out, "  clearance term {:.3} (weight {})", c.clearance, params.clearance).map_err(io)?;
+            if let (Some(w), Some(g)) = (weighted, weighted_gap) {
+                writeln!(out, "  length + clearance {ours_weighted:.3}; the least possible {w:.3}, gap {g:.2}%")
+                    .map_err(io)?;
+            }
         }
         writeln!(
             out,
