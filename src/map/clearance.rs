@@ -119,8 +119,11 @@ mod tests {
         assert!(l.route_penalty(&near) > l.route_penalty(&far));
         assert_eq!(l.min_distance(&far), 1.0); // (12, 0) lies on the top edge
         assert_eq!(l.tight_share(&near), 1.0);
-        // Only the step from (12, 0) to (12, 1) runs along the edge.
-        assert!((l.tight_share(&far) - 1.0 / 9.0).abs() < 1e-12);
+        // A step counts when both its cells lie at the border: only the first one here runs
+        // along the top edge.
+        assert_eq!(l.tight_share(&far), 0.0);
+        let mixed = [(13, 0), (12, 0), (12, 1), (12, 2)];
+        assert!((l.tight_share(&mixed) - 1.0 / 3.0).abs() < 1e-12);
         assert_eq!(l.tight_share(&far[..1]), 0.0);
     }
 
