@@ -12,7 +12,7 @@
 # Environment: ACOTC_AUTORUN (exp1 exp2 exp3a exp3b exp3c), WAIT (seconds before the capture, 10),
 # SIZE (1280x800), DISPLAY_NUM (99), CARGO_TARGET_DIR (target); the app also reads the start-up hooks
 # of src/app/startup.rs: ACOTC_MAP=FILE, ACOTC_HEATMAP=1, ACOTC_TAB=convergence|fuzzy|experiments|robot,
-# ACOTC_PLAY=1 (animate the ants after the run), ACOTC_BATCH=N (an N-run batch of the paper's statistics),
+# ACOTC_CLEARANCE_LAYER=1 (the clearance layer on), ACOTC_PLAY=1 (animate the ants after the run), ACOTC_BATCH=N (an N-run batch of the paper's statistics),
 # ACOTC_COMPARE=N (the four colonies side by side, N runs each),
 # ACOTC_AUTONAV=sim (a simulated Mode II navigation with a hidden obstacle on the way; ACOTC_NAV_SPEED,
 # default 4× real time) and ACOTC_FRAME_LOG=1 (frame statistics on stderr, printed after the capture).

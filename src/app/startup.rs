@@ -7,6 +7,7 @@
 //! | `ACOTC_MAP=FILE` | open that map |
 //! | `ACOTC_TAB=convergence\|fuzzy\|experiments\|robot` | show that tab |
 //! | `ACOTC_HEATMAP=1` | turn the pheromone layer on |
+//! | `ACOTC_CLEARANCE_LAYER=1` | turn the clearance layer on |
 //! | `ACOTC_AUTORUN=exp1\|exp2\|exp3a\|exp3b\|exp3c` | load that preset and run it |
 //! | `ACOTC_PLAY=1` | animate the ants once the run ends |
 //! | `ACOTC_BATCH=N` | run an N-run SACO vs SACOdm batch (shows the Experiments tab) |
@@ -43,6 +44,9 @@ pub fn commands(var: impl Fn(&str) -> Option<String>) -> Vec<Command> {
     cmds.extend(tab.map(|t| ViewCommand::Tab(t).into()));
     if var("ACOTC_HEATMAP").is_some() {
         cmds.push(ViewCommand::SetLayer(Layer::Pheromone, true).into());
+    }
+    if var("ACOTC_CLEARANCE_LAYER").is_some() {
+        cmds.push(ViewCommand::SetLayer(Layer::Clearance, true).into());
     }
     if let Some(p) = var("ACOTC_AUTORUN").and_then(|name| Preset::ALL.into_iter().find(|p| p.name() == name)) {
         cmds.push(PlanCommand::Preset(p).into());
@@ -90,12 +94,18 @@ mod tests {
 
     #[test]
     fn the_map_opens_before_the_run_it_is_for() {
-        let cmds = with(&[("ACOTC_AUTORUN", "exp3b"), ("ACOTC_MAP", "maps/a.map"), ("ACOTC_HEATMAP", "1")]);
+        let cmds = with(&[
+            ("ACOTC_AUTORUN", "exp3b"),
+            ("ACOTC_MAP", "maps/a.map"),
+            ("ACOTC_HEATMAP", "1"),
+            ("ACOTC_CLEARANCE_LAYER", "1"),
+        ]);
         assert_eq!(
             cmds,
             vec![
                 Command::File(FileCommand::Open("maps/a.map".into())),
                 Command::View(ViewCommand::SetLayer(Layer::Pheromone, true)),
+                Command::View(ViewCommand::SetLayer(Layer::Clearance, true)),
                 Command::Plan(PlanCommand::Preset(Preset::Exp3b)),
                 Command::Plan(PlanCommand::Run),
             ]
