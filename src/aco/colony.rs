@@ -187,7 +187,7 @@ impl Colony {
     /// [`crate::map::ClearanceLayer::route_penalty`] sums).
     #[inline]
     pub(super) fn step_cost(&self, a: usize, b: usize, len: f64) -> f64 {
-        if self.clear.is_empty() { len } else { len * (1.0 + 0.5 * (self.clear[a] + self.clear[b])) }
+        weighted_step(&self.clear, a, b, len)
     }
 
     /// A route's cost parts: its length and Effort through the FIS, and the clearance term.
@@ -516,6 +516,13 @@ struct HeurCache {
     version: u32,
     target: Option<Cell>,
     beta: f64,
+}
+
+/// [`Colony::step_cost`] over a clearance cost per cell (`clear`, empty for none), for callers
+/// that hold other parts of the colony mutably.
+#[inline]
+pub(super) fn weighted_step(clear: &[f64], a: usize, b: usize, len: f64) -> f64 {
+    if clear.is_empty() { len } else { len * (1.0 + 0.5 * (clear[a] + clear[b])) }
 }
 
 /// `t^a`, with the common exponents exact and fast.

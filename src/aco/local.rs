@@ -178,11 +178,7 @@ impl Colony {
                 if !inside || sc.closed[j] == stamp {
                     continue;
                 }
-                let nd = g + if self.clear.is_empty() {
-                    step_len(d)
-                } else {
-                    step_len(d) * (1.0 + 0.5 * (self.clear[iu] + self.clear[j]))
-                };
+                let nd = g + super::colony::weighted_step(&self.clear, iu, j, step_len(d));
                 if sc.seen[j] != stamp || nd + 1e-12 < sc.dist[j] {
                     sc.seen[j] = stamp;
                     sc.dist[j] = nd;

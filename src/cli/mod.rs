@@ -459,7 +459,8 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let map = a.map.load()?;
     let params = a.aco.params();
     let t0 = Instant::now();
-    let optimal = baseline::optimal(&CSpace::new(&map), map.start(), map.target());
+    let cs = CSpace::new(&map);
+    let optimal = baseline::optimal(&cs, map.start(), map.target());
     let optimal_ms = t0.elapsed().as_secs_f64() * 1e3;
     struct Lines(bool);
     impl aco::Observer for Lines {
@@ -489,9 +490,7 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let opt_tight = optimal.as_ref().map(|o| layer.tight_share(&o.path));
     // With a clearance weight, the exact optimum of the cost the colony minimises too.
     let weighted = (params.clearance > 0.0)
-        .then(|| {
-            baseline::optimal_with_clearance(&CSpace::new(&map), &layer, params.clearance, map.start(), map.target())
-        })
+        .then(|| baseline::optimal_with_clearance(&cs, &layer, params.clearance, map.start(), map.target()))
         .flatten()
         .map(|o| o.length + params.clearance * layer.route_penalty(&o.path));
     let ours_weighted = result.cost.length + result.cost.clearance;
