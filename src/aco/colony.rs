@@ -200,7 +200,7 @@ impl Colony {
             .windows(2)
             .zip(cells.windows(2))
             .map(|(i, c)| {
-                0.5 * (self.clear[i[0] as usize] + self.clear[i[1] as usize]) * crate::map::step_length(c[0], c[1])
+                clearance_part(&self.clear, i[0] as usize, i[1] as usize, crate::map::step_length(c[0], c[1]))
             })
             .sum();
         parts.with_clearance(1.0, extra)
@@ -522,7 +522,14 @@ struct HeurCache {
 /// that hold other parts of the colony mutably.
 #[inline]
 pub(super) fn weighted_step(clear: &[f64], a: usize, b: usize, len: f64) -> f64 {
-    if clear.is_empty() { len } else { len * (1.0 + 0.5 * (clear[a] + clear[b])) }
+    if clear.is_empty() { len } else { len + clearance_part(clear, a, b, len) }
+}
+
+/// The clearance term of one step, `len` × the mean clearance cost of its two cells (`clear`
+/// must not be empty).
+#[inline]
+fn clearance_part(clear: &[f64], a: usize, b: usize, len: f64) -> f64 {
+    len * 0.5 * (clear[a] + clear[b])
 }
 
 /// `t^a`, with the common exponents exact and fast.

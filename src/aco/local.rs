@@ -251,7 +251,8 @@ impl Colony {
                     if self.clear.is_empty() {
                         return true;
                     }
-                    let cost = self.route_len(&[&[path[i]], line].concat());
+                    let first = line.first().map_or(0.0, |&c| self.route_len(&[path[i], c]));
+                    let cost = first + self.route_len(line);
                     if equal { cost <= along + 1e-9 } else { cost + 1e-9 < along }
                 };
                 if (self.octile_stretch(a, b, true, &mut line) && takes(&line))

@@ -305,7 +305,7 @@ impl RunPanel {
                     ui.label("Clearance").on_hover_text(
                         "Weight of the clearance term (not in the paper; 0 = off): a step near an obstacle costs this × the penalty of the Clearance layer more, so routes keep off the walls where that costs little",
                     );
-                    ui.add(egui::Slider::new(&mut params.clearance, 0.0..=5.0).step_by(0.1));
+                    ui.add(egui::DragValue::new(&mut params.clearance).range(0.0..=100.0).speed(0.05));
                     ui.end_row();
                     ui.label("Max steps").on_hover_text("Step budget per ant; 0 = automatic");
                     ui.add(egui::DragValue::new(&mut params.max_steps).range(0..=100_000_000));

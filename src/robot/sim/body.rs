@@ -22,10 +22,15 @@ impl SimRobot {
         self.nearest_obstacle(x, y, 0.0).is_some_and(|(_, d, _)| d < -self.grace())
     }
 
+    /// How far the body centred on (x, y) overlaps the nearest obstacle cell, cm (0 when clear).
+    pub(super) fn body_depth(&self, x: f64, y: f64) -> f64 {
+        let body = self.cfg.body_radius_cm;
+        self.nearest_obstacle(x, y, body).map_or(0.0, |(_, d, _)| (body - d).max(0.0))
+    }
+
     /// True when the body centred on (x, y) overlaps an obstacle cell by more than the grace.
     pub(super) fn body_blocked(&self, x: f64, y: f64) -> bool {
-        self.nearest_obstacle(x, y, self.cfg.body_radius_cm)
-            .is_some_and(|(_, d, _)| d < self.cfg.body_radius_cm - self.grace())
+        self.body_depth(x, y) > self.grace()
     }
 
     /// How deep (x, y), inside the obstacle cell `g`, lies in the obstacle: the distance to the
@@ -154,10 +159,7 @@ impl SimRobot {
             self.go = false;
             self.state = RobotState::Waiting;
         } else {
-            let body = self.cfg.body_radius_cm;
-            if self.touching
-                && self.nearest_obstacle(self.truth.x, self.truth.y, body).is_none_or(|(_, d, _)| d >= body)
-            {
+            if self.touching && self.body_depth(self.truth.x, self.truth.y) <= 0.0 {
                 self.touching = false;
             }
             if let Ok(mut s) = self.handle.status.lock() {
@@ -170,7 +172,7 @@ impl SimRobot {
     /// an obstacle? On a hit, stops and queues an `OBST` for every obstacle cell its IR fan (±45°,
     /// the range counted from the body's edge) sees.
     pub(super) fn sense_ahead(&mut self, bearing: f64, dist: f64) -> bool {
-        let range = self.cfg.sensor_range_cm;
+        let (body, range) = (self.cfg.body_radius_cm, self.cfg.sensor_range_cm);
         // Samples half a contact grace apart: a line that cuts an obstacle's corner deeper than
         // the grace and a tenth of a mm more meets a sample (with 1 cm samples, lines that cut a
         // corner half a cm deep were missed, and the body touched corners it had not seen).
@@ -180,14 +182,11 @@ impl SimRobot {
         // A hit: the body would touch an obstacle at all, and deeper than it does now (so a body
         // already touching, within the grace, may drive or turn away); or it would go in deeper
         // than the grace (a collision). The grace is left for the wheels' jitter.
-        let body = self.cfg.body_radius_cm;
-        let depth =
-            |r: &Self, x: f64, y: f64| r.nearest_obstacle(x, y, body).map_or(0.0, |(_, d, _)| (body - d).max(0.0));
-        let here = depth(self, self.truth.x, self.truth.y);
+        let here = self.body_depth(self.truth.x, self.truth.y);
         let mut s = step;
         let mut hit = false;
         while s <= look {
-            let d = depth(self, self.truth.x + s * bearing.cos(), self.truth.y + s * bearing.sin());
+            let d = self.body_depth(self.truth.x + s * bearing.cos(), self.truth.y + s * bearing.sin());
             if d > self.grace() || (d > 0.0 && d > here + 0.01) {
                 hit = true;
                 break;
@@ -289,7 +288,7 @@ mod tests {
         // A point robot beside one obstacle cell, (5, 5) on 4 cm cells, looking along many lines
         // that pass by or clip its corners: when the look-ahead sees nothing, no point of the line
         // (every 0.01 cm, within the sensor range) lies deeper in the obstacle than the grace and
-        // half a sample. With 1 cm samples, lines that cut a corner 0.3 cm deep were missed.
+        // half a sample. With 1 cm samples, lines that cut a corner 0.5 cm deep were missed.
         let mut world = GridMap::new(10, 10).expect("valid size");
         world.set_obstacle((5, 5), true);
         let mut missed = Vec::new();
