@@ -186,6 +186,69 @@ pub fn match_scan(map: &GridMap, pts: &[[f64; 2]], pivot: [f64; 2], bound: (f64,
     (clear && free && k.shift_cm() + k.dtheta.abs() > 0.0).then_some(k)
 }
 
+/// A correction from readings too few for [`match_scan`]: the ones that would take the target
+/// away. The target is free by definition, and the map's edge is the one wall known for certain
+/// (nothing hidden lies beyond it); a reading inside the map whose cell would put the target
+/// within the robot's C-space radius (`radius`, cells), and that lies within 1.5 times the
+/// plausible shift (`bound.0`, cm) of the edge, is the edge seen from a pose estimate that is off along the
+/// edge's normal. Returns the shift that lays every such reading onto its edge (one per axis;
+/// `None` when they disagree by more than half a cell, when a shift exceeds the bound, or when the
+/// robot would not stand on a free cell after it). `pts` and `pivot` are in the odometry frame, cm.
+pub fn edge_snap(
+    map: &GridMap,
+    pts: &[[f64; 2]],
+    pivot: [f64; 2],
+    bound: (f64, f64),
+    target: Cell,
+    radius: f64,
+) -> Option<Correction> {
+    let s = map.cell_size_cm();
+    let (w, h) = (map.width() as f64 * s, map.height() as f64 * s);
+    // A reading lies on a face; its cell is a little further along the line of sight.
+    let cell_behind = |p: [f64; 2]| {
+        let (dx, dy) = (p[0] - pivot[0], p[1] - pivot[1]);
+        let d = dx.hypot(dy).max(1e-9);
+        cell_of_cm(p[0] + 0.25 * s * dx / d, p[1] + 0.25 * s * dy / d, s)
+    };
+    // (A reading on the target cell itself is not filed, so it takes nothing away.)
+    let seals = |c: Cell| {
+        map.contains(c)
+            && c != target
+            && f64::from((c.0 - target.0).pow(2) + (c.1 - target.1).pow(2)) <= radius * radius + 1e-9
+    };
+    // The edge is certain and the shift one-dimensional: half as much again as the plausible
+    // error of a 2-D match (the error along a straight drive grows faster than the bound's
+    // linear rule once the heading is off).
+    let reach = (1.5 * bound.0).min(MAX_SHIFT_CM);
+    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    for &p in pts.iter().filter(|&&p| seals(cell_behind(p))) {
+        // The nearest edge and the shift that puts the reading on it.
+        let edges =
+            [(p[0], -p[0], true), (w - p[0], w - p[0], true), (p[1], -p[1], false), (h - p[1], h - p[1], false)];
+        let (dist, shift, along_x) = edges.into_iter().min_by(|a, b| a.0.total_cmp(&b.0))?;
+        if dist > reach {
+            return None;
+        }
+        if along_x { xs.push(shift) } else { ys.push(shift) }
+    }
+    let agree = |v: &[f64]| -> Option<f64> {
+        let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| (l.min(x), h.max(x)));
+        if v.is_empty() {
+            Some(0.0)
+        } else if hi - lo <= s / 2.0 {
+            Some(v.iter().sum::<f64>() / v.len() as f64)
+        } else {
+            None
+        }
+    };
+    let (dx, dy) = (agree(&xs)?, agree(&ys)?);
+    let n = xs.len() + ys.len();
+    let k = Correction { dx, dy, dtheta: 0.0, pivot, matched: n, points: pts.len() };
+    let robot = cell_of_cm(pivot[0] + dx, pivot[1] + dy, s);
+    let free = map.contains(robot) && !map.is_obstacle(robot);
+    (n > 0 && free && k.shift_cm() > 0.0 && k.shift_cm() <= reach).then_some(k)
+}
+
 /// The reported obstacles to take off the map so that a route exists again: when the obstacles
 /// a drifting robot reported seal every route, some of them were misplaced by its pose error.
 ///
@@ -335,6 +398,31 @@ mod tests {
         let seen: Vec<[f64; 2]> = (0..5).map(|i| [60.0 + 3.0 * f64::from(i), edge - 8.0 + 0.3]).collect();
         let k = match_scan(&map, &seen, [66.0, edge - 20.0], (MAX_SHIFT_CM, MAX_TURN_DEG)).expect("a correction");
         assert!((k.dy - 8.0).abs() < 1.0 && k.dx.abs() < 1.5, "{k:?}");
+    }
+
+    #[test]
+    fn one_reading_that_would_take_the_target_away_is_the_edge_seen_from_a_pose_off() {
+        // Experiment 4's end: 40 × 40 cells of 5 cm, the target (36, 36) 17.5 cm from the top
+        // edge (y = 200 cm), a robot of C-space radius 2.5 cells. Its estimate is 16 cm short of
+        // where it stands, so the edge it sees comes back at y = 184, on cell (36, 36 + 1).
+        let mut map = GridMap::new(40, 40).expect("valid size");
+        map.set_cell_size_cm(5.0).expect("valid cell size");
+        let (target, radius) = ((36, 36), 2.5);
+        let (pivot, seen) = ([179.0, 161.0], [[183.0, 184.0]]);
+        let bound = (15.7, 7.5);
+        assert_eq!(match_scan(&map, &seen, pivot, bound), None, "one reading is too few to match");
+        let k = edge_snap(&map, &seen, pivot, bound, target, radius).expect("a snap onto the edge");
+        assert!(k.dx.abs() < 1e-9 && (k.dy - 16.0).abs() < 1e-9 && k.dtheta == 0.0, "{k:?}");
+        assert_eq!(k.apply(seen[0])[1], 200.0);
+        // The same reading away from the target is a new obstacle, not a pose error.
+        assert_eq!(edge_snap(&map, &seen, pivot, bound, (20, 20), radius), None);
+        // A point robot: a reading on the target cell is not filed, so nothing is taken away.
+        assert_eq!(edge_snap(&map, &[[183.0, 183.0]], pivot, bound, target, 0.0), None);
+        // Further from the edge than the plausible error allows (1.5 × 8 cm < 16 cm): no snap.
+        assert_eq!(edge_snap(&map, &seen, pivot, (8.0, 4.0), target, radius), None);
+        // Readings that disagree about the shift by more than half a cell: no snap.
+        let torn = [[183.0, 184.0], [178.0, 190.0]];
+        assert_eq!(edge_snap(&map, &torn, pivot, bound, target, radius), None);
     }
 
     #[test]
