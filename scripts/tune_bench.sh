@@ -6,6 +6,7 @@
 # prints a Markdown table. docs/BENCHMARKS.md, "Automatic parameter choice (issue 11)".
 #
 #   scripts/tune_bench.sh            # BIN=target/release/acotc TRIALS=40 QUERIES=30 JOBS=2
+#   ROOMS=96 MAZE=81 scripts/tune_bench.sh   # bigger maps of the same families (default 48 and 41)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BIN:-target/release/acotc}
@@ -13,15 +14,17 @@ TRIALS=${TRIALS:-40}
 QUERIES=${QUERIES:-30}
 JOBS=${JOBS:-2}
 SEED=${SEED:-1}
+ROOMS=${ROOMS:-48}
+MAZE=${MAZE:-41}
 OUT=${OUT:-$(mktemp -d /tmp/tune_bench.XXXXXX)}
 mkdir -p "$OUT"
 
-python3 - "$OUT" "$QUERIES" <<'PY'
+python3 - "$OUT" "$QUERIES" "$ROOMS" "$MAZE" <<'PY'
 import os, random, sys
 sys.path.insert(0, "scripts")
 import make_trap_maps as mk
 
-out, queries = sys.argv[1], int(sys.argv[2])
+out, queries, rooms_w, maze_w = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
 
 def maze(w, h, cell, seed):
     """A depth-first maze: corridors `cell` wide, walls one cell thick, some walls opened (loops)."""
@@ -64,8 +67,8 @@ def maze(w, h, cell, seed):
     return g
 
 families = {
-    "rooms": lambda s: mk.rooms(48, 48, 8, 2, s),
-    "mazes": lambda s: maze(41, 41, 1, s),
+    "rooms": lambda s: mk.rooms(rooms_w, rooms_w, 8, 2, s),
+    "mazes": lambda s: maze(maze_w, maze_w, 1, s),
 }
 for fam, make in families.items():
     for split, seeds in (("train", (101, 102, 103)), ("held", (201, 202, 203))):
