@@ -60,19 +60,21 @@ rect(g, 42, 42, 42, 49)
 save("unreachable50", g)
 
 # Mode II under drift (issue 10): worlds driven with free50 planned (every obstacle hidden).
-# Rooms: walls at x = 16, x = 33 and y = 25, doors two cells wide.
-g = empty()
-rect(g, 16, 0, 16, 49)
-rect(g, 33, 0, 33, 49)
-rect(g, 0, 25, 49, 25)
-for x, y, vertical in [(16, 10, True), (16, 38, True), (33, 12, True), (33, 40, True),
-                       (8, 25, False), (25, 25, False), (42, 25, False)]:
-    for i in range(2):
-        if vertical:
-            g[y + i][x] = False
-        else:
-            g[y][x + i] = False
-save("rooms50", g)
+# Rooms: walls at x = 16, x = 33 and y = 25, doors two cells wide (rooms50_wide: three, so that a
+# robot of C-space radius 1.5 passes them on one cell).
+for name, door in [("rooms50", 2), ("rooms50_wide", 3)]:
+    g = empty()
+    rect(g, 16, 0, 16, 49)
+    rect(g, 33, 0, 33, 49)
+    rect(g, 0, 25, 49, 25)
+    for x, y, vertical in [(16, 10, True), (16, 38, True), (33, 12, True), (33, 40, True),
+                           (8, 25, False), (25, 25, False), (42, 25, False)]:
+        for i in range(door):
+            if vertical:
+                g[y + i][x] = False
+            else:
+                g[y][x + i] = False
+    save(name, g)
 
 # A trap: an L of walls facing the start, between it and the target.
 g = empty()
