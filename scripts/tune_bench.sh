@@ -7,6 +7,9 @@
 #
 #   scripts/tune_bench.sh            # BIN=target/release/acotc TRIALS=40 QUERIES=30 JOBS=2
 #   ROOMS=96 MAZE=81 scripts/tune_bench.sh   # bigger maps of the same families (default 48 and 41)
+#   BUDGET=3 scripts/tune_bench.sh           # a budget of 3 × the defaults' own time (default 1)
+#   HELD_SEEDS=3 scripts/tune_bench.sh       # the held-out maps run with 3 colony seeds (S, S+1000, S+2000)
+#   REUSE=1 OUT=DIR scripts/tune_bench.sh    # keep DIR's tuned files, only run the held-out maps again
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BIN:-target/release/acotc}
@@ -16,6 +19,8 @@ JOBS=${JOBS:-2}
 SEED=${SEED:-1}
 ROOMS=${ROOMS:-48}
 MAZE=${MAZE:-41}
+BUDGET=${BUDGET:-1}
+HELD_SEEDS=${HELD_SEEDS:-1}
 OUT=${OUT:-$(mktemp -d /tmp/tune_bench.XXXXXX)}
 mkdir -p "$OUT"
 
@@ -83,19 +88,25 @@ printf '{"format": "acotc-params", "version": 1, "params": {}}\n' > "$OUT/defaul
 
 for fam in rooms mazes; do
   # Budget: the defaults' own mean time per query on the training maps, measured in the same run.
-  "$BIN" tune "$OUT/$fam/train" --trials "$TRIALS" --budget-defaults 1 --seed "$SEED" --jobs "$JOBS" --out "$OUT/$fam.json" --json --quiet > "$OUT/$fam.tune.json"
+  if [ -z "${REUSE:-}" ] || [ ! -s "$OUT/$fam.tune.json" ]; then
+    "$BIN" tune "$OUT/$fam/train" --trials "$TRIALS" --budget-defaults "$BUDGET" --seed "$SEED" --jobs "$JOBS" --out "$OUT/$fam.json" --json --quiet > "$OUT/$fam.tune.json"
+  fi
   echo "$fam: $TRIALS trials, budget $(python3 -c 'import json,sys; print(round(json.load(open(sys.argv[1]))["budget_ms"], 3))' "$OUT/$fam.tune.json") ms per query" >&2
+  rm -f "$OUT/$fam".*.scen.json
   for f in "$OUT/$fam/held"/*.scen; do
     b=$(basename "$f" .map.scen)
-    "$BIN" scen "$f" --params "$OUT/defaults.json" --seed "$SEED" --jobs "$JOBS" --json --quiet > "$OUT/$fam.$b.defaults.scen.json"
-    "$BIN" scen "$f" --params "$OUT/$fam.json" --seed "$SEED" --jobs "$JOBS" --json --quiet > "$OUT/$fam.$b.tuned.scen.json"
+    for k in $(seq 0 $((HELD_SEEDS - 1))); do
+      s=$((SEED + 1000 * k))
+      "$BIN" scen "$f" --params "$OUT/defaults.json" --seed "$s" --jobs "$JOBS" --json --quiet > "$OUT/$fam.$b.defaults.s$k.scen.json"
+      "$BIN" scen "$f" --params "$OUT/$fam.json" --seed "$s" --jobs "$JOBS" --json --quiet > "$OUT/$fam.$b.tuned.s$k.scen.json"
+    done
   done
 done
 
-python3 - "$OUT" <<'PY'
+python3 - "$OUT" "$HELD_SEEDS" <<'PY'
 import glob, json, os, sys
-out = sys.argv[1]
-print("| family | tuned on | chosen | budget ms/query | training ratio defaults → tuned | tune's held-out queries defaults → tuned | held-out maps | held-out ratio defaults → tuned | closer to the optimum | answered defaults / tuned | ms/query defaults / tuned |")
+out, held_seeds = sys.argv[1], int(sys.argv[2])
+print("| family | tuned on | chosen | budget ms/query | training ratio defaults → tuned | tune's held-out queries defaults → tuned | held-out maps (colony seeds) | held-out ratio defaults → tuned | closer to the optimum | answered defaults / tuned | ms/query defaults / tuned |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
 for fam in ("rooms", "mazes"):
     t = json.load(open(os.path.join(out, f"{fam}.tune.json")))
@@ -105,9 +116,9 @@ for fam in ("rooms", "mazes"):
     ms = {"defaults": [], "tuned": []}
     maps = []
     for kind in rows:
-        for f in sorted(glob.glob(os.path.join(out, f"{fam}.*.{kind}.scen.json"))):
+        for f in sorted(glob.glob(os.path.join(out, f"{fam}.*.{kind}.s*.scen.json"))):
             v = json.load(open(f))
-            if kind == "tuned":
+            if kind == "tuned" and f.endswith(".s0.scen.json"):
                 maps.append(os.path.basename(v["maps"][0]))
             for q in v["queries"]:
                 rows[kind].append((q["length"] / q["optimal"]) if q["length"] is not None and q["optimal"] > 0 else None)
@@ -120,6 +131,6 @@ for fam in ("rooms", "mazes"):
     ans = lambda k: f"{sum(x is not None for x in rows[k])}/{len(rows[k])}"
     tr = f"{t['defaults_training']['mean_ratio']:.4f} → {t['training']['mean_ratio']:.4f}"
     ho = f"{t['defaults_held_out']['mean_ratio']:.4f} → {t['held_out']['mean_ratio']:.4f}"
-    print(f"| {fam} | 3 maps, {t['training']['queries']} queries | {chosen} | {t['budget_ms']:.2f} | {tr} | {ho} | {', '.join(maps)} | {d:.4f} → {tu:.4f} | {closer:.1f} % | {ans('defaults')} / {ans('tuned')} | {mean(ms['defaults']):.2f} / {mean(ms['tuned']):.2f} |")
+    print(f"| {fam} | 3 maps, {t['training']['queries']} queries | {chosen} | {t['budget_ms']:.2f} | {tr} | {ho} | {', '.join(maps)} ({held_seeds}) | {d:.4f} → {tu:.4f} | {closer:.1f} % | {ans('defaults')} / {ans('tuned')} | {mean(ms['defaults']):.2f} / {mean(ms['tuned']):.2f} |")
 PY
 echo "outputs in $OUT" >&2

@@ -27,7 +27,9 @@ fn the_tune_window_searches_and_applies_the_best_parameters() {
     assert!(h.state().tune().is_running() || h.state().tune().best.is_some(), "{}", h.state().tune().note);
     wait_until(&mut h, Duration::from_secs(300), |a| !a.tune().is_running());
     let t = h.state().tune();
-    assert_eq!(t.log.len(), 3, "the defaults and two trials: {:?}", t.log);
+    assert_eq!(t.log.len(), 4, "the defaults, two trials and why the choice: {:?}", t.log);
+    let why = &t.log[3];
+    assert!(why.starts_with("kept the defaults") || why.starts_with("trial "), "{why}");
     assert!(t.note.starts_with("done"), "{}", t.note);
     let best = t.best.clone().expect("a best trial");
     let defaults = t.defaults.clone().expect("the defaults' trial");

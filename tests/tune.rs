@@ -41,7 +41,7 @@ fn maze_queries(n: usize) -> QuerySet {
 }
 
 fn config(trials: usize, budget_ms: Option<f64>) -> TuneConfig {
-    TuneConfig { algorithms: Vec::new(), trials, budget_ms, budget_defaults: None, seed: 3, jobs: 2 }
+    TuneConfig { algorithms: Vec::new(), trials, budget_ms, budget_defaults: None, seed: 3, jobs: 2, confirm: 0 }
 }
 
 #[test]
@@ -82,6 +82,41 @@ fn the_tuned_set_is_never_worse_than_the_defaults_on_its_training_queries() {
         (report.chosen.figures.mean_ratio, report.chosen.figures.answered, report.chosen.figures.score)
     );
     report.chosen.params.validate().expect("valid parameters");
+}
+
+#[test]
+fn the_confirmation_chooses_by_the_mean_over_other_colony_seeds() {
+    let (train, _) = maze_queries(12).split();
+    let cancel = AtomicBool::new(false);
+    let cfg = TuneConfig { confirm: 2, ..config(8, None) };
+    let report = tune::tune(&train, &cfg, &cancel, &mut |_| {}).expect("not cancelled");
+    assert!(!report.cancelled);
+    let (d, c) = (&report.defaults, &report.chosen);
+    assert_eq!(d.confirmed.len(), 2, "the defaults are scored again");
+    assert!(!report.confirmed.is_empty() && report.confirmed.len() <= tune::search::CONFIRM_CANDIDATES);
+    let scored_again: Vec<&tune::Trial> =
+        report.trials.iter().filter(|t| report.confirmed.contains(&t.number)).collect();
+    for t in &scored_again {
+        assert_eq!(t.confirmed.len(), 2, "trial {}", t.number);
+        assert!(t.figures.score <= d.figures.score, "only trials no worse on the first seeds");
+    }
+    // The choice: never worse than the defaults on the training queries, and a trial only when
+    // its mean over the three seeds beats theirs and is the lowest of those scored again.
+    assert!(c.figures.score <= d.figures.score);
+    if c.number == 0 {
+        assert!(scored_again.iter().all(|t| t.mean_score() >= d.mean_score()), "{}", report.why());
+    } else {
+        assert!(c.mean_score() < d.mean_score(), "{}", report.why());
+        assert!(scored_again.iter().all(|t| c.mean_score() <= t.mean_score()));
+    }
+    // The other seeds are the ones documented: scoring the chosen parameters with them again
+    // gives the same scores.
+    for (round, &score) in c.confirmed.iter().enumerate() {
+        let seed = tune::search::confirm_seed(3, round + 1);
+        let f =
+            tune::search::evaluate_figures(&train, &c.params, seed, 1, &cancel, &mut |_| {}).expect("not cancelled");
+        assert_eq!(f.score, score, "round {}", round + 1);
+    }
 }
 
 #[test]

@@ -23,9 +23,23 @@ pub enum Source {
 
 /// What the worker reports.
 enum TuneMsg {
-    Query { trial: usize, done: usize, total: usize },
-    Trial { line: String, best: Box<Trial> },
-    Done { held_out: Option<tune::Figures>, defaults_held_out: Option<tune::Figures>, cancelled: bool },
+    Query {
+        trial: usize,
+        done: usize,
+        total: usize,
+    },
+    Trial {
+        line: String,
+        best: Box<Trial>,
+    },
+    Done {
+        held_out: Option<tune::Figures>,
+        defaults_held_out: Option<tune::Figures>,
+        cancelled: bool,
+        /// The choice after the confirmation over other colony seeds, and why.
+        chosen: Box<Trial>,
+        why: String,
+    },
     Failed(String),
 }
 
@@ -129,6 +143,7 @@ impl TunePanel {
             budget_defaults: None,
             seed: self.seed,
             jobs: crate::experiment::all_cores(),
+            confirm: tune::DEFAULT_CONFIRM,
         };
         let (tx, rx) = channel();
         self.cancel = Arc::new(AtomicBool::new(false));
@@ -158,7 +173,13 @@ impl TunePanel {
                         |p: &Params| tune::search::evaluate_figures(&held, p, cfg.seed, cfg.jobs, &fresh, &mut |_| {});
                     let held_out = if cancelled { None } else { eval(&report.chosen.params) };
                     let defaults_held_out = if cancelled { None } else { eval(&report.defaults.params) };
-                    TuneMsg::Done { held_out, defaults_held_out, cancelled }
+                    TuneMsg::Done {
+                        held_out,
+                        defaults_held_out,
+                        cancelled,
+                        chosen: Box::new(report.chosen.clone()),
+                        why: report.why(),
+                    }
                 }
             };
             let _ = tx.send(msg);
@@ -184,8 +205,10 @@ impl TunePanel {
                     self.log.push(line);
                     self.best = Some(*best);
                 }
-                TuneMsg::Done { held_out, defaults_held_out, cancelled } => {
+                TuneMsg::Done { held_out, defaults_held_out, cancelled, chosen, why } => {
                     self.running = false;
+                    self.log.push(why);
+                    self.best = Some(*chosen);
                     let r = |f: Option<tune::Figures>| {
                         f.and_then(|f| f.mean_ratio).map_or("-".to_string(), |r| format!("{r:.4}"))
                     };

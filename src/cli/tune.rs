@@ -50,6 +50,10 @@ pub struct TuneArgs {
     /// Threads for the queries of a trial (default: every core); the figures are the same for any number.
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
     pub jobs: Option<u16>,
+    /// Before choosing, score the 5 best trials and the defaults again with N other colony seeds
+    /// and choose by the mean over all seeds (0: the lowest first score wins).
+    #[arg(long, value_name = "N", default_value_t = tune::DEFAULT_CONFIRM as u32, value_parser = clap::value_parser!(u32).range(0..=20))]
+    pub confirm: u32,
     /// Use only the first N queries of each file.
     #[arg(long)]
     pub limit: Option<usize>,
@@ -213,6 +217,7 @@ pub fn tune(a: TuneArgs, out: &mut dyn Write) -> Result<(), Failure> {
         budget_defaults: a.budget_defaults,
         seed: a.seed,
         jobs: super::compare::jobs(a.jobs),
+        confirm: a.confirm as usize,
     };
     let cancel = Arc::new(AtomicBool::new(false));
     on_ctrl_c(cancel.clone());
@@ -275,7 +280,11 @@ pub fn tune(a: TuneArgs, out: &mut dyn Write) -> Result<(), Failure> {
             "kind": "tune",
             "out": a.out.display().to_string(),
             "trials": report.trials.iter().map(|t| json!({"trial": t.number, "params": t.params,
-                "training": figures_json(&t.figures), "within_budget": t.within_budget})).collect::<Vec<_>>(),
+                "training": figures_json(&t.figures), "within_budget": t.within_budget,
+                "confirmed_scores": t.confirmed})).collect::<Vec<_>>(),
+            "confirm_seeds": cfg.confirm,
+            "confirmed_trials": report.confirmed,
+            "defaults_confirmed_scores": report.defaults.confirmed,
             "chosen_trial": report.chosen.number,
             "why": why,
             "params": report.chosen.params,

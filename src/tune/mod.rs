@@ -12,7 +12,10 @@
 //! repeatable too as long as the budget does not decide between two trials. The defaults
 //! (`Params::default()`) are trial 0, and a trial replaces the choice only when it is within the
 //! budget, scores no worse than the defaults on the training queries, and scores better than the
-//! choice (or ties it while the choice is the defaults over the budget).
+//! choice (or ties it while the choice is the defaults over the budget). Before the end, the best
+//! [`search::CONFIRM_CANDIDATES`] such trials and the defaults are scored again with
+//! [`DEFAULT_CONFIRM`] other colony seeds, and the lowest mean over all seeds is chosen (a trial
+//! only when it beats the defaults' mean): the lowest of many noisy first scores is partly luck.
 
 pub mod eval;
 pub mod search;
@@ -20,4 +23,8 @@ pub mod space;
 
 pub use eval::{Figures, Outcome, Query, QuerySet};
 pub use search::{Event, Trial, TuneConfig, TuneReport, tune};
+
+/// Colony seeds beyond the first that `acotc tune` and the window's Tune panel confirm the best
+/// trials with ([`TuneConfig::confirm`]).
+pub const DEFAULT_CONFIRM: usize = 2;
 pub use space::Space;

@@ -1,5 +1,8 @@
 //! The trial loop of `acotc tune`: the defaults first, then TPE-chosen points, each scored on
 //! the training queries with fixed seeds; stops early on the cancel flag, keeping the best so far.
+//! Then a confirmation: the best few trials and the defaults are scored again with other colony
+//! seeds, and the choice is the one best over all its seeds (the lowest of 40 noisy scores is
+//! partly luck: the winner's curse).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -25,6 +28,18 @@ pub struct TuneConfig {
     pub seed: u64,
     /// Threads for the queries of a trial.
     pub jobs: usize,
+    /// Colony seeds beyond the first on which the best [`CONFIRM_CANDIDATES`] trials and the
+    /// defaults are scored again before one is chosen (0: the lowest first score wins).
+    pub confirm: usize,
+}
+
+/// How many of the best trials within the budget the confirmation scores again.
+pub const CONFIRM_CANDIDATES: usize = 5;
+
+/// The colony seed of confirmation round `round` (1, 2, …): far from the first round's
+/// `seed + i`, so that no query runs with a seed it ran with before.
+pub fn confirm_seed(seed: u64, round: usize) -> u64 {
+    seed.wrapping_add(1_000_003 * round as u64)
 }
 
 /// One evaluated trial.
@@ -38,6 +53,15 @@ pub struct Trial {
     pub figures: Figures,
     /// Whether its mean time per query is within the budget.
     pub within_budget: bool,
+    /// Its scores with the confirmation's other colony seeds (empty when it was not confirmed).
+    pub confirmed: Vec<f64>,
+}
+
+impl Trial {
+    /// Its mean score over every seed it was scored with.
+    pub fn mean_score(&self) -> f64 {
+        (self.figures.score + self.confirmed.iter().sum::<f64>()) / (1 + self.confirmed.len()) as f64
+    }
 }
 
 impl Trial {
@@ -80,8 +104,11 @@ pub struct TuneReport {
     pub trials: Vec<Trial>,
     /// The chosen trial (the defaults unless a trial within the budget scored better).
     pub chosen: Trial,
-    /// Whether the search was cancelled before its last trial.
+    /// Whether the search was cancelled before its last trial (or during the confirmation).
     pub cancelled: bool,
+    /// The trials the confirmation scored again (numbers; the defaults are 0), in the order
+    /// of their first scores.
+    pub confirmed: Vec<usize>,
     /// The budget used, ms per query.
     pub budget_ms: Option<f64>,
 }
@@ -97,12 +124,28 @@ impl TuneReport {
                     "kept the defaults: over the budget ({:.3} ms > {b} ms per query), but no trial within it scored as well on the training queries",
                     d.figures.mean_ms
                 ),
+                _ if !self.confirmed.is_empty() => format!(
+                    "kept the defaults: the best {} trials within the budget, scored again over {} colony seeds, did not beat their {:.4}",
+                    self.confirmed.len(),
+                    1 + d.confirmed.len(),
+                    d.mean_score()
+                ),
                 _ => "kept the defaults: no trial within the budget scored better on the training queries".to_string(),
             }
         } else if self.chosen.figures.score >= d.figures.score {
             format!(
                 "trial {} ties the defaults on the training queries ({:.4}) within the budget, which the defaults exceed",
                 self.chosen.number, d.figures.score
+            )
+        } else if !self.chosen.confirmed.is_empty() {
+            format!(
+                "trial {} scored {:.4} on the training queries against the defaults' {:.4}, and {:.4} against {:.4} over {} colony seeds",
+                self.chosen.number,
+                self.chosen.figures.score,
+                d.figures.score,
+                self.chosen.mean_score(),
+                d.mean_score(),
+                1 + self.chosen.confirmed.len()
             )
         } else {
             format!(
@@ -160,7 +203,7 @@ pub fn tune(
     let measure = |number: usize, params: &Params, progress: &mut dyn FnMut(Event<'_>)| {
         let mut on_query = |done| progress(Event::Query { trial: number, done, total });
         let figures = evaluate_figures(train, params, cfg.seed, cfg.jobs, cancel, &mut on_query)?;
-        Some(Trial { number, params: params.clone(), figures, within_budget: true })
+        Some(Trial { number, params: params.clone(), figures, within_budget: true, confirmed: Vec::new() })
     };
     let mut defaults = measure(0, &Params::default(), progress)?;
     let budget_ms = cfg.budget_defaults.map(|f| f * defaults.figures.mean_ms).or(cfg.budget_ms);
@@ -190,5 +233,58 @@ pub fn tune(
         progress(Event::Trial { trial: &t, best: &chosen });
         trials.push(t);
     }
-    Some(TuneReport { defaults, trials, chosen, cancelled, budget_ms })
+    let mut confirmed = Vec::new();
+    if !cancelled && cfg.confirm > 0 {
+        match confirm(train, cfg, cancel, progress, &mut defaults, &mut trials) {
+            Some((c, numbers)) => {
+                chosen = c;
+                confirmed = numbers;
+            }
+            None => cancelled = true,
+        }
+    }
+    Some(TuneReport { defaults, trials, chosen, cancelled, budget_ms, confirmed })
+}
+
+/// Scores the defaults and the best [`CONFIRM_CANDIDATES`] trials (within the budget, never
+/// worse than the defaults on the first seeds) again with `cfg.confirm` other colony seeds, and
+/// returns the one with the lowest mean score over all its seeds — a trial only when that mean is
+/// below the defaults' — with the numbers of the trials scored again. `None` when cancelled (the
+/// choice so far stands).
+fn confirm(
+    train: &QuerySet,
+    cfg: &TuneConfig,
+    cancel: &AtomicBool,
+    progress: &mut dyn FnMut(Event<'_>),
+    defaults: &mut Trial,
+    trials: &mut [Trial],
+) -> Option<(Trial, Vec<usize>)> {
+    let mut order: Vec<usize> = (0..trials.len())
+        .filter(|&i| trials[i].within_budget && trials[i].figures.score <= defaults.figures.score)
+        .collect();
+    order.sort_by(|&a, &b| trials[a].figures.score.total_cmp(&trials[b].figures.score));
+    order.truncate(CONFIRM_CANDIDATES);
+    if order.is_empty() {
+        return Some((defaults.clone(), Vec::new()));
+    }
+    let total = train.queries.len();
+    let again = |t: &mut Trial, progress: &mut dyn FnMut(Event<'_>)| -> Option<()> {
+        for round in 1..=cfg.confirm {
+            let number = t.number;
+            let mut on_query = |done| progress(Event::Query { trial: number, done, total });
+            let f = evaluate_figures(train, &t.params, confirm_seed(cfg.seed, round), cfg.jobs, cancel, &mut on_query)?;
+            t.confirmed.push(f.score);
+        }
+        Some(())
+    };
+    again(defaults, progress)?;
+    for &i in &order {
+        again(&mut trials[i], progress)?;
+    }
+    let best = order.iter().map(|&i| &trials[i]).min_by(|a, b| a.mean_score().total_cmp(&b.mean_score()));
+    let chosen = match best {
+        Some(t) if t.mean_score() < defaults.mean_score() || !defaults.within_budget => t.clone(),
+        _ => defaults.clone(),
+    };
+    Some((chosen, order.iter().map(|&i| trials[i].number).collect()))
 }
