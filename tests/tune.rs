@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use acotc::aco::Params;
 use acotc::cli::limits;
 use acotc::map::formats;
 use acotc::tune::space::{Dim, Kind};
@@ -117,6 +118,39 @@ fn the_confirmation_chooses_by_the_mean_over_other_colony_seeds() {
             tune::search::evaluate_figures(&train, &c.params, seed, 1, &cancel, &mut |_| {}).expect("not cancelled");
         assert_eq!(f.score, score, "round {}", round + 1);
     }
+}
+
+#[test]
+fn a_larger_budget_first_tries_the_defaults_with_more_ants_and_epochs() {
+    let d = Params::default();
+    let scaled = tune::search::scaled_defaults(&d, Some(3.0));
+    // 0.8 × 3 = 2.4 times the epochs, the ants, and √2.4 times both.
+    let shape: Vec<(usize, usize)> = scaled.iter().map(|p| (p.ants, p.epochs)).collect();
+    let r = |x: f64| x.round() as usize;
+    assert_eq!(
+        shape,
+        [
+            (d.ants, r(d.epochs as f64 * 2.4)),
+            (r(d.ants as f64 * 2.4), d.epochs),
+            (r(d.ants as f64 * 1.549), r(d.epochs as f64 * 1.549))
+        ]
+    );
+    assert!(
+        scaled.iter().all(|p| Params { ants: d.ants, epochs: d.epochs, ..p.clone() } == d),
+        "only ants and epochs change"
+    );
+    assert!(scaled.iter().all(|p| p.validate().is_ok()));
+    // No room, no budget: none.
+    assert!(tune::search::scaled_defaults(&d, Some(1.2)).is_empty());
+    assert!(tune::search::scaled_defaults(&d, None).is_empty());
+    // Far more room: inside the search space's ranges.
+    assert!(tune::search::scaled_defaults(&d, Some(1e6)).iter().all(|p| p.ants <= 16 && p.epochs <= 60));
+    // The search starts with them when its budget is 3 × the defaults' time.
+    let (train, _) = maze_queries(6).split();
+    let cfg = TuneConfig { budget_ms: None, budget_defaults: Some(3.0), ..config(4, None) };
+    let report = tune::tune(&train, &cfg, &AtomicBool::new(false), &mut |_| {}).expect("not cancelled");
+    let first: Vec<Params> = report.trials.iter().take(3).map(|t| t.params.clone()).collect();
+    assert_eq!(first, scaled);
 }
 
 #[test]

@@ -12,7 +12,9 @@
 //! repeatable too as long as the budget does not decide between two trials. The defaults
 //! (`Params::default()`) are trial 0, and a trial replaces the choice only when it is within the
 //! budget, scores no worse than the defaults on the training queries, and scores better than the
-//! choice (or ties it while the choice is the defaults over the budget). Before the end, the best
+//! choice (or ties it while the choice is the defaults over the budget). When the budget allows
+//! at least 1.5 × the defaults' time, the first trials are the defaults with more ants, more
+//! epochs, or both ([`search::scaled_defaults`]); then TPE's points. Before the end, the best
 //! [`search::CONFIRM_CANDIDATES`] such trials and the defaults are scored again with
 //! [`DEFAULT_CONFIRM`] other colony seeds, and the lowest mean over all seeds is chosen (a trial
 //! only when it beats the defaults' mean): the lowest of many noisy first scores is partly luck.

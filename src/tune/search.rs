@@ -216,13 +216,27 @@ pub fn tune(
     let mut trials: Vec<Trial> = Vec::new();
     let mut chosen = defaults.clone();
     let mut cancelled = false;
+    // The first trials: the defaults given more of the budget, when it allows more work (the
+    // natural first guesses), then the points TPE asks for.
+    let mut warm: std::collections::VecDeque<Params> =
+        if space.algorithms().contains(&defaults.params.algorithm) && defaults.within_budget {
+            scaled_defaults(&defaults.params, budget_ms.map(|b| b / defaults.figures.mean_ms)).into()
+        } else {
+            Default::default()
+        };
     for number in 1..=cfg.trials {
         if cancel.load(Ordering::Relaxed) {
             cancelled = true;
             break;
         }
-        let point = space.ask(&mut rng);
-        let params = space.params(&point);
+        let (point, params) = match warm.pop_front() {
+            Some(p) => (space.point(&p), p),
+            None => {
+                let point = space.ask(&mut rng);
+                let params = space.params(&point);
+                (point, params)
+            }
+        };
         let Some(mut t) = measure(number, &params, progress) else {
             cancelled = true;
             break;
@@ -244,6 +258,25 @@ pub fn tune(
         }
     }
     Some(TuneReport { defaults, trials, chosen, cancelled, budget_ms, confirmed })
+}
+
+/// The defaults with more ants, more epochs, or both, for a budget `factor` times their own
+/// time per query (none below 1.5: no room; each scaled by 0.8 of it, since the time does not
+/// grow quite linearly and a trial over the budget is wasted), inside the search space's ranges.
+pub fn scaled_defaults(defaults: &Params, factor: Option<f64>) -> Vec<Params> {
+    let Some(f) = factor.filter(|f| f.is_finite() && *f >= 1.5) else { return Vec::new() };
+    let g = 0.8 * f;
+    let (ants_hi, epochs_hi) = (super::space::Dim::Ants.range().2, super::space::Dim::Epochs.range().2);
+    let scale = |n: usize, by: f64, hi: f64| ((n as f64 * by).round()).clamp(1.0, hi) as usize;
+    let with = |ants: f64, epochs: f64| Params {
+        ants: scale(defaults.ants, ants, ants_hi),
+        epochs: scale(defaults.epochs, epochs, epochs_hi),
+        ..defaults.clone()
+    };
+    let mut v: Vec<Params> = vec![with(1.0, g), with(g, 1.0), with(g.sqrt(), g.sqrt())];
+    v.dedup_by(|a, b| a.ants == b.ants && a.epochs == b.epochs);
+    v.retain(|p| p.ants != defaults.ants || p.epochs != defaults.epochs);
+    v
 }
 
 /// Scores the defaults and the best [`CONFIRM_CANDIDATES`] trials (within the budget, never
