@@ -186,12 +186,21 @@ pub fn match_scan(map: &GridMap, pts: &[[f64; 2]], pivot: [f64; 2], bound: (f64,
     (clear && free && k.shift_cm() + k.dtheta.abs() > 0.0).then_some(k)
 }
 
+/// The cell a reading at `p` reports, seen from `eye` (cm, one frame): a reading lies on the face
+/// of what the beam or whisker met, so its cell is a quarter cell further along the line of sight.
+pub fn reading_cell(p: [f64; 2], eye: [f64; 2], cell_cm: f64) -> Cell {
+    let (dx, dy) = (p[0] - eye[0], p[1] - eye[1]);
+    let d = dx.hypot(dy).max(1e-9);
+    let deeper = 0.25 * cell_cm;
+    cell_of_cm(p[0] + deeper * dx / d, p[1] + deeper * dy / d, cell_cm)
+}
+
 /// A correction from readings too few for [`match_scan`]: the ones that would take the target
 /// away. The target is free by definition, and the map's edge is the one wall known for certain
 /// (nothing hidden lies beyond it); a reading inside the map whose cell would put the target
 /// within the robot's C-space radius (`radius`, cells), and that lies within 1.5 times the
-/// plausible shift (`bound.0`, cm) of the edge, is the edge seen from a pose estimate that is off along the
-/// edge's normal. Returns the shift that lays every such reading onto its edge (one per axis;
+/// plausible shift (`bound.0`, cm) of the edge, is the edge seen from a pose estimate that is off
+/// along the edge's normal. Returns the shift that lays every such reading onto its edge (one per axis;
 /// `None` when they disagree by more than half a cell, when a shift exceeds the bound, or when the
 /// robot would not stand on a free cell after it). `pts` and `pivot` are in the odometry frame, cm.
 pub fn edge_snap(
@@ -204,12 +213,6 @@ pub fn edge_snap(
 ) -> Option<Correction> {
     let s = map.cell_size_cm();
     let (w, h) = (map.width() as f64 * s, map.height() as f64 * s);
-    // A reading lies on a face; its cell is a little further along the line of sight.
-    let cell_behind = |p: [f64; 2]| {
-        let (dx, dy) = (p[0] - pivot[0], p[1] - pivot[1]);
-        let d = dx.hypot(dy).max(1e-9);
-        cell_of_cm(p[0] + 0.25 * s * dx / d, p[1] + 0.25 * s * dy / d, s)
-    };
     // (A reading on the target cell itself is not filed, so it takes nothing away.)
     let seals = |c: Cell| {
         map.contains(c)
@@ -221,7 +224,7 @@ pub fn edge_snap(
     // linear rule once the heading is off).
     let reach = (1.5 * bound.0).min(MAX_SHIFT_CM);
     let (mut xs, mut ys) = (Vec::new(), Vec::new());
-    for &p in pts.iter().filter(|&&p| seals(cell_behind(p))) {
+    for &p in pts.iter().filter(|&&p| seals(reading_cell(p, pivot, s))) {
         // The nearest edge and the shift that puts the reading on it.
         let edges =
             [(p[0], -p[0], true), (w - p[0], w - p[0], true), (p[1], -p[1], false), (h - p[1], h - p[1], false)];

@@ -209,14 +209,10 @@ impl Navigator {
         } else {
             self.record_pose(at[0], at[1]);
         }
-        // A reading lies on the face of what was seen: its cell is a little further along the
-        // line of sight from the robot.
+        // Each reading's cell is a little further along the line of sight from the robot.
         let eye = k.as_ref().map_or(at, |k| k.apply(at));
-        for [x, y] in readings {
-            let (dx, dy) = (x - eye[0], y - eye[1]);
-            let d = dx.hypot(dy).max(1e-9);
-            let deeper = 0.25 * self.cell_cm();
-            let cell = self.cell_of(x + deeper * dx / d, y + deeper * dy / d);
+        for p in readings {
+            let cell = crate::robot::localize::reading_cell(p, eye, self.cell_cm());
             // The target is free by definition: a reading there is misplaced by the pose error.
             // A reading on the robot's own cell is kept: a point robot stands right at the face
             // of what it touched (it is planned from the nearest free cell then).
