@@ -102,7 +102,8 @@ pub struct TuneReport {
     pub defaults: Trial,
     /// The other trials, in order.
     pub trials: Vec<Trial>,
-    /// The chosen trial (the defaults unless a trial within the budget scored better).
+    /// The chosen trial: the defaults unless a trial within the budget scored better on the
+    /// training queries (with a confirmation, better on the mean over every colony seed).
     pub chosen: Trial,
     /// Whether the search was cancelled before its last trial (or during the confirmation).
     pub cancelled: bool,
