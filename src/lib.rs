@@ -4,6 +4,7 @@
 //! - [`aco`]: the SACO / SACOdm ant colony planner.
 //! - [`fuzzy`]: Mamdani fuzzy inference, the Simple Tuning Algorithm, the paper's route-cost FIS.
 //! - [`baseline`]: the exact optimal route under the same rules, for comparison.
+//! - [`pareto`]: the exact Pareto front of (length, effort), the best fuzzy cost and a bound below every route.
 //! - [`error`]: the kind of a failure (bad input, no route, link failure, cancelled).
 //! - [`compare`]: algorithms side by side, seeded runs on every core.
 //! - [`params_file`]: the parameter file that `acotc tune` writes and `--params` reads.
@@ -24,6 +25,7 @@ pub mod experiment;
 pub mod fuzzy;
 pub mod map;
 pub mod params_file;
+pub mod pareto;
 pub mod plot;
 pub mod robot;
 pub mod tune;

@@ -260,6 +260,33 @@ impl PathCost {
     }
 }
 
+impl PathCost {
+    /// A lower bound on [`PathCost::evaluate_parts`]`(length, effort, d0).cost` over every
+    /// `length` in `lengths = (lo, hi)` and `effort` in `efforts = (lo, hi)`: the least length
+    /// plus `D0 ·` the least weight the FIS can give over the box ([`Fis::output_bounds`]), less
+    /// a margin for rounding. Exact for a point box up to that margin.
+    #[must_use]
+    pub fn cost_lower_bound(&self, lengths: (f64, f64), efforts: (f64, f64), d0: f64) -> f64 {
+        let scale = if d0.is_nan() { 1.0 } else { d0.max(1.0) };
+        let ranges = [(efforts.0 / scale, efforts.1 / scale), (lengths.0 / scale, lengths.1 / scale)];
+        let (w, _) = self.tuned.output_bounds(&ranges).expect("a path-cost FIS has two inputs");
+        lengths.0 + w * scale - ROUNDING_MARGIN * scale
+    }
+
+    /// The lengths and efforts beyond which the FIS's inputs are clamped (`D0 ×` the upper ends
+    /// of the Distance and Effort universes): past them the weight no longer changes.
+    #[must_use]
+    pub fn saturation(&self, d0: f64) -> (f64, f64) {
+        let scale = if d0.is_nan() { 1.0 } else { d0.max(1.0) };
+        let inputs = self.tuned.inputs();
+        (inputs[1].range.1 * scale, inputs[0].range.1 * scale)
+    }
+}
+
+/// What [`PathCost::cost_lower_bound`] subtracts (in units of `D0`) for the rounding of the
+/// centroid's sums, which it computes in another order than the evaluation.
+pub const ROUNDING_MARGIN: f64 = 1e-10;
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -355,6 +355,87 @@ impl Fis {
         }
     }
 
+    /// A certified range of [`Fis::evaluate`] over a box of inputs: for every point `x` with
+    /// `lo_i <= x_i <= hi_i` (`ranges[i] = (lo_i, hi_i)`), `evaluate(x)` lies in the returned
+    /// `(min, max)`, up to the rounding of the centroid's sums (a few ulps).
+    ///
+    /// How: each input term's degree over its interval is an interval ([`Mf::degree_range`]);
+    /// min (AND) and max (aggregation) are monotone, so every rule's firing strength and the
+    /// aggregated output set at every sample lie between a lower and an upper set. The least
+    /// centroid of any set between the two is that of the upper set below some sample and the
+    /// lower set above it (the Karnik–Mendel switch point), found here by trying every sample; the
+    /// greatest, the other way round. Where no rule need fire, the midpoint (what `evaluate` returns
+    /// then) is included. The bound tightens as the box shrinks and is exact for a point.
+    ///
+    /// # Errors
+    /// [`FuzzyError::InputCount`] if `ranges.len()` differs from the number of input variables.
+    pub fn output_bounds(&self, ranges: &[(f64, f64)]) -> Result<(f64, f64), FuzzyError> {
+        if ranges.len() != self.inputs.len() {
+            return Err(FuzzyError::InputCount { expected: self.inputs.len(), found: ranges.len() });
+        }
+        let mut deg_lo = [[0.0; MAX_TERMS]; MAX_INPUTS];
+        let mut deg_hi = [[0.0; MAX_TERMS]; MAX_INPUTS];
+        for (i, (var, &(a, b))) in self.inputs.iter().zip(ranges).enumerate() {
+            let (a, b) = (var.clamp(a.min(b)), var.clamp(a.max(b)));
+            for (t, term) in var.terms.iter().enumerate() {
+                (deg_lo[i][t], deg_hi[i][t]) = term.mf.degree_range(a, b);
+            }
+        }
+        let (mut s_lo, mut s_hi) = ([0.0_f64; MAX_TERMS], [0.0_f64; MAX_TERMS]);
+        for (ants, &c) in self.flat_antecedents.chunks_exact(self.inputs.len()).zip(&self.consequents) {
+            s_lo[c] = s_lo[c].max(rule_strength(&deg_lo, ants));
+            s_hi[c] = s_hi[c].max(rule_strength(&deg_hi, ants));
+        }
+        let nt = self.output.terms.len();
+        let n = self.resolution;
+        let aggregate = |strength: &[f64; MAX_TERMS], s: usize| {
+            let row = &self.samples[s * nt..(s + 1) * nt];
+            (0..nt).fold(0.0_f64, |agg, t| agg.max(strength[t].min(row[t])))
+        };
+        let lower: Vec<f64> = (0..n).map(|s| aggregate(&s_lo, s)).collect();
+        let upper: Vec<f64> = (0..n).map(|s| aggregate(&s_hi, s)).collect();
+        // Sums of the lower set over samples k.. and of the upper set over ..k.
+        let (mut lo_num, mut lo_den) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+        for s in (0..n).rev() {
+            lo_num[s] = lo_num[s + 1] + lower[s] * self.weighted_x[s];
+            lo_den[s] = lo_den[s + 1] + lower[s] * self.weights[s];
+        }
+        let (mut least, mut greatest) = (f64::INFINITY, f64::NEG_INFINITY);
+        let (mut up_num, mut up_den) = (0.0, 0.0);
+        let (mut up_num_after, mut up_den_after) = (0.0, 0.0);
+        for s in 0..n {
+            up_num_after += upper[s] * self.weighted_x[s];
+            up_den_after += upper[s] * self.weights[s];
+        }
+        // Upper set below the switch k, lower above (least); lower below, upper above (greatest).
+        let (mut lo_num_before, mut lo_den_before) = (0.0, 0.0);
+        for k in 0..=n {
+            let den = up_den + lo_den[k];
+            if den > 0.0 {
+                least = least.min((up_num + lo_num[k]) / den);
+            }
+            let den = lo_den_before + up_den_after;
+            if den > 0.0 {
+                greatest = greatest.max((lo_num_before + up_num_after) / den);
+            }
+            if k < n {
+                up_num += upper[k] * self.weighted_x[k];
+                up_den += upper[k] * self.weights[k];
+                lo_num_before += lower[k] * self.weighted_x[k];
+                lo_den_before += lower[k] * self.weights[k];
+                up_num_after -= upper[k] * self.weighted_x[k];
+                up_den_after -= upper[k] * self.weights[k];
+            }
+        }
+        if lo_den[0] <= 0.0 {
+            let mid = self.output.midpoint();
+            least = least.min(mid);
+            greatest = greatest.max(mid);
+        }
+        let (olo, ohi) = self.output.range;
+        Ok((least.clamp(olo, ohi), greatest.clamp(olo, ohi)))
+    }
+
     /// Firing strength of every rule for `inputs` (for explanation and plots; allocates).
     ///
     /// # Errors

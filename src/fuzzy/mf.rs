@@ -121,6 +121,22 @@ impl Mf {
         if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) }
     }
 
+    /// The least and the greatest degree over the interval `[x0, x1]` (`x0 <= x1`).
+    ///
+    /// Both shapes are unimodal, so the least degree is at an end of the interval and the greatest
+    /// is 1 when the interval meets the peak (or the plateau), else at an end. This is the exact
+    /// range of [`Mf::degree`] over the interval, used to bound a system's output over a box of
+    /// inputs ([`crate::fuzzy::Fis::output_bounds`]).
+    #[must_use]
+    pub fn degree_range(&self, x0: f64, x1: f64) -> (f64, f64) {
+        let (d0, d1) = (self.degree(x0), self.degree(x1));
+        let meets_peak = match *self {
+            Mf::Triangle { b, .. } => x0 <= b && b <= x1,
+            Mf::Trapezoid { b, c, .. } => x0 <= c && b <= x1,
+        };
+        (d0.min(d1), if meets_peak { 1.0 } else { d0.max(d1) })
+    }
+
     /// The defining x-points, left to right: `[a, b, c]` or `[a, b, c, d]`.
     #[must_use]
     pub fn points(&self) -> Vec<f64> {
