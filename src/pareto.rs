@@ -216,14 +216,81 @@ impl PartialOrd for Open {
     }
 }
 
-fn cell_of(i: usize, w: usize) -> Cell {
-    ((i % w) as i32, (i / w) as i32)
+/// The cells and moves a search may use: the free cells of a configuration space, or a part of
+/// them (a corridor), numbered densely, with each cell's eight neighbours.
+#[derive(Clone, Debug)]
+pub struct Graph {
+    width: usize,
+    /// Row-major index of each node's cell.
+    cells: Vec<u32>,
+    /// Each node's neighbour by move [`DIRS`]`[d]`, `u32::MAX` where the move is not allowed.
+    nbr: Vec<[u32; 8]>,
+    /// Node of each row-major cell, `u32::MAX` for cells outside.
+    node: Vec<u32>,
 }
 
-/// The cell reached from cell index `i` by move `d` (which the caller knows is feasible).
-fn neighbour(i: usize, d: usize, w: usize) -> usize {
-    let (dx, dy) = DIRS[d];
-    ((i / w) as isize + dy as isize) as usize * w + ((i % w) as isize + dx as isize) as usize
+impl Graph {
+    /// Every free cell of `cs` and every feasible move.
+    #[must_use]
+    pub fn new(cs: &CSpace) -> Graph {
+        Graph::within(cs, |_| true)
+    }
+
+    /// The free cells `i` of `cs` (row-major indices) with `inside(i)`, and the feasible moves
+    /// between them.
+    #[must_use]
+    pub fn within(cs: &CSpace, inside: impl Fn(usize) -> bool) -> Graph {
+        let (w, n) = (cs.width(), cs.width() * cs.height());
+        let mut node = vec![u32::MAX; n];
+        let mut cells = Vec::new();
+        for (i, &free) in cs.free_mask().iter().enumerate() {
+            if free && inside(i) {
+                node[i] = cells.len() as u32;
+                cells.push(i as u32);
+            }
+        }
+        let nbr = cells
+            .iter()
+            .map(|&i| {
+                let m = cs.moves(i as usize);
+                std::array::from_fn(|d| {
+                    if m & (1 << d) == 0 {
+                        return u32::MAX;
+                    }
+                    let (dx, dy) = DIRS[d];
+                    let (x, y) = ((i as usize % w) as isize + dx as isize, (i as usize / w) as isize + dy as isize);
+                    node[y as usize * w + x as usize]
+                })
+            })
+            .collect();
+        Graph { width: w, cells, nbr, node }
+    }
+
+    /// The number of cells.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.cells.len()
+    }
+
+    /// Whether there is no cell.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.cells.is_empty()
+    }
+
+    fn node_of(&self, c: Cell) -> Option<usize> {
+        let w = self.width as i32;
+        if c.0 < 0 || c.1 < 0 || c.0 >= w {
+            return None;
+        }
+        let i = c.1 as usize * self.width + c.0 as usize;
+        self.node.get(i).copied().filter(|&v| v != u32::MAX).map(|v| v as usize)
+    }
+
+    fn cell(&self, v: usize) -> Cell {
+        let i = self.cells[v] as usize;
+        ((i % self.width) as i32, (i / self.width) as i32)
+    }
 }
 
 /// A min-heap entry for the Dijkstras of the heuristics.
@@ -241,10 +308,9 @@ impl PartialOrd for Near {
     }
 }
 
-/// The exact shortest length from every cell to `target` (moves are symmetric).
-fn length_to_go(cs: &CSpace, target: usize) -> Vec<Surd> {
-    let w = cs.width();
-    let mut dist = vec![Surd::INF; cs.width() * cs.height()];
+/// The exact shortest length from every node to `target` (moves are symmetric).
+fn length_to_go(g: &Graph, target: usize) -> Vec<Surd> {
+    let mut dist = vec![Surd::INF; g.len()];
     let mut heap = BinaryHeap::new();
     dist[target] = Surd::default();
     heap.push(Near(0.0, target));
@@ -252,9 +318,11 @@ fn length_to_go(cs: &CSpace, target: usize) -> Vec<Surd> {
         if v > dist[i].value() {
             continue;
         }
-        let m = cs.moves(i);
-        for d in (0..8).filter(|d| m & (1 << d) != 0) {
-            let j = neighbour(i, d, w);
+        for (d, &j) in g.nbr[i].iter().enumerate() {
+            if j == u32::MAX {
+                continue;
+            }
+            let j = j as usize;
             let nd = dist[i].plus(step_surd(d));
             if dist[j].is_inf() || nd.value() < dist[j].value() {
                 dist[j] = nd;
@@ -265,11 +333,10 @@ fn length_to_go(cs: &CSpace, target: usize) -> Vec<Surd> {
     dist
 }
 
-/// The least effort (in tenths) from every (cell, heading) to `target`, every turn at its least
+/// The least effort (in tenths) from every (node, heading) to `target`, every turn at its least
 /// run factor: a consistent lower bound on the effort still to come.
-fn effort_to_go(cs: &CSpace, target: usize) -> Vec<Surd> {
-    let w = cs.width();
-    let mut dist = vec![Surd::INF; cs.width() * cs.height() * 8];
+fn effort_to_go(g: &Graph, target: usize) -> Vec<Surd> {
+    let mut dist = vec![Surd::INF; g.len() * 8];
     let mut heap = BinaryHeap::new();
     for h in 0..8 {
         dist[target * 8 + h] = Surd::default();
@@ -280,16 +347,15 @@ fn effort_to_go(cs: &CSpace, target: usize) -> Vec<Surd> {
             continue;
         }
         let (j, d) = (s / 8, s % 8);
-        // Predecessors: the cell one step back along d, with any heading h.
-        let back = (d + 4) % 8;
-        if cs.moves(j) & (1 << back) == 0 {
+        // Predecessors: the node one step back along d (moves are symmetric), with any heading.
+        let i = g.nbr[j][(d + 4) % 8];
+        if i == u32::MAX {
             continue;
         }
-        let i = neighbour(j, back, w);
         for h in 0..8 {
             let cost = if h == d { Surd::default() } else { least_turn_tenths(h, d) };
             let nd = dist[s].plus(cost);
-            let p = i * 8 + h;
+            let p = i as usize * 8 + h;
             if dist[p].is_inf() || nd.value() < dist[p].value() {
                 dist[p] = nd;
                 heap.push(Near(nd.value(), p));
@@ -332,9 +398,24 @@ pub fn front(
             return Err(FrontError::Blocked { which, cell });
         }
     }
-    let w = cs.width();
-    let (s_idx, t_idx) = (start.1 as usize * w + start.0 as usize, target.1 as usize * w + target.0 as usize);
-    let h1 = length_to_go(cs, t_idx);
+    front_in(&Graph::new(cs), start, target, opts, keep_going)
+}
+
+/// [`front`] over the cells and moves of `graph` only (a corridor, say): the Pareto front of the
+/// routes that stay inside it.
+///
+/// # Errors
+/// As [`front`]; an end outside `graph` is [`FrontError::Blocked`].
+pub fn front_in(
+    graph: &Graph,
+    start: Cell,
+    target: Cell,
+    opts: &FrontOptions,
+    keep_going: &mut dyn FnMut(usize) -> bool,
+) -> Result<Front, FrontError> {
+    let s_idx = graph.node_of(start).ok_or(FrontError::Blocked { which: "start", cell: start })?;
+    let t_idx = graph.node_of(target).ok_or(FrontError::Blocked { which: "target", cell: target })?;
+    let h1 = length_to_go(graph, t_idx);
     if h1[s_idx].is_inf() {
         return Err(FrontError::Unreachable);
     }
@@ -345,8 +426,8 @@ pub fn front(
             expanded: 1,
         });
     }
-    let h2 = effort_to_go(cs, t_idx);
-    let mut g2min = vec![f64::INFINITY; cs.width() * cs.height() * STATES_PER_CELL];
+    let h2 = effort_to_go(graph, t_idx);
+    let mut g2min = vec![f64::INFINITY; graph.len() * STATES_PER_CELL];
     let mut goal_min = f64::INFINITY;
     let mut labels: Vec<Label> =
         vec![Label { len: Surd::default(), eff: Surd::default(), state: u32::MAX, parent: u32::MAX }];
@@ -360,7 +441,7 @@ pub fn front(
         if f2 >= goal_min {
             continue;
         }
-        let (cell, heading, run) = if x.state == u32::MAX {
+        let (node, heading, run) = if x.state == u32::MAX {
             (s_idx, None, 0)
         } else {
             let s = x.state as usize;
@@ -370,7 +451,7 @@ pub fn front(
             g2min[s] = g2;
             (s / STATES_PER_CELL, Some((s % STATES_PER_CELL) / 10), (s % 10) as u32 + 1)
         };
-        if cell == t_idx {
+        if node == t_idx {
             goal_min = g2;
             solutions.push(id);
             continue;
@@ -379,15 +460,17 @@ pub fn front(
         if expanded % 4096 == 1 && !keep_going(labels.len()) {
             return Err(FrontError::Cancelled);
         }
-        let m = cs.moves(cell);
-        for d in (0..8).filter(|d| m & (1 << d) != 0) {
+        for (d, &j) in graph.nbr[node].iter().enumerate() {
+            if j == u32::MAX {
+                continue;
+            }
             let (eff, k) = match heading {
                 Some(h) if h == d => (x.eff, (run + 1).min(if d % 2 == 0 { STRAIGHT_CAP } else { DIAGONAL_CAP })),
                 Some(h) if units(h, d) == 4 => continue,
                 Some(h) => (x.eff.plus(turn_tenths(h, run, d)), 1),
                 None => (x.eff, 1),
             };
-            let j = neighbour(cell, d, w);
+            let j = j as usize;
             let (hl, he) = (h1[j], h2[j * 8 + d]);
             if hl.is_inf() || he.is_inf() {
                 continue;
@@ -414,7 +497,7 @@ pub fn front(
             let mut at = id;
             while at != u32::MAX {
                 let l = labels[at as usize];
-                path.push(if l.state == u32::MAX { start } else { cell_of(l.state as usize / STATES_PER_CELL, w) });
+                path.push(if l.state == u32::MAX { start } else { graph.cell(l.state as usize / STATES_PER_CELL) });
                 at = l.parent;
             }
             path.reverse();
@@ -422,6 +505,31 @@ pub fn front(
         })
         .collect();
     Ok(Front { points, labels: labels.len(), expanded })
+}
+
+/// The route of least fuzzy cost among the Pareto routes inside `graph` (a corridor, say), with
+/// its cost parts: the exact best-cost route of that region (without a bound: the region's
+/// front is all it looks at).
+///
+/// # Errors
+/// As [`front_in`].
+pub fn best_cost_in(
+    graph: &Graph,
+    start: Cell,
+    target: Cell,
+    cost: &PathCost,
+    opts: &FrontOptions,
+) -> Result<(Vec<Cell>, fuzzy::CostParts), FrontError> {
+    let f = front_in(graph, start, target, opts, &mut |_| true)?;
+    let d0 = fuzzy::straight_line(start, target);
+    f.points
+        .into_iter()
+        .map(|p| {
+            let c = cost.evaluate(&p.path, d0);
+            (p.path, c)
+        })
+        .min_by(|a, b| a.1.cost.total_cmp(&b.1.cost))
+        .ok_or(FrontError::Unreachable)
 }
 
 /// The best fuzzy cost beside the front, and a proven lower bound on the cost of any route.

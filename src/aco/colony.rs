@@ -494,6 +494,11 @@ impl Colony {
         };
         let own = std::mem::replace(&mut self.paths[kb], route);
         self.straighten(kb);
+        if self.best_cost_local() {
+            let route = std::mem::take(&mut self.paths[kb]);
+            let found = self.best_cost_in_tube(&route, 0, true);
+            self.paths[kb] = self.cheaper(route, found);
+        }
         let cells: Vec<Cell> = self.paths[kb].iter().map(|&i| self.map.cell(i as usize)).collect();
         let c = self.judge(&self.paths[kb], &cells, d0);
         let objective = self.params.objective;

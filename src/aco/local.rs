@@ -67,6 +67,10 @@ fn mark_tube(mask: &mut [u32], route: &[u32], r: i32, w: usize, h: usize, stamp:
 /// How often the corridor search re-centres the corridor on its own result at most.
 const CORRIDOR_ROUNDS: usize = 4;
 
+/// The label budget of the best-cost search in a corridor or the colony's memory (it falls back
+/// to the shortest route there past it).
+const REGION_FRONT_LABELS: usize = 2_000_000;
+
 /// How far ahead the equal-length straightening after a corridor search looks.
 const STRAIGHTEN_WINDOW: usize = 12;
 
@@ -90,6 +94,47 @@ impl Colony {
             }
         }
         self.straighten(k);
+        if self.best_cost_local() {
+            let route = std::mem::take(&mut self.paths[k]);
+            let stamp = self.scratch.next_stamp(self.map.len());
+            mark_tube(&mut self.scratch.tube, &route, r, self.map.width(), self.map.height(), stamp);
+            let found = self.best_cost_in_tube(&route, stamp, false);
+            self.paths[k] = self.cheaper(route, found);
+        }
+    }
+
+    /// Whether the corridor search and the relinking also look for the route of least fuzzy cost
+    /// in their region: with the paper's objective and no clearance term (the region's exact
+    /// Pareto front of length and effort, [`crate::pareto::best_cost_in`]).
+    pub(super) fn best_cost_local(&self) -> bool {
+        self.params.objective == super::Objective::Fuzzy && self.clear.is_empty()
+    }
+
+    /// The route of least fuzzy cost from `route`'s first to its last node among the cells marked
+    /// `stamp` in the tube (or, with `memory`, the remembered cells); `None` when the region's
+    /// front exceeds its label budget.
+    pub(super) fn best_cost_in_tube(&mut self, route: &[u32], stamp: u32, memory: bool) -> Option<Vec<u32>> {
+        let (&s, &t) = (route.first()?, route.last()?);
+        let sc = &self.scratch;
+        let graph = crate::pareto::Graph::within(&self.cs, |i| {
+            if memory { sc.memory[i] == sc.memory_stamp } else { sc.tube[i] == stamp }
+        });
+        let opts = crate::pareto::FrontOptions { max_labels: REGION_FRONT_LABELS };
+        let (s, t) = (self.map.cell(s as usize), self.map.cell(t as usize));
+        let (path, _) = crate::pareto::best_cost_in(&graph, s, t, self.path_cost(), &opts).ok()?;
+        Some(path.iter().map(|&c| self.map.index(c) as u32).collect())
+    }
+
+    /// `found` when it costs less than `route` by the fuzzy cost, else `route`.
+    pub(super) fn cheaper(&self, route: Vec<u32>, found: Option<Vec<u32>>) -> Vec<u32> {
+        let Some(found) = found else { return route };
+        let (Some(&s), Some(&t)) = (route.first(), route.last()) else { return route };
+        let d0 = crate::map::distance(self.map.cell(s as usize), self.map.cell(t as usize));
+        let judge = |r: &[u32]| {
+            let cells: Vec<Cell> = r.iter().map(|&i| self.map.cell(i as usize)).collect();
+            self.judge(r, &cells, d0).cost
+        };
+        if judge(&found) + 1e-9 < judge(&route) { found } else { route }
     }
 
     /// The route's length, with the clearance term when there is one ([`Colony::step_cost`]).
