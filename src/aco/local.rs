@@ -23,6 +23,11 @@ pub(crate) struct Scratch {
     /// (the colony's memory for relinking; see [`Colony::remember_routes`]).
     memory: Vec<u32>,
     memory_stamp: u32,
+    /// The best-cost route found in the corridor around each route this run (the ants of a
+    /// converging colony walk the same routes again).
+    best_in_corridor: std::collections::HashMap<Vec<u32>, Option<Vec<u32>>>,
+    /// The best-cost route found in the memory for its ends, while no cell was added to it.
+    best_in_memory: Option<((u32, u32), Option<Vec<u32>>)>,
 }
 
 impl Scratch {
@@ -38,6 +43,8 @@ impl Scratch {
                 heap: BinaryHeap::new(),
                 memory: vec![0; n],
                 memory_stamp: 1,
+                best_in_corridor: std::collections::HashMap::new(),
+                best_in_memory: None,
             };
         }
         self.stamp = self.stamp.wrapping_add(1);
@@ -52,16 +59,20 @@ impl Scratch {
 }
 
 /// Marks every cell within Chebyshev distance `r` of a node of `route` (on a `w` × `h` map) in
-/// `mask` with `stamp`.
-fn mark_tube(mask: &mut [u32], route: &[u32], r: i32, w: usize, h: usize, stamp: u32) {
+/// `mask` with `stamp`; returns whether a cell was not marked before.
+fn mark_tube(mask: &mut [u32], route: &[u32], r: i32, w: usize, h: usize, stamp: u32) -> bool {
     let (wi, hi) = (w as i32, h as i32);
+    let mut grew = false;
     for &i in route {
         let (x, y) = ((i as usize % w) as i32, (i as usize / w) as i32);
         for yy in (y - r).max(0)..=(y + r).min(hi - 1) {
             let row = yy as usize * w;
-            mask[row + (x - r).max(0) as usize..=row + (x + r).min(wi - 1) as usize].fill(stamp);
+            let span = &mut mask[row + (x - r).max(0) as usize..=row + (x + r).min(wi - 1) as usize];
+            grew |= span.iter().any(|&m| m != stamp);
+            span.fill(stamp);
         }
     }
+    grew
 }
 
 /// How often the corridor search re-centres the corridor on its own result at most.
@@ -70,6 +81,9 @@ const CORRIDOR_ROUNDS: usize = 4;
 /// The label budget of the best-cost search in a corridor or the colony's memory (it falls back
 /// to the shortest route there past it).
 const REGION_FRONT_LABELS: usize = 2_000_000;
+
+/// The most corridors whose best-cost route a run remembers.
+const CORRIDOR_CACHE: usize = 512;
 
 /// How far ahead the equal-length straightening after a corridor search looks.
 const STRAIGHTEN_WINDOW: usize = 12;
@@ -94,11 +108,23 @@ impl Colony {
             }
         }
         self.straighten(k);
-        if self.best_cost_local() {
+        // With relinking the memory holds every corridor, so its best-cost search (once an epoch,
+        // in Colony::relink_epoch) finds what this one would, for a fraction of the searches.
+        if self.best_cost_local() && !self.params.relink {
             let route = std::mem::take(&mut self.paths[k]);
-            let stamp = self.scratch.next_stamp(self.map.len());
-            mark_tube(&mut self.scratch.tube, &route, r, self.map.width(), self.map.height(), stamp);
-            let found = self.best_cost_in_tube(&route, stamp, false);
+            let found = match self.scratch.best_in_corridor.get(&route) {
+                Some(found) => found.clone(),
+                None => {
+                    let stamp = self.scratch.next_stamp(self.map.len());
+                    mark_tube(&mut self.scratch.tube, &route, r, self.map.width(), self.map.height(), stamp);
+                    let found = self.best_cost_in_tube(&route, stamp, false);
+                    if self.scratch.best_in_corridor.len() >= CORRIDOR_CACHE {
+                        self.scratch.best_in_corridor.clear();
+                    }
+                    self.scratch.best_in_corridor.insert(route.clone(), found.clone());
+                    found
+                }
+            };
             self.paths[k] = self.cheaper(route, found);
         }
     }
@@ -115,6 +141,20 @@ impl Colony {
     /// front exceeds its label budget.
     pub(super) fn best_cost_in_tube(&mut self, route: &[u32], stamp: u32, memory: bool) -> Option<Vec<u32>> {
         let (&s, &t) = (route.first()?, route.last()?);
+        if memory
+            && let Some((ends, found)) = &self.scratch.best_in_memory
+            && *ends == (s, t)
+        {
+            return found.clone();
+        }
+        let found = self.best_cost_in_region(s, t, stamp, memory);
+        if memory {
+            self.scratch.best_in_memory = Some(((s, t), found.clone()));
+        }
+        found
+    }
+
+    fn best_cost_in_region(&mut self, s: u32, t: u32, stamp: u32, memory: bool) -> Option<Vec<u32>> {
         let sc = &self.scratch;
         let graph = crate::pareto::Graph::within(&self.cs, |i| {
             if memory { sc.memory[i] == sc.memory_stamp } else { sc.tube[i] == stamp }
@@ -161,6 +201,8 @@ impl Colony {
     pub(super) fn forget_routes(&mut self) {
         let sc = &mut self.scratch;
         sc.next_stamp(self.map.len());
+        sc.best_in_corridor.clear();
+        sc.best_in_memory = None;
         sc.memory_stamp = sc.memory_stamp.wrapping_add(1);
         if sc.memory_stamp == 0 {
             sc.memory.fill(0);
@@ -174,7 +216,9 @@ impl Colony {
         let sc = &mut self.scratch;
         sc.next_stamp(self.map.len());
         for route in routes {
-            mark_tube(&mut sc.memory, route, r as i32, w, h, sc.memory_stamp);
+            if mark_tube(&mut sc.memory, route, r as i32, w, h, sc.memory_stamp) {
+                sc.best_in_memory = None;
+            }
         }
     }
 

@@ -312,9 +312,10 @@ impl Params {
     /// preset use; `compare` runs each algorithm with its own). All share the colony of the
     /// paper's Experiment 3 (15 epochs, α 2, γ 7) with 4 ants, two of them walking backwards, the
     /// corridor local search (radius 4, which makes the octile shortcut redundant: off), path
-    /// relinking, a patience of a third of the epochs, the length-first objective and the
-    /// pheromone convergence rule, so that a comparison is about the colonies; they differ where
-    /// the literature does:
+    /// relinking (which, with the paper's objective, also takes the best-cost route among the
+    /// cells near the routes walked: [`crate::pareto::best_cost_in`]), a patience of a third of the
+    /// epochs, the paper's objective (the fuzzy cost) and the pheromone convergence rule, so that
+    /// a comparison is about the colonies; they differ where the literature does:
     /// - SACO: β = 0 (pheromone only), ρ 0.2, every ant deposits (the paper's eq. 9).
     /// - SACOdm: a soft distance influence, β 0.2 (detour form), ρ 0.2, every ant deposits.
     /// - MMAS: as SACOdm, but best-only deposit, τ ∈ [τmin, τmax] with p_best 0.05, restarts.
@@ -331,7 +332,7 @@ impl Params {
             relink: true,
             bidirectional: true,
             patience: 1.0 / 3.0,
-            objective: Objective::Length,
+            objective: Objective::Fuzzy,
             convergence: Convergence::Pheromone,
             escape_scale: 4,
             ..Preset::Exp3b.params()
@@ -345,12 +346,19 @@ impl Params {
 
     /// The recommended settings for a route a robot drives (`acotc navigate`): as
     /// [`Params::recommended`], with a narrower corridor (radius 2), the octile shortcut and the
-    /// paper's escape scale (20). Such routes lie less tightly against obstacle corners; with the
-    /// simulated Boe-Bot under odometry drift they reached the target more often and touched nothing
-    /// (docs/BENCHMARKS.md, "Mode II under drift": 75 % against 55 % at noise 0.05, 0 against 8
-    /// collisions in 20 runs).
+    /// paper's escape scale (20), and the length-first objective (a robot drives the shortest
+    /// route; the drift measurements were made with it). Such routes lie less tightly against
+    /// obstacle corners; with the simulated Boe-Bot under odometry drift they reached the target
+    /// more often and touched nothing (docs/BENCHMARKS.md, "Mode II under drift": 75 % against
+    /// 55 % at noise 0.05, 0 against 8 collisions in 20 runs).
     pub fn recommended_for_robot(algorithm: Algorithm) -> Params {
-        Params { local_search: 2, smooth: true, escape_scale: 20, ..Params::recommended(algorithm) }
+        Params {
+            local_search: 2,
+            smooth: true,
+            escape_scale: 20,
+            objective: Objective::Length,
+            ..Params::recommended(algorithm)
+        }
     }
 
     /// β as used: 0 for SACO.
