@@ -35,8 +35,8 @@
 //!
 //! Complexity: `S = 80 · cells` states; the heuristics cost `O(S log S)`; the search
 //! `O(N log N)` for `N` labels generated, `N ≤ S · F` with `F` the most Pareto labels one state
-//! holds (in practice a few per state near the routes). Memory: two `f64` per state and 32 bytes a
-//! label. [`FrontOptions::max_labels`] bounds `N`: past it the search stops with
+//! holds (in practice a few per state near the routes). Memory: one `f64` per state and 48 bytes a
+//! label (the label and its heap entry). [`FrontOptions::max_labels`] bounds `N`: past it the search stops with
 //! [`FrontError::LabelBudget`], never a hang.
 //!
 //! # The bound
@@ -63,7 +63,7 @@ const STATES_PER_CELL: usize = 80;
 const STRAIGHT_CAP: u32 = 10;
 /// Diagonal steps after which the run factor saturates (8 √2 = 11.3 cells ≥ 10).
 const DIAGONAL_CAP: u32 = 8;
-/// How many labels [`front`] may generate by default: about 0.8 GB at most, seconds of search.
+/// How many labels [`front`] may generate by default: about 1 GB at most, seconds of search.
 pub const DEFAULT_MAX_LABELS: usize = 20_000_000;
 /// `Y` and `Z` closer than this fraction of `Y` make the best cost exact.
 pub const EXACT_TOLERANCE: f64 = 1e-6;
