@@ -35,9 +35,9 @@
 //!
 //! Complexity: `S = 80 · cells` states; the heuristics cost `O(S log S)`; the search
 //! `O(N log N)` for `N` labels generated, `N ≤ S · F` with `F` the most Pareto labels one state
-//! holds (in practice a few per state near the routes). Memory: one `f64` per state and 48 bytes a
-//! label (the label and its heap entry). [`FrontOptions::max_labels`] bounds `N`: past it the search stops with
-//! [`FrontError::LabelBudget`], never a hang.
+//! holds (in practice a few per state near the routes). Memory: one `f64` per state and 48 bytes
+//! a label (the label and its heap entry). [`FrontOptions::max_labels`] bounds `N`: past it the
+//! search stops with [`FrontError::LabelBudget`], never a hang.
 //!
 //! # The bound
 //! Every route is weakly dominated by a front point `p`, so its cost is at least the least cost
