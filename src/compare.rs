@@ -6,6 +6,9 @@
 //!
 //! Run `i` of every algorithm uses seed `seed + i`; all runs of all algorithms share one batch of
 //! `jobs` threads, and the results are the same for any number of jobs.
+//!
+//! Each run's length is measured beside the shortest route (`ratio`) and its paper cost beside the
+//! best cost of the query (`cost_ratio`, [`crate::experiment::BestCost`], computed once).
 
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
@@ -14,8 +17,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::aco::{self, Algorithm, Params, PlanError};
 use crate::baseline;
-use crate::experiment::{self, BesideOptimum, StopFlag};
+use crate::experiment::{self, BesideOptimum, BestCost, StopFlag};
 use crate::map::{CSpace, Cell, GridMap};
+use crate::pareto::FrontOptions;
 
 /// What to compare.
 #[derive(Clone, Debug)]
@@ -49,6 +53,10 @@ pub struct CompareRun {
     pub cost: Option<f64>,
     /// Length over the optimal length.
     pub ratio: Option<f64>,
+    /// Paper cost (length + fuzzy weight, [`experiment::paper_cost`]) over the best cost
+    /// [`Comparison::cost_reference`] (`None`: no route, or no reference).
+    #[serde(default)]
+    pub cost_ratio: Option<f64>,
     /// Planning time measured inside the run, in ms.
     pub elapsed_ms: f64,
     /// Epochs run.
@@ -76,6 +84,12 @@ pub struct AlgorithmResult {
     pub mean_ratio: Option<f64>,
     /// Worst (largest) length ratio.
     pub worst_ratio: Option<f64>,
+    /// Mean cost ratio (paper cost / best cost) over the runs that have one.
+    #[serde(default)]
+    pub mean_cost_ratio: Option<f64>,
+    /// Worst (largest) cost ratio.
+    #[serde(default)]
+    pub worst_cost_ratio: Option<f64>,
     /// Runs whose route is as short as the optimum.
     pub optimum_found: usize,
     /// Mean planning time per run in ms.
@@ -100,6 +114,14 @@ pub struct Comparison {
     pub target: Cell,
     /// The optimal length under the same rules.
     pub optimal_length: f64,
+    /// The best cost of the query, beside which each run's `cost_ratio` is measured (`None`:
+    /// not asked for, or it failed: see `cost_reference_error`). Computed with the first
+    /// algorithm's parameters' `k`.
+    #[serde(default)]
+    pub cost_reference: Option<BestCost>,
+    /// Why there is no `cost_reference` (e.g. the label budget), when it was asked for.
+    #[serde(default)]
+    pub cost_reference_error: Option<String>,
     /// First seed.
     pub seed: u64,
     /// Runs asked per algorithm (over all shards).
@@ -110,7 +132,8 @@ pub struct Comparison {
     pub algorithms: Vec<AlgorithmResult>,
 }
 
-/// Runs the comparison.
+/// Runs the comparison, beside the optimum and the best cost ([`compare_beside`] with
+/// [`experiment::REFERENCE_MAX_LABELS`]).
 ///
 /// - `on_run(done, total, algorithm, run)`: after each finished run, on the calling thread.
 /// - `cancelled()`: polled on the calling thread; `true` stops (finished runs are kept).
@@ -120,8 +143,27 @@ pub struct Comparison {
 pub fn compare(
     map: &GridMap,
     options: &CompareOptions,
-    mut on_run: impl FnMut(usize, usize, Algorithm, &CompareRun),
+    on_run: impl FnMut(usize, usize, Algorithm, &CompareRun),
     cancelled: impl FnMut() -> bool,
+) -> Result<Comparison, PlanError> {
+    let reference = FrontOptions { max_labels: experiment::REFERENCE_MAX_LABELS };
+    compare_beside(map, options, Some(reference), on_run, cancelled)
+}
+
+/// As [`compare`], with the best cost ([`experiment::best_cost`], once, before the runs; with the
+/// first algorithm's cost, as every algorithm's `k` is the same unless set apart) computed within
+/// `reference`'s label budget, or not at all with `None`. A reference that fails (the label
+/// budget, a cancel) leaves [`Comparison::cost_reference`] `None` and says why; the runs go on.
+/// `cancelled()` is polled during the reference too.
+///
+/// # Errors
+/// As [`compare`].
+pub fn compare_beside(
+    map: &GridMap,
+    options: &CompareOptions,
+    reference: Option<FrontOptions>,
+    mut on_run: impl FnMut(usize, usize, Algorithm, &CompareRun),
+    mut cancelled: impl FnMut() -> bool,
 ) -> Result<Comparison, PlanError> {
     let (k, n) = options.shard;
     if n == 0 || k >= n {
@@ -144,14 +186,41 @@ pub fn compare(
         c.check_endpoints(map.start(), map.target())?;
         colonies.push(c);
     }
-    let optimal = baseline::optimal(&CSpace::new(map), map.start(), map.target())
+    let cs = CSpace::new(map);
+    let optimal = baseline::optimal(&cs, map.start(), map.target())
         .ok_or(PlanError::Unreachable { start: map.start(), target: map.target() })?;
+    // One reference per colony cost (the algorithms may differ in k); usually one.
+    let mut references: Vec<Option<BestCost>> = Vec::with_capacity(colonies.len());
+    let mut cost_reference_error = None;
+    if let Some(opts) = reference {
+        let mut done: Vec<(f64, Option<BestCost>)> = Vec::new();
+        for c in &colonies {
+            let k = c.path_cost().k();
+            if let Some((_, b)) = done.iter().find(|(dk, _)| *dk == k) {
+                references.push(b.clone());
+                continue;
+            }
+            let b = match experiment::best_cost(&cs, map.start(), map.target(), c.path_cost(), &opts, &mut |_| {
+                !cancelled()
+            }) {
+                Ok((b, _)) => Some(b),
+                Err(e) => {
+                    cost_reference_error.get_or_insert_with(|| e.to_string());
+                    None
+                }
+            };
+            done.push((k, b.clone()));
+            references.push(b);
+        }
+    } else {
+        references.resize(colonies.len(), None);
+    }
     let indices: Vec<usize> = (k..options.runs).step_by(n).collect();
     let tasks: Vec<(usize, usize)> = (0..colonies.len()).flat_map(|a| indices.iter().map(move |&i| (a, i))).collect();
     let total = tasks.len();
     let work = |t: usize, stop: &AtomicBool| {
         let (a, i) = tasks[t];
-        one_run(&colonies[a], map, options.seed, i, optimal.length, stop)
+        one_run(&colonies[a], map, options.seed, i, optimal.length, references[a].as_ref(), stop)
     };
     let mut done = 0;
     let results = experiment::batch(
@@ -178,6 +247,8 @@ pub fn compare(
         start: map.start(),
         target: map.target(),
         optimal_length: optimal.length,
+        cost_reference: references.first().cloned().flatten(),
+        cost_reference_error,
         seed: options.seed,
         runs_per_algorithm: options.runs,
         params: used,
@@ -192,6 +263,7 @@ fn one_run(
     seed: u64,
     i: usize,
     optimal_length: f64,
+    best: Option<&BestCost>,
     stop: &AtomicBool,
 ) -> Option<CompareRun> {
     let s = seed.wrapping_add(i as u64);
@@ -204,6 +276,7 @@ fn one_run(
         length: None,
         cost: None,
         ratio: None,
+        cost_ratio: None,
         elapsed_ms,
         epochs_run: 0,
         epochs_to_best: 0,
@@ -215,6 +288,7 @@ fn one_run(
             row.length = Some(r.cost.length);
             row.cost = Some(r.cost.cost);
             row.ratio = Some(BesideOptimum::new(r.cost.length, optimal_length).ratio);
+            row.cost_ratio = best.map(|b| b.ratio(experiment::paper_cost(&r.cost)));
             row.epochs_run = r.epochs_run;
             row.epochs_to_best = r.best_epoch + 1;
             row.best_so_far = r.history.iter().map(|h| h.best_so_far).collect();
@@ -235,6 +309,8 @@ pub fn summarise(algorithm: &str, mut rows: Vec<CompareRun>) -> AlgorithmResult 
     rows.sort_by_key(|r| r.index);
     let ok: Vec<&CompareRun> = rows.iter().filter(|r| r.length.is_some()).collect();
     let ratios: Vec<f64> = ok.iter().filter_map(|r| r.ratio).collect();
+    let cost_ratios: Vec<f64> = ok.iter().filter_map(|r| r.cost_ratio).collect();
+    let (mean_cost_ratio, worst_cost_ratio) = experiment::mean_and_worst(&cost_ratios);
     let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
     let epochs: Vec<f64> = ok.iter().map(|r| r.epochs_to_best as f64).collect();
     let times: Vec<f64> = rows.iter().map(|r| r.elapsed_ms).collect();
@@ -245,6 +321,8 @@ pub fn summarise(algorithm: &str, mut rows: Vec<CompareRun>) -> AlgorithmResult 
         success_rate: if rows.is_empty() { 0.0 } else { ok.len() as f64 / rows.len() as f64 },
         mean_ratio: mean(&ratios),
         worst_ratio: ratios.iter().copied().reduce(f64::max),
+        mean_cost_ratio,
+        worst_cost_ratio,
         optimum_found: ratios.iter().filter(|&&r| r <= 1.0 + 1e-9).count(),
         mean_ms: mean(&times).unwrap_or(0.0),
         epochs_to_best: mean(&epochs),
@@ -276,6 +354,7 @@ mod tests {
             length: curve.last().copied().flatten(),
             cost: curve.last().copied().flatten(),
             ratio: curve.last().copied().flatten().map(|c| c / 10.0),
+            cost_ratio: curve.last().copied().flatten().map(|c| c / 9.0),
             elapsed_ms: 1.0,
             epochs_run: curve.len(),
             epochs_to_best: curve.len(),
@@ -296,6 +375,8 @@ mod tests {
         assert_eq!(r.run_rows.iter().map(|r| r.index).collect::<Vec<_>>(), vec![0, 1]);
         assert_eq!((r.runs, r.success, r.optimum_found), (2, 2, 1));
         assert_eq!(r.worst_ratio, Some(1.2));
+        assert_eq!(r.worst_cost_ratio, Some(12.0 / 9.0));
+        assert!((r.mean_cost_ratio.expect("a mean") - 11.0 / 9.0).abs() < 1e-12);
         assert_eq!(r.epochs_to_best, Some(1.0));
     }
 

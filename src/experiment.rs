@@ -3,6 +3,10 @@
 //! Run `i` of an experiment uses seed `seed + i`, so any single run can be replayed with
 //! `acotc run … --seed S`. Runs may go on several threads ([`batch`]): each run still uses its own
 //! seed and the results come back in index order, so any number of jobs gives the same results.
+//!
+//! Every route is judged twice: its length beside the shortest route ([`BesideOptimum`]), and its
+//! paper cost ([`paper_cost`]) beside the best cost `Y` over the Pareto front of (length, effort)
+//! ([`BestCost`], computed once per query by [`best_cost`]).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
@@ -13,7 +17,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::aco::{self, Observer, Params, PlanError};
 use crate::baseline;
-use crate::map::{CSpace, GridMap};
+use crate::fuzzy::{CostParts, PathCost};
+use crate::map::{CSpace, Cell, GridMap};
+use crate::pareto::{self, CostReference, FrontError, FrontOptions};
 
 /// The generator behind every seeded run: PCG64, seeded with `seed_from_u64`.
 pub type SeededRng = rand_pcg::Pcg64;
@@ -59,6 +65,99 @@ impl BesideOptimum {
             optimal: length <= optimal_length + LENGTH_EPS,
         }
     }
+}
+
+/// The paper's cost of a route: `length + fuzzy weight`, without the clearance term (which is not
+/// in the paper): what [`BestCost::best_cost`] bounds.
+#[must_use]
+pub fn paper_cost(c: &CostParts) -> f64 {
+    c.length + c.fuzzy_weight
+}
+
+/// The best fuzzy cost of a query, beside which routes are judged: the cheapest route of the
+/// Pareto front of (length, effort) and a proven bound below every route ([`CostReference`],
+/// without the route, and timed).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BestCost {
+    /// `Y`: the least paper cost over the Pareto front.
+    pub best_cost: f64,
+    /// `Z`: no route costs less.
+    pub lower_bound: f64,
+    /// `Y − Z` within [`pareto::EXACT_TOLERANCE`]: no route is cheaper than `Y`.
+    pub exact: bool,
+    /// The best-cost route's length.
+    pub length: f64,
+    /// Its effort.
+    pub effort: f64,
+    /// Its fuzzy weight.
+    pub fuzzy_weight: f64,
+    /// Pareto-optimal routes.
+    pub front_size: usize,
+    /// Labels the search generated.
+    pub labels: usize,
+    /// Time of the search and the bound, in ms.
+    pub elapsed_ms: f64,
+}
+
+impl BestCost {
+    /// The figures of `r`, found in `elapsed_ms` with `labels` labels.
+    #[must_use]
+    pub fn from_reference(r: &CostReference, labels: usize, elapsed_ms: f64) -> BestCost {
+        BestCost {
+            best_cost: r.best_cost,
+            lower_bound: r.lower_bound,
+            exact: r.exact,
+            length: r.length,
+            effort: r.effort,
+            fuzzy_weight: r.fuzzy_weight,
+            front_size: r.front_size,
+            labels,
+            elapsed_ms,
+        }
+    }
+
+    /// `cost / best_cost` (1 when both are 0): the cost ratio of a route of paper cost `cost`.
+    #[must_use]
+    pub fn ratio(&self, cost: f64) -> f64 {
+        if self.best_cost > 0.0 { cost / self.best_cost } else { 1.0 }
+    }
+
+    /// `100 × (ratio − 1)`.
+    #[must_use]
+    pub fn gap_percent(&self, cost: f64) -> f64 {
+        100.0 * (self.ratio(cost) - 1.0)
+    }
+}
+
+/// The best cost from `start` to `target` by `cost` ([`pareto::reference`], `D0` the straight
+/// line between them), timed; `keep_going(labels)` may cancel it.
+///
+/// # Errors
+/// [`FrontError`]: a blocked end, no route, the label budget, a cancel.
+pub fn best_cost(
+    cs: &CSpace,
+    start: Cell,
+    target: Cell,
+    cost: &PathCost,
+    opts: &FrontOptions,
+    keep_going: &mut dyn FnMut(usize) -> bool,
+) -> Result<(BestCost, CostReference), FrontError> {
+    let t0 = Instant::now();
+    let (front, r) = pareto::reference(cs, start, target, cost, opts, keep_going)?;
+    Ok((BestCost::from_reference(&r, front.labels, t0.elapsed().as_secs_f64() * 1e3), r))
+}
+
+/// The label budget of the best cost beside a colony's routes ([`run_experiment_jobs`],
+/// [`crate::compare::compare`], `acotc run` and `scen`), smaller than the one of an explicit
+/// search ([`pareto::DEFAULT_MAX_LABELS`]): past it the search costs about 2–4 s and 250 MB on a
+/// 512 × 512 map (the heuristics alone take about 1 s there), and the cost ratio is left out.
+pub const REFERENCE_MAX_LABELS: usize = 2_000_000;
+
+/// Mean and worst (largest) of `ratios`, `None` for none.
+#[must_use]
+pub fn mean_and_worst(ratios: &[f64]) -> (Option<f64>, Option<f64>) {
+    let mean = (!ratios.is_empty()).then(|| ratios.iter().sum::<f64>() / ratios.len() as f64);
+    (mean, ratios.iter().copied().reduce(f64::max))
 }
 
 /// The number of jobs `--jobs` means by default: every core.
@@ -154,6 +253,10 @@ pub struct RunSummary {
     pub optimal: bool,
     /// Ant steps walked in the run (the work behind the time).
     pub total_steps: u64,
+    /// The route's paper cost ([`paper_cost`]) over the best cost [`Summary::cost_reference`]
+    /// (`None` without a reference).
+    #[serde(default)]
+    pub cost_ratio: Option<f64>,
 }
 
 /// Mean, standard deviation (population), minimum and maximum of a sample.
@@ -225,6 +328,19 @@ pub struct Summary {
     pub mean_gap_percent: f64,
     /// Median gap of the route length to the optimum, in percent.
     pub median_gap_percent: f64,
+    /// The best cost of the query, beside which [`RunSummary::cost_ratio`] is measured (`None`:
+    /// not computed, or it failed: see `cost_reference_error`).
+    #[serde(default)]
+    pub cost_reference: Option<BestCost>,
+    /// Why there is no `cost_reference` (e.g. the label budget), when it was asked for.
+    #[serde(default)]
+    pub cost_reference_error: Option<String>,
+    /// Mean cost ratio (paper cost / best cost) over the runs that have one.
+    #[serde(default)]
+    pub mean_cost_ratio: Option<f64>,
+    /// Worst (largest) cost ratio.
+    #[serde(default)]
+    pub worst_cost_ratio: Option<f64>,
 }
 
 /// An experiment's runs and their summary.
@@ -268,7 +384,8 @@ pub fn run_experiment<P: Progress + ?Sized>(
 }
 
 /// Runs `runs` seeded runs (seeds `seed..seed + runs`) on `jobs` threads and summarises them
-/// beside the optimum. The runs and the summary are the same for any `jobs`, except the times.
+/// beside the optimum and the best cost ([`run_experiment_beside`] with [`REFERENCE_MAX_LABELS`]).
+/// The runs and the summary are the same for any `jobs`, except the times.
 ///
 /// `progress` hears of each finished run on the calling thread, in finishing order; `done` counts
 /// the finished runs. Each run's `elapsed_ms` is measured inside the run.
@@ -284,13 +401,44 @@ pub fn run_experiment_jobs<P: Progress + ?Sized>(
     jobs: usize,
     progress: &mut P,
 ) -> Result<Experiment, PlanError> {
+    let reference = FrontOptions { max_labels: REFERENCE_MAX_LABELS };
+    run_experiment_beside(map, params, seed, runs, jobs, Some(reference), progress)
+}
+
+/// As [`run_experiment_jobs`], with the best cost ([`best_cost`], once, before the runs) computed
+/// within `reference`'s label budget, or not at all with `None`. A reference that fails (the
+/// label budget, a cancel) leaves [`Summary::cost_reference`] `None` and says why in
+/// [`Summary::cost_reference_error`]; the runs go on.
+///
+/// # Errors
+/// As [`run_experiment_jobs`].
+pub fn run_experiment_beside<P: Progress + ?Sized>(
+    map: &GridMap,
+    params: &Params,
+    seed: u64,
+    runs: usize,
+    jobs: usize,
+    reference: Option<FrontOptions>,
+    progress: &mut P,
+) -> Result<Experiment, PlanError> {
     let mut colony = aco::Colony::new(map, params)?;
     colony.check_endpoints(map.start(), map.target())?;
+    let cs = CSpace::new(map);
     let t0 = Instant::now();
-    let optimal = baseline::optimal(&CSpace::new(map), map.start(), map.target())
+    let optimal = baseline::optimal(&cs, map.start(), map.target())
         .ok_or(PlanError::Unreachable { start: map.start(), target: map.target() })?;
     let optimal_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let (best, best_error) = match reference {
+        None => (None, None),
+        Some(opts) => {
+            match best_cost(&cs, map.start(), map.target(), colony.path_cost(), &opts, &mut |_| !progress.cancelled()) {
+                Ok((b, _)) => (Some(b), None),
+                Err(e) => (None, Some(e.to_string())),
+            }
+        }
+    };
     let colony = &colony;
+    let best_ref = best.as_ref();
     let work = |i: usize, stop: &AtomicBool| {
         let s = seed.wrapping_add(i as u64);
         let t = Instant::now();
@@ -306,6 +454,7 @@ pub fn run_experiment_jobs<P: Progress + ?Sized>(
             elapsed_ms,
             optimal: BesideOptimum::new(r.cost.length, optimal.length).optimal,
             total_steps: r.total_steps,
+            cost_ratio: best_ref.map(|b| b.ratio(paper_cost(&r.cost))),
         })
     };
     let progress = std::cell::RefCell::new(progress);
@@ -331,7 +480,9 @@ pub fn run_experiment_jobs<P: Progress + ?Sized>(
             Some(Err(e)) => failures.push((seed.wrapping_add(i as u64), e.to_string())),
         }
     }
-    let summary = summarise(&out, runs, optimal.length, optimal_ms);
+    let mut summary = summarise(&out, runs, optimal.length, optimal_ms);
+    summary.cost_reference = best;
+    summary.cost_reference_error = best_error;
     Ok(Experiment { runs: out, failures, summary })
 }
 
@@ -339,12 +490,13 @@ pub fn run_experiment_jobs<P: Progress + ?Sized>(
 /// `experiment --csv` and the window's Experiments tab.
 pub fn to_csv(results: &[(aco::Algorithm, Experiment)]) -> String {
     use std::fmt::Write as _;
-    let mut s = String::from("algorithm,seed,cost,length,effort,fuzzy_weight,epochs_run,elapsed_ms,optimal\n");
+    let mut s =
+        String::from("algorithm,seed,cost,length,effort,fuzzy_weight,epochs_run,elapsed_ms,optimal,cost_ratio\n");
     for (alg, e) in results {
         for r in &e.runs {
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{}",
                 alg.name(),
                 r.seed,
                 r.cost,
@@ -353,11 +505,12 @@ pub fn to_csv(results: &[(aco::Algorithm, Experiment)]) -> String {
                 r.fuzzy_weight,
                 r.epochs_run,
                 r.elapsed_ms,
-                r.optimal
+                r.optimal,
+                r.cost_ratio.map_or_else(String::new, |c| c.to_string())
             );
         }
         for (seed, why) in &e.failures {
-            let _ = writeln!(s, "{},{seed},,,,,,,\"failed: {}\"", alg.name(), why.replace('"', "'"));
+            let _ = writeln!(s, "{},{seed},,,,,,,\"failed: {}\",", alg.name(), why.replace('"', "'"));
         }
     }
     s
@@ -384,12 +537,15 @@ pub fn export(results: &[(aco::Algorithm, Experiment)], path: &std::path::Path) 
     crate::map::formats::write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())
 }
 
-/// The statistics of a set of runs against the optimal length.
+/// The statistics of a set of runs against the optimal length (and their cost ratios; the
+/// reference itself is left `None` for the caller to fill in).
 pub fn summarise(runs: &[RunSummary], asked: usize, optimal_length: f64, optimal_ms: f64) -> Summary {
     let col = |f: fn(&RunSummary) -> f64| runs.iter().map(f).collect::<Vec<_>>();
     let (times, costs, lengths) = (col(|r| r.elapsed_ms), col(|r| r.cost), col(|r| r.length));
     let cost = Stats::of(&costs);
     let gaps: Vec<f64> = lengths.iter().map(|&l| BesideOptimum::new(l, optimal_length).gap_percent).collect();
+    let cost_ratios: Vec<f64> = runs.iter().filter_map(|r| r.cost_ratio).collect();
+    let (mean_cost_ratio, worst_cost_ratio) = mean_and_worst(&cost_ratios);
     Summary {
         runs: asked,
         succeeded: runs.len(),
@@ -403,6 +559,10 @@ pub fn summarise(runs: &[RunSummary], asked: usize, optimal_length: f64, optimal
         optimal_ms,
         mean_gap_percent: Stats::of(&gaps).mean,
         median_gap_percent: Stats::median(&gaps),
+        cost_reference: None,
+        cost_reference_error: None,
+        mean_cost_ratio,
+        worst_cost_ratio,
     }
 }
 
@@ -427,5 +587,12 @@ mod tests {
         assert_eq!(e.runs.iter().map(|r| r.seed).collect::<Vec<_>>(), vec![7, 8, 9, 10, 11]);
         assert!(e.summary.optimum_found <= 5 && e.summary.best_found >= 1);
         assert!(e.runs.iter().all(|r| r.length >= e.summary.optimal_length - LENGTH_EPS));
+        let best = e.summary.cost_reference.as_ref().expect("a reference on a free 20 × 20 map");
+        assert!(best.lower_bound <= best.best_cost);
+        for r in &e.runs {
+            let ratio = r.cost_ratio.expect("a cost ratio");
+            assert!(ratio >= best.lower_bound / best.best_cost - 1e-9, "{ratio}");
+        }
+        assert!(e.summary.worst_cost_ratio >= e.summary.mean_cost_ratio);
     }
 }
