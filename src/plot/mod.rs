@@ -26,6 +26,7 @@
 mod chart;
 mod map;
 pub mod paper;
+pub mod pareto;
 
 use std::path::{Path, PathBuf};
 
