@@ -95,6 +95,8 @@ pub struct CompareArgs {
     /// Also write a PNG of the mean best-so-far cost per epoch, one curve per algorithm.
     #[arg(long)]
     plot: Option<PathBuf>,
+    #[command(flatten)]
+    reference: super::pareto::ReferenceArgs,
 }
 
 /// Runs `acotc compare`.
@@ -120,9 +122,10 @@ pub fn compare(a: CompareArgs, out: &mut dyn Write) -> Result<(), Failure> {
     };
     let (k, n) = options.shard;
     let bar = progress_bar(options.algorithms.len() * (k..a.runs).step_by(n).len(), a.batch.quiet, "compare");
-    let c = compare::compare(
+    let c = compare::compare_beside(
         &map,
         &options,
+        a.reference.front_options(),
         |_, _, alg, r| {
             bar.set_message(format!("{} seed {}", alg.name(), r.seed));
             bar.inc(1);
@@ -150,11 +153,17 @@ pub fn compare(a: CompareArgs, out: &mut dyn Write) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The comparison as a text table.
+/// The comparison as a text table: length ratios to the optimum, cost ratios to the best cost.
 pub fn table(c: &Comparison) -> String {
     let opt = |v: Option<f64>, p: usize| v.map_or_else(|| "-".to_string(), |x| format!("{x:.p$}"));
+    let best = match (&c.cost_reference, &c.cost_reference_error) {
+        (Some(b), _) if b.exact => format!(", best cost {:.3} (exact)", b.best_cost),
+        (Some(b), _) => format!(", best cost {:.3} (≥ {:.3})", b.best_cost, b.lower_bound),
+        (None, Some(e)) => format!("; best cost not computed: {e}"),
+        (None, None) => String::new(),
+    };
     let mut s = format!(
-        "{} from ({},{}) to ({},{}), optimum {:.3}, seeds {}..{}\n  {:<8} {:>7} {:>10} {:>11} {:>10} {:>10} {:>14}\n",
+        "{} from ({},{}) to ({},{}), optimum {:.3}{best}, seeds {}..{}\n  {:<8} {:>7} {:>10} {:>11} {:>10} {:>10} {:>10} {:>10} {:>14}\n",
         c.map,
         c.start.0,
         c.start.1,
@@ -168,37 +177,44 @@ pub fn table(c: &Comparison) -> String {
         "success",
         "mean ratio",
         "worst",
+        "mean cost",
+        "worst cost",
         "mean ms",
         "epochs to best"
     );
     for r in &c.algorithms {
         s += &format!(
-            "  {:<8} {:>7} {:>10} {:>11} {:>10} {:>10.2} {:>14}\n",
+            "  {:<8} {:>7} {:>10} {:>11} {:>10} {:>10} {:>10} {:>10.2} {:>14}\n",
             r.algorithm,
             r.runs,
             format!("{}/{}", r.success, r.runs),
             opt(r.mean_ratio, 4),
             opt(r.worst_ratio, 4),
+            opt(r.mean_cost_ratio, 4),
+            opt(r.worst_cost_ratio, 4),
             r.mean_ms,
             opt(r.epochs_to_best, 1)
         );
     }
+    s += "  (ratio: length over the optimum's; cost: length + fuzzy weight over the best cost)\n";
     s
 }
 
 /// Every run as CSV.
 pub fn to_csv(c: &Comparison) -> String {
     let f = |v: Option<f64>| v.map_or_else(String::new, |x| x.to_string());
-    let mut s = String::from("algorithm,seed,length,cost,ratio,elapsed_ms,epochs_run,epochs_to_best,error\n");
+    let mut s =
+        String::from("algorithm,seed,length,cost,ratio,cost_ratio,elapsed_ms,epochs_run,epochs_to_best,error\n");
     for a in &c.algorithms {
         for r in &a.run_rows {
             s += &format!(
-                "{},{},{},{},{},{},{},{},{}\n",
+                "{},{},{},{},{},{},{},{},{},{}\n",
                 a.algorithm,
                 r.seed,
                 f(r.length),
                 f(r.cost),
                 f(r.ratio),
+                f(r.cost_ratio),
                 r.elapsed_ms,
                 r.epochs_run,
                 r.epochs_to_best,

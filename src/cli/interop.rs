@@ -3,7 +3,10 @@
 //! - `acotc convert IN OUT`: any supported map format to any other, chosen by the file extensions
 //!   (see [`crate::map::formats`] and `docs/FORMATS.md`).
 //! - `acotc scen FILE.scen`: runs every query of a Moving AI scenario file with the optimal baseline
-//!   (checking the file's optimal lengths) or with SACO / SACOdm (success rate and length ratios).
+//!   (checking the file's optimal lengths) or with a colony (success rate, length ratios, and cost
+//!   ratios: each route's length + fuzzy weight over its query's best cost, from the exact Pareto
+//!   front of that query within `--max-labels`; a query past the budget has none, and the summary
+//!   counts it).
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -18,8 +21,9 @@ use super::merge::{QueryRow, ScenMeta, scen_summary, scen_text};
 use super::{AcoArgs, Failure, bad, io, limits};
 use crate::aco::{self, Algorithm};
 use crate::baseline;
+use crate::experiment;
 use crate::map::formats::{self, Format, LoadOptions, ros, scen::Scenario};
-use crate::map::{CSpace, GridMap};
+use crate::map::{CSpace, Cell, GridMap};
 
 /// What unknown cells of a ROS map (or bare PGM) become.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -105,6 +109,9 @@ pub struct ScenArgs {
     /// Run only share K of N (queries K, K+N, …; K from 0); `acotc merge` joins the JSON outputs.
     #[arg(long, value_parser = super::compare::parse_shard)]
     pub shard: Option<(usize, usize)>,
+    /// ACO: the best cost of each query, beside which its route's cost is measured.
+    #[command(flatten)]
+    pub reference: super::pareto::ReferenceArgs,
 }
 
 /// Runs `acotc convert`.
@@ -269,16 +276,47 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
             .map_err(|e| bad(anyhow!(e)))?;
     }
     let bar = super::compare::progress_bar(chosen.len(), a.quiet || chosen.len() < 2, "scen");
+    let reference = a.reference.front_options();
+    let path_cost = crate::fuzzy::PathCost::paper(params.k);
     let t_all = Instant::now();
     let work = |j: usize, _stop: &std::sync::atomic::AtomicBool| {
         let i = chosen[j];
         let s = &scens[i];
         let key = if a.map.is_some() { "" } else { s.map.as_str() };
-        let (length, why, ms) = match maps.get(key) {
-            Some((_, map, cs)) => run_query(&a, method, &params, map, cs, s, i),
-            None => (None, Some("map not loaded".to_string()), 0.0),
+        let (q, best) = match maps.get(key) {
+            Some((_, map, cs)) => {
+                let q = run_query(&a, method, &params, map, cs, s, i);
+                // The colony's routes beside the query's best cost, searched apart from the query's time.
+                let best = reference.filter(|_| method != ScenAlgo::Optimal).map(|opts| {
+                    experiment::best_cost(cs, s.start, s.goal, &path_cost, &opts, &mut |_| true).map(|(b, _)| b)
+                });
+                (q, best)
+            }
+            None => (Query { length: None, cost: None, why: Some("map not loaded".to_string()), ms: 0.0 }, None),
         };
-        QueryRow { index: i, line: s.line, bucket: s.bucket, optimal: s.optimal, length, ms, why }
+        let (best_cost, reference_ms, reference_error) = match &best {
+            Some(Ok(b)) => (Some(b.best_cost), Some(b.elapsed_ms), None),
+            Some(Err(e)) => (None, None, Some(e.to_string())),
+            None => (None, None, None),
+        };
+        let cost_ratio = match (&best, q.cost) {
+            (Some(Ok(b)), Some(c)) => Some(b.ratio(c)),
+            _ => None,
+        };
+        QueryRow {
+            index: i,
+            line: s.line,
+            bucket: s.bucket,
+            optimal: s.optimal,
+            length: q.length,
+            ms: q.ms,
+            why: q.why,
+            cost: q.cost,
+            best_cost,
+            cost_ratio,
+            reference_ms,
+            reference_error,
+        }
     };
     let rows: Vec<QueryRow> =
         crate::experiment::batch(chosen.len(), super::compare::jobs(a.jobs), work, |_, _| bar.inc(1), || false)
@@ -312,6 +350,15 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
     Ok(())
 }
 
+/// What one query gave: the route's length and paper cost (`None`: no route; the cost also for
+/// `--algo optimal`), why not, and the time.
+struct Query {
+    length: Option<f64>,
+    cost: Option<f64>,
+    why: Option<String>,
+    ms: f64,
+}
+
 fn run_query(
     a: &ScenArgs,
     method: ScenAlgo,
@@ -320,16 +367,53 @@ fn run_query(
     cs: &CSpace,
     s: &Scenario,
     i: usize,
-) -> (Option<f64>, Option<String>, f64) {
+) -> Query {
     if method == ScenAlgo::Optimal {
         let t0 = Instant::now();
         let (length, why) = match baseline::optimal(cs, s.start, s.goal) {
             Some(o) => (Some(o.length), None),
             None => (None, Some("no route".into())),
         };
-        return (length, why, t0.elapsed().as_secs_f64() * 1e3);
+        return Query { length, cost: None, why, ms: t0.elapsed().as_secs_f64() * 1e3 };
     }
-    // The one evaluator, shared with `acotc tune` (its held-out figures are these).
-    let o = crate::tune::eval::run_query(map, params, s.start, s.goal, a.aco.seed.wrapping_add(i as u64), a.query_ms);
-    (o.length, o.why, o.ms)
+    colony_query(map, params, s.start, s.goal, a.aco.seed.wrapping_add(i as u64), a.query_ms)
+}
+
+/// The colony once on `map` from `start` to `goal` with `seed`, stopped after the first epoch past
+/// `query_ms`: the same run as `acotc tune`'s evaluator ([`crate::tune::eval::run_query`], same
+/// map, seed and deadline, so the same lengths), which does not report the route's cost.
+fn colony_query(
+    map: &GridMap,
+    params: &aco::Params,
+    start: Cell,
+    goal: Cell,
+    seed: u64,
+    query_ms: Option<f64>,
+) -> Query {
+    struct Deadline {
+        t0: Instant,
+        ms: Option<f64>,
+    }
+    impl aco::Observer for Deadline {
+        fn epoch(&mut self, _r: &aco::EpochRecord) -> aco::Control {
+            match self.ms {
+                Some(ms) if self.t0.elapsed().as_secs_f64() * 1e3 > ms => aco::Control::Stop,
+                _ => aco::Control::Continue,
+            }
+        }
+    }
+    let t0 = Instant::now();
+    let (length, cost, why) = if start == goal {
+        (Some(0.0), Some(0.0), None)
+    } else {
+        let mut m = map.clone();
+        m.set_start(start);
+        m.set_target(goal);
+        match aco::run(&m, params, &mut experiment::rng(seed), &mut Deadline { t0, ms: query_ms }) {
+            Ok(r) if !r.path.is_empty() => (Some(r.cost.length), Some(experiment::paper_cost(&r.cost)), None),
+            Ok(_) => (None, None, Some("no ant reached the goal".into())),
+            Err(e) => (None, None, Some(e.to_string())),
+        }
+    };
+    Query { length, cost, why, ms: t0.elapsed().as_secs_f64() * 1e3 }
 }

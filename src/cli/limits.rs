@@ -135,6 +135,15 @@ pub const CELL_CM: Limit = Limit::closed(MIN_CELL_CM, MAX_CELL_CM, "cm");
 /// `scen --query-ms`.
 pub const QUERY_MS: Limit = Limit::above(0.0, 1e9, "ms");
 
+/// Labels the Pareto search may generate (`pareto --max-labels`, `optimal --objective fuzzy
+/// --max-labels`): 32 bytes each, so the top is about 32 GB.
+pub const MAX_LABELS: Limit = Limit::closed(1.0, 1e9, "labels");
+/// The same for the best cost beside a colony's routes (`run`, `experiment`, `compare`, `scen
+/// --max-labels`), where 0 skips it.
+pub const REFERENCE_LABELS: Limit = Limit::closed(0.0, 1e9, "labels");
+/// Colony runs drawn beside the front (`pareto --colony-runs`).
+pub const COLONY_RUNS: Limit = Limit::closed(0.0, 1000.0, "");
+
 /// Waypoints before a one-shot fault.
 pub const FAULT_AFTER: Limit = Limit::closed(0.0, 65_535.0, "waypoints");
 
@@ -187,7 +196,8 @@ parsers!(
     clearance: CLEARANCE as f64;
     ants: ANTS as usize, epochs: EPOCHS as usize, gamma: GAMMA as usize, max_steps: MAX_STEPS as usize,
     escape_after: ESCAPE_AFTER as usize, runs: RUNS as usize, restart_after: RESTART_AFTER as usize,
-    local_search: LOCAL_SEARCH as usize, escape_scale: ESCAPE_SCALE as usize
+    local_search: LOCAL_SEARCH as usize, escape_scale: ESCAPE_SCALE as usize, max_labels: MAX_LABELS as usize,
+    reference_labels: REFERENCE_LABELS as usize, colony_runs: COLONY_RUNS as usize
 );
 
 #[cfg(test)]

@@ -45,6 +45,22 @@ pub struct QueryRow {
     pub ms: f64,
     /// Why no route was found.
     pub why: Option<String>,
+    /// The route's paper cost (length + fuzzy weight; `None`: no route, or `--algo optimal`).
+    #[serde(default)]
+    pub cost: Option<f64>,
+    /// The query's best cost `Y` over the exact Pareto front (`None`: not computed, see
+    /// `reference_error`).
+    #[serde(default)]
+    pub best_cost: Option<f64>,
+    /// `cost / best_cost`.
+    #[serde(default)]
+    pub cost_ratio: Option<f64>,
+    /// Time of the best cost's search in ms (apart from `ms`).
+    #[serde(default)]
+    pub reference_ms: Option<f64>,
+    /// Why the best cost is missing when it was asked for (the label budget).
+    #[serde(default)]
+    pub reference_error: Option<String>,
 }
 
 /// What a scenario run's summary says besides its rows.
@@ -71,6 +87,7 @@ struct Bucket {
     n: usize,
     ok: usize,
     ratios: Vec<f64>,
+    cost_ratios: Vec<f64>,
     mismatches: usize,
 }
 
@@ -81,6 +98,7 @@ pub fn scen_summary(meta: &ScenMeta, rows: &[QueryRow]) -> Value {
     let check = meta.algorithm == "optimal";
     let (mut mismatches, mut succeeded, mut query_ms, mut slowest_ms, mut within_1s) = (0, 0, 0.0, 0.0f64, 0);
     let mut ratios = Vec::new();
+    let (mut cost_ratios, mut without_reference, mut with_reference, mut reference_ms) = (Vec::new(), 0, 0, 0.0);
     let mut buckets: BTreeMap<u32, Bucket> = BTreeMap::new();
     let mut failures = Vec::new();
     for r in &rows {
@@ -89,6 +107,13 @@ pub fn scen_summary(meta: &ScenMeta, rows: &[QueryRow]) -> Value {
         query_ms += r.ms;
         slowest_ms = slowest_ms.max(r.ms);
         within_1s += usize::from(r.length.is_some() && r.ms <= 1000.0);
+        without_reference += usize::from(r.reference_error.is_some());
+        with_reference += usize::from(r.best_cost.is_some());
+        reference_ms += r.reference_ms.unwrap_or(0.0);
+        if let Some(c) = r.cost_ratio {
+            cost_ratios.push(c);
+            b.cost_ratios.push(c);
+        }
         let tol = 1e-4 * r.optimal.max(1.0);
         match r.length {
             Some(d) => {
@@ -121,7 +146,8 @@ pub fn scen_summary(meta: &ScenMeta, rows: &[QueryRow]) -> Value {
         .iter()
         .map(|(k, b)| {
             json!({"bucket": k, "scenarios": b.n, "answered": b.ok, "mismatches": b.mismatches,
-                   "mean_ratio": mean(&b.ratios), "max_ratio": max(&b.ratios)})
+                   "mean_ratio": mean(&b.ratios), "max_ratio": max(&b.ratios),
+                   "mean_cost_ratio": mean(&b.cost_ratios), "worst_cost_ratio": max(&b.cost_ratios)})
         })
         .collect();
     failures.truncate(50);
@@ -137,6 +163,11 @@ pub fn scen_summary(meta: &ScenMeta, rows: &[QueryRow]) -> Value {
         "success_rate": rate(succeeded),
         "mean_ratio": mean(&ratios),
         "max_ratio": max(&ratios),
+        "mean_cost_ratio": mean(&cost_ratios),
+        "worst_cost_ratio": max(&cost_ratios),
+        "cost_references": with_reference,
+        "without_cost_reference": without_reference,
+        "reference_ms_total": reference_ms,
         "elapsed_ms": meta.elapsed_ms,
         "query_ms_total": query_ms,
         "ms_per_query": if n > 0 { query_ms / n as f64 } else { 0.0 },
@@ -182,6 +213,15 @@ pub fn scen_text(v: &Value) -> String {
         f("queries_per_second"),
         f("within_1s_rate") * n as f64
     );
+    if v["cost_references"].as_u64().unwrap_or(0) > 0 || v["without_cost_reference"].as_u64().unwrap_or(0) > 0 {
+        s += &format!(
+            "  cost ratio (length + fuzzy weight over the best cost) mean {:.4} worst {:.4}; {} queries without a best cost (label budget), {:.1} ms on best costs\n",
+            f("mean_cost_ratio"),
+            f("worst_cost_ratio"),
+            v["without_cost_reference"],
+            f("reference_ms_total")
+        );
+    }
     for x in v["failures"].as_array().into_iter().flatten().take(10) {
         s += &format!("  line {}: length {} vs optimal {}\n", x["line"], x["length"], x["optimal"]);
     }

@@ -11,6 +11,7 @@ pub mod interop;
 pub mod limits;
 pub mod merge;
 pub mod navigate;
+pub mod pareto;
 pub mod tune;
 
 use std::io::Write;
@@ -43,8 +44,11 @@ pub enum Command {
     Run(RunArgs),
     /// N seeded runs and the statistics the paper reports.
     Experiment(ExperimentArgs),
-    /// The exact optimal route under the same moves and robot size.
+    /// The exact optimal route under the same moves and robot size: the shortest, or (--objective
+    /// fuzzy) the one of least fuzzy cost.
     Optimal(OptimalArgs),
+    /// The exact Pareto front of (length, effort), the best fuzzy cost and a bound below every route.
+    Pareto(pareto::ParetoArgs),
     /// Time the paper's experiments against the optimal planner on the shipped maps.
     Bench(BenchArgs),
     /// Convert a map between formats, chosen by the file extensions.
@@ -223,6 +227,8 @@ pub struct RunArgs {
     /// Print a line per epoch to stderr.
     #[arg(long)]
     progress: bool,
+    #[command(flatten)]
+    reference: pareto::ReferenceArgs,
 }
 
 /// `acotc experiment`.
@@ -243,6 +249,8 @@ pub struct ExperimentArgs {
     /// Also write every run as CSV to this file.
     #[arg(long)]
     csv: Option<PathBuf>,
+    #[command(flatten)]
+    reference: pareto::ReferenceArgs,
 }
 
 /// `acotc optimal`.
@@ -250,6 +258,16 @@ pub struct ExperimentArgs {
 pub struct OptimalArgs {
     #[command(flatten)]
     map: MapArgs,
+    /// What is optimal: length (the shortest route, A*) or fuzzy (the least paper cost, length +
+    /// fuzzy weight, over the exact Pareto front of length and effort, with a bound below every route).
+    #[arg(long, default_value = "length", value_parser = choice::<Objective>(["length", "fuzzy"]))]
+    objective: Objective,
+    /// STA tuning factor k (--objective fuzzy).
+    #[arg(long, value_parser = limits::k, help = limits::K.help("STA tuning factor k of the fuzzy cost (--objective fuzzy; default 0.75)."))]
+    k: Option<f64>,
+    /// Label budget (--objective fuzzy).
+    #[arg(long, value_name = "N", value_parser = limits::max_labels, help = limits::MAX_LABELS.help("--objective fuzzy: the most labels the Pareto search may generate; past it the command stops with exit 1."))]
+    max_labels: Option<usize>,
     /// Print one JSON object instead of text.
     #[arg(long)]
     json: bool,
@@ -374,6 +392,21 @@ impl MapArgs {
     }
 }
 
+/// Checks that the map's start and target are cells the robot can stand on: off the map is bad
+/// input, blocked (an obstacle, or too close to one for the robot) means no route.
+///
+/// # Errors
+/// A [`Failure`] naming the end and why.
+pub fn check_ends(map: &GridMap, cs: &CSpace) -> Result<(), Failure> {
+    for (what, c) in [("start", map.start()), ("target", map.target())] {
+        if let Some(why) = cs.why_blocked(map, c) {
+            let e = anyhow!("{what} ({},{}) is blocked: {why}", c.0, c.1);
+            return Err(if matches!(why, map::Blocked::OffMap) { bad(e) } else { no_route(e.context("no route")) });
+        }
+    }
+    Ok(())
+}
+
 impl AcoArgs {
     /// The parameters: the preset (or the default), then every option given.
     pub fn params(&self) -> Params {
@@ -437,6 +470,7 @@ pub fn execute(command: Command, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Run(a) => cmd_run(a, out),
         Command::Experiment(a) => cmd_experiment(a, out),
         Command::Optimal(a) => cmd_optimal(a, out),
+        Command::Pareto(a) => pareto::pareto(a, out),
         Command::Bench(a) => cmd_bench(a, out),
         Command::Convert(a) => interop::convert(a, out),
         Command::Scen(a) => interop::scen(a, out),
@@ -495,6 +529,21 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
         .map(|o| o.length + params.clearance * layer.route_penalty(&o.path));
     let ours_weighted = result.cost.length + result.cost.clearance;
     let weighted_gap = weighted.map(|w| 100.0 * (ours_weighted / w - 1.0));
+    // The best cost over the exact Pareto front, timed apart from the A* optimum.
+    let paper_cost = experiment::paper_cost(&result.cost);
+    let t2 = Instant::now();
+    let reference = a.reference.front_options().map(|opts| {
+        let pc = crate::fuzzy::PathCost::paper(params.k);
+        experiment::best_cost(&cs, map.start(), map.target(), &pc, &opts, &mut |_| true).map(|(b, _)| b)
+    });
+    let reference_ms = reference.as_ref().map(|_| t2.elapsed().as_secs_f64() * 1e3);
+    let (best, best_error) = match reference {
+        Some(Ok(b)) => (Some(b), None),
+        Some(Err(e)) => (None, Some(e.to_string())),
+        None => (None, None),
+    };
+    let cost_ratio = best.as_ref().filter(|_| !result.path.is_empty()).map(|b| b.ratio(paper_cost));
+    let cost_gap = cost_ratio.map(|r| 100.0 * (r - 1.0));
     if a.json {
         let v = json!({
             "map": map.name(),
@@ -522,9 +571,15 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
             "elapsed_ms": elapsed_ms,
             "optimal_length": opt_len,
             "optimal_ms": optimal_ms,
-            "optimal_cost": opt_cost.map(|c| c.cost),
-            "optimal_effort": opt_cost.map(|c| c.effort),
+            "shortest_route_cost": opt_cost.map(|c| c.cost),
+            "shortest_route_effort": opt_cost.map(|c| c.effort),
             "gap_percent": gap,
+            "paper_cost": paper_cost,
+            "cost_reference": best,
+            "cost_reference_error": best_error,
+            "reference_ms": reference_ms,
+            "cost_ratio": cost_ratio,
+            "cost_gap_percent": cost_gap,
             "history": result.history.iter().map(|h| json!({
                 "epoch": h.epoch, "best_cost": h.best_cost, "mean_cost": h.mean_cost,
                 "best_so_far": h.best_so_far, "reached": h.reached})).collect::<Vec<_>>(),
@@ -564,8 +619,8 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
         writeln!(
             out,
             "  {:.0}% of the route runs beside an obstacle or the edge{}",
-            100.0 * tight,
-            opt_tight.map_or(String::new(), |o| format!(" (the optimal route: {:.0}%)", 100.0 * o))
+            (100.0 * tight).max(0.0),
+            opt_tight.map_or(String::new(), |o| format!(" (a shortest route: {:.0}%)", 100.0 * o))
         )
         .map_err(io)?;
         writeln!(
@@ -580,8 +635,32 @@ fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
         if let (Some(o), Some(g)) = (opt_len, gap) {
             writeln!(out, "  optimal length {o:.3} ({optimal_ms:.2} ms), gap {g:.2}%").map_err(io)?;
             if let Some(oc) = opt_cost {
-                writeln!(out, "  the optimal route's effort {:.3}, cost {:.3}", oc.effort, oc.cost).map_err(io)?;
+                writeln!(out, "  a shortest route's effort {:.3}, cost {:.3}", oc.effort, oc.cost).map_err(io)?;
             }
+        }
+        match (&best, &best_error) {
+            (Some(b), _) => {
+                let bound = if b.exact {
+                    "exact".to_string()
+                } else {
+                    format!("≥ {:.3}, Y − Z = {:.3}", b.lower_bound, b.best_cost - b.lower_bound)
+                };
+                let paper = if params.clearance > 0.0 {
+                    format!(" (of length + fuzzy weight {paper_cost:.3}, without the clearance term)")
+                } else {
+                    String::new()
+                };
+                writeln!(
+                    out,
+                    "  best cost Y {:.3} ({bound}; {:.2} ms), cost gap {:.2}%{paper}",
+                    b.best_cost,
+                    reference_ms.unwrap_or(0.0),
+                    cost_gap.unwrap_or(f64::NAN)
+                )
+                .map_err(io)?;
+            }
+            (None, Some(e)) => writeln!(out, "  best cost: not computed: {e}").map_err(io)?,
+            (None, None) => {}
         }
     }
     Ok(())
@@ -605,7 +684,15 @@ fn cmd_experiment(a: ExperimentArgs, out: &mut dyn Write) -> Result<(), Failure>
         return Err(bad(anyhow!("--seed {} with --runs {}: the seeds would pass {}", a.aco.seed, a.runs, u64::MAX)));
     }
     let mut bar = BarProgress(compare::progress_bar(a.runs, a.batch.quiet, "experiment"));
-    let e = experiment::run_experiment_jobs(&map, &params, a.aco.seed, a.runs, a.batch.jobs(), &mut bar)?;
+    let e = experiment::run_experiment_beside(
+        &map,
+        &params,
+        a.aco.seed,
+        a.runs,
+        a.batch.jobs(),
+        a.reference.front_options(),
+        &mut bar,
+    )?;
     bar.0.finish_and_clear();
     if let Some(p) = &a.csv {
         experiment::export(&[(params.algorithm, e.clone())], p).map_err(|e| bad(anyhow!(e)))?;
@@ -646,19 +733,33 @@ fn cmd_experiment(a: ExperimentArgs, out: &mut dyn Write) -> Result<(), Failure>
             s.optimal_length, s.optimal_ms, s.optimum_found, s.succeeded, s.mean_gap_percent, s.median_gap_percent
         )
         .map_err(io)?;
+        match (&s.cost_reference, &s.cost_reference_error) {
+            (Some(b), _) => {
+                let bound = if b.exact { "exact".to_string() } else { format!("≥ {:.3}", b.lower_bound) };
+                writeln!(
+                    out,
+                    "  best cost Y {:.3} ({bound}; {:.2} ms); cost ratio mean {:.4}, worst {:.4}",
+                    b.best_cost,
+                    b.elapsed_ms,
+                    s.mean_cost_ratio.unwrap_or(f64::NAN),
+                    s.worst_cost_ratio.unwrap_or(f64::NAN)
+                )
+                .map_err(io)?;
+            }
+            (None, Some(e)) => writeln!(out, "  best cost: not computed: {e}").map_err(io)?,
+            (None, None) => {}
+        }
     }
     Ok(())
 }
 
 fn cmd_optimal(a: OptimalArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let map = a.map.load()?;
-    let cs = CSpace::new(&map);
-    for (what, c) in [("start", map.start()), ("target", map.target())] {
-        if let Some(why) = cs.why_blocked(&map, c) {
-            let e = anyhow!("{what} ({},{}) is blocked: {why}", c.0, c.1);
-            return Err(if matches!(why, map::Blocked::OffMap) { bad(e) } else { no_route(e.context("no route")) });
-        }
+    if a.objective == Objective::Fuzzy {
+        return optimal_fuzzy(&a, &map, out);
     }
+    let cs = CSpace::new(&map);
+    check_ends(&map, &cs)?;
     let t0 = Instant::now();
     let o = baseline::optimal(&cs, map.start(), map.target()).ok_or_else(|| {
         let (s, t) = (map.start(), map.target());
@@ -671,6 +772,44 @@ fn cmd_optimal(a: OptimalArgs, out: &mut dyn Write) -> Result<(), Failure> {
     } else {
         writeln!(out, "optimal route on {}: length {:.6}, {} cells, {:.3} ms", map.name(), o.length, o.path.len(), ms)
             .map_err(io)?;
+    }
+    Ok(())
+}
+
+/// `optimal --objective fuzzy`: the route of least paper cost over the exact Pareto front.
+fn optimal_fuzzy(a: &OptimalArgs, map: &GridMap, out: &mut dyn Write) -> Result<(), Failure> {
+    let k = a.k.unwrap_or_else(|| Params::recommended(Algorithm::default()).k);
+    let x = pareto::exact(map, k, a.max_labels)?;
+    let r = &x.reference;
+    if a.json {
+        let v = json!({
+            "map": map.name(), "start": map.start(), "target": map.target(), "radius": map.robot_radius(),
+            "objective": "fuzzy", "k": x.cost.k(),
+            "best_cost": r.best_cost, "lower_bound": r.lower_bound, "exact": r.exact,
+            "length": r.length, "effort": r.effort, "fuzzy_weight": r.fuzzy_weight, "path": r.path,
+            "front_size": r.front_size, "labels": x.front.labels, "elapsed_ms": x.elapsed_ms,
+        });
+        writeln!(out, "{v}").map_err(io)?;
+    } else {
+        let bound = if r.exact {
+            "exact: no route costs less".to_string()
+        } else {
+            format!("no route costs less than {:.6} (Y − Z = {:.6})", r.lower_bound, r.best_cost - r.lower_bound)
+        };
+        writeln!(
+            out,
+            "least-cost route on {} (k {}): cost {:.6} = length {:.6} + fuzzy weight {:.6}, effort {:.3}, {} cells; {bound}; {} Pareto routes, {:.3} ms",
+            map.name(),
+            x.cost.k(),
+            r.best_cost,
+            r.length,
+            r.fuzzy_weight,
+            r.effort,
+            r.path.len(),
+            r.front_size,
+            x.elapsed_ms
+        )
+        .map_err(io)?;
     }
     Ok(())
 }
