@@ -37,7 +37,8 @@ fn shipped_maps() -> Vec<PathBuf> {
 fn run_on_every_shipped_map() {
     for map in shipped_maps() {
         let m = map.to_string_lossy();
-        let out = acotc(&["run", &m, "--preset", "exp3c", "--seed", "4", "--json"]);
+        // Without the best cost (tests/pareto_cli.rs checks it): its bound takes seconds on slalom50 in a debug build.
+        let out = acotc(&["run", &m, "--preset", "exp3c", "--seed", "4", "--json", "--max-labels", "0"]);
         if m.contains("unreachable") {
             assert_eq!(out.status.code(), Some(1), "{m}: {}", stderr(&out));
             assert!(stderr(&out).contains("no route exists from (2,2) to (48,48)"), "{}", stderr(&out));
@@ -56,9 +57,15 @@ fn run_on_every_shipped_map() {
             "epochs_run",
             "elapsed_ms",
             "optimal_length",
+            "shortest_route_cost",
+            "shortest_route_effort",
+            "cost_reference",
+            "cost_ratio",
         ] {
             assert!(v.get(key).is_some(), "{m}: missing {key}");
         }
+        assert!(v.get("optimal_cost").is_none(), "{m}: optimal_cost is now shortest_route_cost");
+        assert!(v["cost_reference"].is_null() && v["cost_ratio"].is_null(), "{m}: --max-labels 0 skips it");
         assert_eq!(v["algorithm"], "sacodm");
         assert_eq!(v["seed"], 4);
         let path = v["path"].as_array().expect("path array");

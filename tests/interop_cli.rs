@@ -126,6 +126,15 @@ fn scen_aco_reports_ratios() {
     assert!(rate > 0.5, "{v}");
     assert!(v["mean_ratio"].as_f64().expect("mean") >= 1.0 - 1e-9);
     assert!(v["max_ratio"].as_f64().expect("max") >= v["mean_ratio"].as_f64().expect("mean"));
+    // Each answered query beside its best cost (empty 8 × 8: every front is small).
+    assert_eq!(v["without_cost_reference"], 0);
+    let worst = v["worst_cost_ratio"].as_f64().expect("worst cost ratio");
+    assert!(worst >= v["mean_cost_ratio"].as_f64().expect("mean cost ratio"));
+    for q in v["queries"].as_array().expect("queries") {
+        if let (Some(c), Some(y)) = (q["cost"].as_f64(), q["best_cost"].as_f64()) {
+            assert!((q["cost_ratio"].as_f64().expect("ratio") * y - c).abs() < 1e-9);
+        }
+    }
 }
 
 #[test]
