@@ -109,8 +109,8 @@ fn preset_run_shows_the_result() {
     let length = label_text(&h, "Length: ");
     assert!(length.contains("cells"), "{length}");
     assert!(label_text(&h, "Cost: ").chars().any(|c| c.is_ascii_digit()));
-    assert!(label_text(&h, "Optimum: ").contains("cells"));
-    assert!(label_text(&h, "Gap: ").contains('%'));
+    assert!(label_text(&h, "Shortest route: ").contains("cells"));
+    assert!(label_text(&h, "Length gap: ").contains('%'));
     assert!(label_text(&h, "Epochs run: ").contains("best in"));
     // The replay slider is there once epochs were recorded.
     assert!(h.query_by_label_contains("Epoch 15").is_some() || h.query_by_label("Play").is_some());

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::canvas::{BEST, Layers, OPTIMAL, ant_color, map_image};
+use super::canvas::{BEST, BEST_COST, Layers, OPTIMAL, ant_color, map_image};
 use super::commands::{Command, EditCommand, FileCommand, ViewCommand};
 use crate::aco::EpochRecord;
 use crate::map::{CSpace, Cell, GridMap};
@@ -146,7 +146,10 @@ impl FilesPanel {
         ui.checkbox(&mut layers.pheromone, "Pheromone").on_hover_text("Pheromone heat map after the run (M)");
         ui.checkbox(&mut layers.ants, "Ants").on_hover_text("Every ant's route of the shown epoch (A)");
         ui.checkbox(&mut layers.best, "Best route").on_hover_text("The best route, bold (B)");
-        ui.checkbox(&mut layers.optimal, "Optimal route").on_hover_text("The exact shortest route, dashed (O)");
+        ui.checkbox(&mut layers.optimal, "Shortest route").on_hover_text("The exact shortest route (A*), dashed (O)");
+        ui.checkbox(&mut layers.best_cost, "Best cost route").on_hover_text(
+            "The cheapest route by the fuzzy cost (length + fuzzy weight) over the exact Pareto front of length and effort, thin violet (Y)",
+        );
         ui.checkbox(&mut layers.grid, "Grid").on_hover_text("Cell lines when zoomed in (G)");
         ui.checkbox(&mut layers.clearance, "Clearance").on_hover_text(
             "How close each free cell lies to an obstacle: the penalty the Clearance weight multiplies, darkest at the C-space border (L)",
@@ -196,8 +199,10 @@ pub struct Picture<'a> {
     pub epoch: Option<&'a EpochRecord>,
     /// The best route.
     pub best: Option<&'a [Cell]>,
-    /// The optimal route.
+    /// The shortest route.
     pub optimal: Option<&'a [Cell]>,
+    /// The best-cost route of the current task.
+    pub best_cost: Option<&'a [Cell]>,
 }
 
 /// Renders the canvas as an image, about 1000 pixels wide.
@@ -249,6 +254,11 @@ pub fn render_png(pic: &Picture<'_>) -> image::RgbaImage {
         && let Some(p) = pic.best
     {
         mark(p, BEST, 0.7);
+    }
+    if pic.layers.best_cost
+        && let Some(p) = pic.best_cost
+    {
+        mark(p, BEST_COST, 0.3);
     }
     mark(&[pic.map.start()], egui::Color32::from_rgb(30, 170, 70), 1.0);
     mark(&[pic.map.target()], egui::Color32::from_rgb(215, 40, 40), 1.0);

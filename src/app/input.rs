@@ -44,6 +44,7 @@ pub fn plain_key(key: Key) -> Option<Command> {
         Key::A => layer(Layer::Ants),
         Key::B => layer(Layer::Best),
         Key::O => layer(Layer::Optimal),
+        Key::Y => layer(Layer::BestCost),
         Key::G => layer(Layer::Grid),
         Key::L => layer(Layer::Clearance),
         _ => None,

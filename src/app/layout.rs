@@ -3,12 +3,12 @@
 
 use std::time::{Duration, Instant};
 
-use super::canvas::Scene;
+use super::canvas::{BestCostView, Scene};
 use super::commands::{Command, FileCommand, ViewCommand};
 use super::editor::EditorPanel;
 use super::experiments::ExperimentsPanel;
 use super::files::FilesPanel;
-use super::fuzzy_panel::FuzzyPanel;
+use super::fuzzy_panel::{FrontView, FuzzyPanel};
 use super::navigate::{NavCommand, NavOverlay};
 use super::plots::ConvergencePanel;
 use super::run_panel::RunPanel;
@@ -90,12 +90,24 @@ impl App {
                 r.panels.convergence.ui(ui, &r.planning.run().epochs, r.planning.replay().epoch);
             }
             Tab::Fuzzy => {
-                let route = r.planning.outcome().map(|o| {
+                let outcome = r.planning.outcome();
+                let route = outcome.map(|o| {
                     let (a, b) = (o.result.start, o.result.target);
                     let d0 = crate::fuzzy::straight_line(a, b).max(1.0);
                     (o.result.cost.effort / d0, o.result.cost.length / d0)
                 });
-                r.panels.fuzzy.ui(ui, &mut s.params.k, route);
+                // The colony's points belong on this front only when the run was on this map.
+                let version = r.doc.version();
+                let same_map = r.planning.task().is_some_and(|t| t.map_version == version);
+                let front = FrontView {
+                    status: r.reference.status(),
+                    epochs: if same_map { &r.planning.run().epochs } else { &[] },
+                    run: r.planning.generation(),
+                    other_map: !same_map && !r.planning.run().epochs.is_empty(),
+                    shown: r.planning.replay().epoch,
+                    run_best: outcome.filter(|_| same_map).map(|o| [o.result.cost.length, o.result.cost.effort]),
+                };
+                r.panels.fuzzy.ui(ui, &mut s.params.k, route, &front);
             }
             Tab::Experiments => {
                 egui::ScrollArea::vertical().show(ui, |ui| {
@@ -123,6 +135,7 @@ impl App {
             anim_steps: planning.replay().playing.then_some(planning.replay().t),
             best: outcome.map(|o| o.result.path.as_slice()),
             optimal: outcome.and_then(|o| o.optimal.as_ref()).map(|o| o.path.as_slice()),
+            best_cost: BestCostView::from(r.reference.status()),
             tool: s.editor.tool,
             brush: s.editor.brush,
             nav: Some(NavOverlay {
@@ -143,6 +156,7 @@ impl eframe::App for App {
         let ctx = ui.ctx().clone();
         let r = &mut self.runtime;
         r.planning.poll();
+        r.reference.poll();
         r.batch.poll();
         r.tune.poll();
         let mut cmds: Vec<Command> = std::mem::take(&mut r.startup);
@@ -174,8 +188,14 @@ impl eframe::App for App {
             egui::Panel::left("run_panel").resizable(true).default_size(330.0).show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     let (s, r) = (&mut self.state, &mut self.runtime);
+                    // The run's reference when there is a run, else the current task's.
+                    let best = match (r.planning.task(), r.planning.outcome()) {
+                        (Some(t), Some(_)) => r.reference.status_for(t),
+                        _ => r.reference.status(),
+                    };
                     let (run, replay) = r.planning.panel_parts();
-                    cmds.extend(r.panels.run.ui(ui, &mut s.params, &mut s.seed, run, replay, &mut s.anim_speed));
+                    let speed = &mut s.anim_speed;
+                    cmds.extend(r.panels.run.ui(ui, &mut s.params, &mut s.seed, (run, best), replay, speed));
                 });
             });
         }
@@ -200,9 +220,14 @@ impl eframe::App for App {
             self.apply(c);
         }
         let r = &mut self.runtime;
+        // The best-cost reference follows the map and k the frame's commands left.
+        let task = super::TaskKey { map_version: r.doc.version(), k: self.state.params.k };
+        let hold = r.canvas.stroking() || !r.doc.cspace_is_current();
+        let searching = r.reference.sync(&ctx, r.doc.map(), task, hold);
         if animating {
             ctx.request_repaint();
-        } else if r.planning.is_running() || r.batch.is_running() || r.nav.active() || r.tune.is_running() {
+        } else if r.planning.is_running() || r.batch.is_running() || r.nav.active() || r.tune.is_running() || searching
+        {
             // Workers repaint on every message; this keeps the spinner turning in between.
             ctx.request_repaint_after(Duration::from_millis(50));
         }

@@ -4,7 +4,8 @@
 //! [`App`] keeps what persists between sessions ([`Persisted`]) apart from what lives only while
 //! the window is open ([`Runtime`]). That is split by responsibility: the map [`Document`] (map,
 //! C-space, undo/redo, unsaved changes, saving), the [`PlanningSession`] (run, stop, step, replay,
-//! animation), the [`BatchSession`] (comparisons of colonies and experiment batches), the robot's
+//! animation), the [`ReferenceSession`] (the exact Pareto front and best cost of the current task,
+//! kept up to date on a worker thread), the [`BatchSession`] (comparisons of colonies and experiment batches), the robot's
 //! [`NavPanel`], the [`Canvas`] and the [`StatusBar`]. Panels draw themselves and return a
 //! [`Command`]; keyboard input ([`input`]) and start-up hooks ([`startup`]) produce the same
 //! commands, which the app routes to those parts after layout.
@@ -23,6 +24,7 @@ mod navigate;
 mod persisted;
 mod planning;
 mod plots;
+mod reference;
 mod run_panel;
 pub mod startup;
 mod status;
@@ -40,6 +42,7 @@ pub use experiments::{BatchSettings, BatchState};
 pub use navigate::{LinkKind, NavCommand, NavPanel, NavRun, NavSettings};
 pub use persisted::{Persisted, Tab};
 pub use planning::PlanningSession;
+pub use reference::{Reference, ReferenceSession, Status as ReferenceStatus, TaskKey};
 pub use run_panel::{Outcome as RunOutcome, Replay, RunState};
 pub use status::StatusBar;
 
@@ -65,6 +68,7 @@ pub struct Runtime {
     ctx: egui::Context,
     doc: Document,
     planning: PlanningSession,
+    reference: ReferenceSession,
     batch: BatchSession,
     nav: NavPanel,
     tune: tune::TunePanel,
@@ -133,6 +137,7 @@ impl App {
             ctx,
             doc,
             planning: PlanningSession::default(),
+            reference: ReferenceSession::default(),
             batch: BatchSession::default(),
             nav: NavPanel::default(),
             tune: tune::TunePanel::default(),
@@ -165,6 +170,16 @@ impl App {
     /// The planning session.
     pub fn planning(&self) -> &PlanningSession {
         &self.runtime.planning
+    }
+
+    /// The best-cost reference of the current task (the exact Pareto front).
+    pub fn best_cost(&self) -> &ReferenceSession {
+        &self.runtime.reference
+    }
+
+    /// The task the window is on: the map's version and the Run panel's k.
+    pub fn task(&self) -> TaskKey {
+        TaskKey { map_version: self.runtime.doc.version(), k: self.state.params.k }
     }
 
     /// The batch session.
@@ -221,6 +236,7 @@ impl App {
             epoch: r.planning.shown_epoch(),
             best: outcome.map(|o| o.result.path.as_slice()),
             optimal: outcome.and_then(|o| o.optimal.as_ref()).map(|o| o.path.as_slice()),
+            best_cost: r.reference.current().map(|b| b.cost.path.as_slice()),
         }
     }
 
@@ -378,7 +394,8 @@ impl App {
                 if !r.planning.is_running() {
                     r.status.clear();
                 }
-                r.planning.start(&r.ctx, r.doc.map(), &s.params, s.seed, cmd == PlanCommand::Step);
+                let map = (r.doc.map(), r.doc.version());
+                r.planning.start(&r.ctx, map, &s.params, s.seed, cmd == PlanCommand::Step);
             }
             PlanCommand::Stop => {
                 if r.planning.stop() {

@@ -5,6 +5,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
 
+use super::reference::TaskKey;
 use super::run_panel::{Outcome, Replay, RunState};
 use super::worker::{self, Msg, RunJob, StepSession};
 use crate::aco::Params;
@@ -21,6 +22,8 @@ pub struct PlanningSession {
     session: Option<StepSession>,
     /// Start the animation when the run on the worker ends.
     play_when_done: bool,
+    /// The task (map version, k) of the recorded epochs and the outcome.
+    task: Option<TaskKey>,
     pheromone: Option<Vec<f64>>,
     pheromone_version: u64,
     tx: Sender<Msg>,
@@ -38,6 +41,7 @@ impl Default for PlanningSession {
             step_offset: 0,
             session: None,
             play_when_done: false,
+            task: None,
             pheromone: None,
             pheromone_version: 0,
             tx,
@@ -87,12 +91,31 @@ impl PlanningSession {
         self.pheromone_version
     }
 
-    /// Starts a run of `params`, or one more epoch on the kept colony when `step` (a fresh colony
-    /// when none is kept or the parameters changed). Ignored while a run is on the worker.
-    pub fn start(&mut self, ctx: &egui::Context, map: &GridMap, params: &Params, seed: u64, step: bool) {
+    /// Bumped by every run or step started.
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+
+    /// The task (map version and k) the recorded epochs and the outcome belong to.
+    pub fn task(&self) -> Option<TaskKey> {
+        self.task
+    }
+
+    /// Starts a run of `params` on `map` (whose document version is `map_version`), or one more
+    /// epoch on the kept colony when `step` (a fresh colony when none is kept or the parameters
+    /// changed). Ignored while a run is on the worker.
+    pub fn start(
+        &mut self,
+        ctx: &egui::Context,
+        (map, map_version): (&GridMap, u64),
+        params: &Params,
+        seed: u64,
+        step: bool,
+    ) {
         if self.run.running {
             return;
         }
+        self.task = Some(TaskKey { map_version, k: params.k });
         let mut params = params.clone();
         params.keep_routes = true;
         let session = if step { self.session.take().filter(|s| s.colony.params() == &params) } else { None };
@@ -135,6 +158,7 @@ impl PlanningSession {
         self.run.error = None;
         self.pheromone = None;
         self.replay = Replay::default();
+        self.task = None;
     }
 
     /// Animates the ants from the first recorded epoch, now or, while a run is on the worker, when
@@ -230,8 +254,12 @@ impl PlanningSession {
                     }
                     (prev, _) => {
                         let elapsed = if stepped { prev.as_ref().map_or(0.0, |p| p.elapsed_ms) } else { 0.0 };
-                        *prev =
-                            Some(Outcome { result: res, elapsed_ms: elapsed + done.elapsed_ms, optimal: done.optimal });
+                        *prev = Some(Outcome {
+                            result: res,
+                            elapsed_ms: elapsed + done.elapsed_ms,
+                            optimal: done.optimal,
+                            optimal_cost: done.optimal_cost,
+                        });
                     }
                 }
             }
@@ -280,7 +308,7 @@ mod tests {
         let (map, params) = (small_map(), Preset::Exp3c.params());
         let mut s = PlanningSession::default();
         for n in 1..=3 {
-            s.start(&ctx, &map, &params, 7, true);
+            s.start(&ctx, (&map, 1), &params, 7, true);
             assert!(s.is_running());
             wait(&mut s);
             assert_eq!(s.run().epochs.len(), n);
@@ -289,7 +317,7 @@ mod tests {
         }
         assert!(s.pheromone().is_some_and(|p| p.len() == map.len()));
         s.forget_steps();
-        s.start(&ctx, &map, &params, 7, true);
+        s.start(&ctx, (&map, 1), &params, 7, true);
         wait(&mut s);
         assert_eq!(s.run().epochs.len(), 1, "a forgotten colony starts again");
     }
@@ -305,7 +333,7 @@ mod tests {
         s.replay_prev();
         s.replay_next();
         assert_eq!(s.replay().epoch, 0, "no epochs: nothing moves");
-        s.start(&ctx, &small_map(), &params, 3, false);
+        s.start(&ctx, (&small_map(), 1), &params, 3, false);
         wait(&mut s);
         let n = s.run().epochs.len();
         assert_eq!(n, 4);
@@ -327,7 +355,7 @@ mod tests {
         let ctx = egui::Context::default();
         let mut s = PlanningSession::default();
         assert!(!s.animate(0.05, 30.0), "nothing plays before a run");
-        s.start(&ctx, &small_map(), &Preset::Exp3c.params(), 1, false);
+        s.start(&ctx, (&small_map(), 1), &Preset::Exp3c.params(), 1, false);
         wait(&mut s);
         s.play();
         assert!(s.replay().playing && s.replay().epoch == 0);
@@ -346,7 +374,7 @@ mod tests {
         let mut s = PlanningSession::default();
         s.play();
         assert!(!s.replay().playing, "nothing to play");
-        s.start(&ctx, &small_map(), &Preset::Exp3c.params(), 1, false);
+        s.start(&ctx, (&small_map(), 1), &Preset::Exp3c.params(), 1, false);
         s.play();
         wait(&mut s);
         assert!(s.replay().playing);
@@ -357,7 +385,7 @@ mod tests {
     fn clear_forgets_every_result() {
         let ctx = egui::Context::default();
         let mut s = PlanningSession::default();
-        s.start(&ctx, &small_map(), &Preset::Exp3c.params(), 1, false);
+        s.start(&ctx, (&small_map(), 1), &Preset::Exp3c.params(), 1, false);
         wait(&mut s);
         assert!(s.outcome().is_some());
         s.clear();

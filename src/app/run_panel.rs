@@ -1,10 +1,12 @@
 //! The run panel: algorithm, every parameter, presets, Run / Stop / Step, results and replay.
 
 use super::commands::{Command, PlanCommand};
+use super::reference::Status;
 use crate::aco::{
     Algorithm, DistanceForm, EpochRecord, MAX_LOCAL_SEARCH, Objective, Params, Preset, RunResult, StopReason,
 };
 use crate::baseline::Optimal;
+use crate::fuzzy::CostParts;
 
 /// A finished run as the window shows it.
 pub struct Outcome {
@@ -12,8 +14,10 @@ pub struct Outcome {
     pub result: RunResult,
     /// Wall time of the colony run(s).
     pub elapsed_ms: f64,
-    /// The optimal route, when one exists.
+    /// The shortest route (A*), when one exists.
     pub optimal: Option<Optimal>,
+    /// The shortest route's cost (length + fuzzy weight at the run's k).
+    pub optimal_cost: Option<CostParts>,
 }
 
 /// The state of planning that the panels read.
@@ -84,7 +88,7 @@ impl RunPanel {
         ui: &mut egui::Ui,
         params: &mut Params,
         seed: &mut u64,
-        run: &RunState,
+        (run, best): (&RunState, Status<'_>),
         replay: &mut Replay,
         speed: &mut f32,
     ) -> Option<Command> {
@@ -149,7 +153,7 @@ impl RunPanel {
 
         ui.separator();
         ui.heading("Result");
-        Self::results(ui, run);
+        Self::results(ui, run, best);
 
         ui.separator();
         ui.heading("Replay");
@@ -338,7 +342,7 @@ impl RunPanel {
         cmd
     }
 
-    fn results(ui: &mut egui::Ui, run: &RunState) {
+    fn results(ui: &mut egui::Ui, run: &RunState, best: Status<'_>) {
         let dash = "—".to_string();
         let o = run.outcome.as_ref();
         let r = o.map(|o| &o.result);
@@ -371,25 +375,66 @@ impl RunPanel {
         let opt = o.and_then(|o| o.optimal.as_ref());
         line(
             ui,
-            "Optimum",
+            "Shortest route",
             match (o, opt) {
                 (None, _) => dash.clone(),
                 (Some(_), None) => "no route".into(),
                 (Some(_), Some(op)) => format!("{:.2} cells", op.length),
             },
-            "The shortest route under the same moves (exact planner)",
+            "The shortest route under the same moves (A*, exact): dashed green on the map",
         );
         line(
             ui,
-            "Gap",
+            "Shortest route's cost",
+            o.and_then(|o| o.optimal_cost).map_or(dash.clone(), |c| format!("{:.3}", c.cost)),
+            "Length + fuzzy weight of that shortest route: the shortest route need not be the cheapest",
+        );
+        line(
+            ui,
+            "Length gap",
             match (r, opt) {
                 (Some(r), Some(op)) if op.length > 0.0 => {
-                    format!("{:.1} %", (r.cost.length - op.length) / op.length * 100.0)
+                    format!("{:.1} % (to the shortest route)", (r.cost.length - op.length) / op.length * 100.0)
                 }
-                _ => dash,
+                _ => dash.clone(),
             },
-            "How much longer the route is than the optimum",
+            "How much longer the route is than the shortest route",
         );
+        Self::best_cost(ui, r, best);
+    }
+
+    /// The best cost `Y` of the task, its bound, and the route's cost gap to it.
+    fn best_cost(ui: &mut egui::Ui, r: Option<&RunResult>, best: Status<'_>) {
+        let tip = "Y: the least cost (length + fuzzy weight) over the exact Pareto front of length and effort (the best cost route, thin violet on the map). exact: no route at all costs less; ≥ Z: no route costs less than Z";
+        match best {
+            Status::Ready(b) => {
+                let c = &b.cost;
+                let bound = if c.exact { "exact".to_string() } else { format!("every route ≥ {:.3}", c.lower_bound) };
+                ui.label(format!("Best cost: {:.3} ({bound})", c.best_cost)).on_hover_text(tip);
+                let Some(r) = r else { return };
+                // The paper's cost; the clearance term (not in the paper) is left out.
+                let cost = crate::experiment::paper_cost(&r.cost);
+                let extra = if r.cost.clearance > 0.0 { ", clearance term left out" } else { "" };
+                ui.label(format!("Cost gap: {:.2} % (to the best cost{extra})", c.gap_percent(cost))).on_hover_text(
+                    "How much more the route costs (length + fuzzy weight) than the best cost Y; below 0 only for a route no Pareto route beats, never below Z",
+                );
+            }
+            Status::Computing { labels } => {
+                ui.horizontal(|ui| {
+                    ui.spinner();
+                    ui.label(format!("Best cost: computing ({})", super::reference::progress_text(labels)));
+                });
+            }
+            Status::Failed(m) => {
+                ui.colored_label(ui.visuals().error_fg_color, format!("Best cost: none ({m})")).on_hover_text(tip);
+            }
+            Status::Stale => {
+                ui.label("Best cost: — (the map or k changed since the run)").on_hover_text(tip);
+            }
+            Status::Idle => {
+                ui.label("Best cost: —").on_hover_text(tip);
+            }
+        }
     }
 }
 

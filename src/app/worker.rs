@@ -19,6 +19,7 @@ use crate::aco::{Algorithm, Colony, Control, EpochRecord, Observer, Params, Plan
 use crate::baseline::{self, Optimal};
 use crate::compare::{self, CompareOptions, Comparison};
 use crate::experiment::{self, Experiment, Progress, RunSummary, SeededRng};
+use crate::fuzzy::{CostParts, PathCost};
 use crate::map::{CSpace, GridMap};
 
 /// A colony kept between "Step one epoch" presses, with its generator.
@@ -37,8 +38,10 @@ pub struct RunDone {
     pub result: Result<RunResult, PlanError>,
     /// The pheromone per cell after the run (empty when the colony could not be built).
     pub pheromone: Vec<f64>,
-    /// The optimal route under the same rules, when one exists.
+    /// The shortest route under the same rules, when one exists.
     pub optimal: Option<Optimal>,
+    /// The shortest route's fuzzy cost (length + fuzzy weight, at the run's k).
+    pub optimal_cost: Option<CostParts>,
     /// Wall time of the colony run.
     pub elapsed_ms: f64,
     /// The colony to step on, for a step.
@@ -147,6 +150,7 @@ pub fn spawn_run(ctx: egui::Context, job: RunJob, tx: Sender<Msg>, cancel: Arc<A
                         result: Err(e),
                         pheromone: Vec::new(),
                         optimal: None,
+                        optimal_cost: None,
                         elapsed_ms: 0.0,
                         session: None,
                     };
@@ -170,9 +174,11 @@ pub fn spawn_run(ctx: egui::Context, job: RunJob, tx: Sender<Msg>, cancel: Arc<A
         let result = colony.run(map.start(), &mut rng, &mut obs);
         let elapsed_ms = t0.elapsed().as_secs_f64() * 1e3;
         let optimal = baseline::optimal(&CSpace::new(&map), map.start(), map.target());
+        let d0 = crate::map::distance(map.start(), map.target());
+        let optimal_cost = optimal.as_ref().map(|o| PathCost::paper(params.k).evaluate(&o.path, d0));
         let pheromone = colony.pheromone().to_vec();
         let session = step.then(|| StepSession { colony, rng, epochs_done: offset + obs.seen });
-        let done = RunDone { result, pheromone, optimal, elapsed_ms, session };
+        let done = RunDone { result, pheromone, optimal, optimal_cost, elapsed_ms, session };
         let _ = tx.send(Msg::RunDone(generation, Box::new(done)));
         ctx.request_repaint();
     });
