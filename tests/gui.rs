@@ -234,6 +234,7 @@ fn experiment_batch_fills_the_table() {
     h.run_ok();
     assert!(h.query_by_label("Runs succeeded").is_some());
     assert!(h.query_by_label("Mean gap to optimum").is_some());
+    assert!(h.query_by_label("Mean cost ratio").is_some() && h.query_by_label("Best cost").is_some());
     assert!(h.query_by_label_contains("6 / 6 runs").is_some());
     assert!(h.query_all_by_label("3 / 3").count() == 2);
     assert_eq!(h.state().batch().algorithms(), &[acotc::aco::Algorithm::Saco, acotc::aco::Algorithm::Sacodm]);

@@ -53,6 +53,14 @@ fn two_ticked_algorithms_give_two_table_rows_and_two_curves() {
     assert_eq!(labels(&h, "ACS"), acs_before + 1);
     assert_eq!(labels(&h, "3 / 3"), 2);
     assert!(h.query_by_label("Mean ratio").is_some() && h.query_by_label("Epochs to best").is_some());
+    // Beside the best cost: the cost ratios of every algorithm, never below Z / Y.
+    assert!(h.query_by_label("Mean cost ratio").is_some() && h.query_by_label("Worst cost ratio").is_some());
+    assert!(h.query_by_label_contains("Pareto routes, in").is_some(), "the best cost above the table");
+    let best = c.cost_reference.as_ref().expect("a free 16 × 16 map has a best cost");
+    for a in &c.algorithms {
+        let worst = a.worst_cost_ratio.expect("every run has a cost ratio");
+        assert!(worst >= best.lower_bound / best.best_cost - 1e-9, "{}: {worst}", a.algorithm);
+    }
     assert!(h.query_by_label_contains("6 / 6 runs").is_some(), "the progress bar is full");
     // The plot: two curves, one per algorithm, starting at epoch 1.
     let curves = h.state().batch().curves();

@@ -135,7 +135,7 @@ impl ExperimentsPanel {
     /// Draws the tab; returns the command the user asked for.
     pub fn ui(&mut self, ui: &mut egui::Ui, settings: &mut BatchSettings, state: &BatchState) -> Option<Command> {
         let mut cmd = None;
-        ui.label("Seeded runs of the current map: the ticked colonies side by side, beside the optimum.");
+        ui.label("Seeded runs of the current map: the ticked colonies side by side, beside the shortest route and the best cost.");
         let idle = !state.running;
         ui.add_enabled_ui(idle, |ui| Self::settings(ui, settings));
         let any = !settings.algorithms.is_empty();
@@ -244,15 +244,19 @@ impl ExperimentsPanel {
 
     fn comparison_table(ui: &mut egui::Ui, c: &Comparison) {
         ui.label(format!(
-            "{}: {} runs per algorithm from seed {}; optimum {:.2} cells",
+            "{}: {} runs per algorithm from seed {}; shortest route {:.2} cells",
             c.map, c.runs_per_algorithm, c.seed, c.optimal_length
         ));
-        let ratio = |v: Option<f64>| v.map_or_else(|| "—".to_string(), |v| format!("{v:.4}"));
-        egui::Grid::new("comparison").striped(true).num_columns(6).show(ui, |ui| {
+        best_cost_line(ui, c.cost_reference.as_ref(), c.cost_reference_error.as_deref());
+        let ratio = ratio_text;
+        egui::Grid::new("comparison").striped(true).num_columns(8).show(ui, |ui| {
             ui.strong("Algorithm");
             ui.strong("Success").on_hover_text("Runs that found a route");
-            ui.strong("Mean ratio").on_hover_text("Mean route length over the optimal length (1 = optimal)");
-            ui.strong("Worst ratio").on_hover_text("The longest route over the optimal length");
+            ui.strong("Mean ratio").on_hover_text("Mean route length over the shortest route's length (1 = shortest)");
+            ui.strong("Worst ratio").on_hover_text("The longest route over the shortest route's length");
+            ui.strong("Mean cost ratio")
+                .on_hover_text("Mean paper cost (length + fuzzy weight) over the best cost Y (1 = the best cost)");
+            ui.strong("Worst cost ratio").on_hover_text("The costliest route over the best cost Y");
             ui.strong("Mean ms").on_hover_text("Planning time per run");
             ui.strong("Epochs to best").on_hover_text("Mean epoch in which the best route was found");
             ui.end_row();
@@ -264,6 +268,8 @@ impl ExperimentsPanel {
                 ui.label(format!("{} / {}", a.success, a.runs));
                 ui.label(ratio(a.mean_ratio));
                 ui.label(ratio(a.worst_ratio));
+                ui.label(ratio(a.mean_cost_ratio));
+                ui.label(ratio(a.worst_cost_ratio));
                 ui.label(format!("{:.2}", a.mean_ms));
                 ui.label(a.epochs_to_best.map_or_else(|| "—".to_string(), |e| format!("{e:.1}")));
                 ui.end_row();
@@ -304,7 +310,7 @@ impl ExperimentsPanel {
             }
             ui.end_row();
             type Row = (&'static str, fn(&Experiment) -> String);
-            let rows: [Row; 12] = [
+            let rows: [Row; 15] = [
                 ("Runs succeeded", |e| format!("{} / {}", e.summary.succeeded, e.summary.runs)),
                 ("Time mean ± std (ms)", |e| format!("{:.2} ± {:.2}", e.summary.time_ms.mean, e.summary.time_ms.std)),
                 ("Time min … max (ms)", |e| format!("{:.2} … {:.2}", e.summary.time_ms.min, e.summary.time_ms.max)),
@@ -317,6 +323,16 @@ impl ExperimentsPanel {
                 ("Optimal length", |e| format!("{:.2} ({:.2} ms)", e.summary.optimal_length, e.summary.optimal_ms)),
                 ("Mean gap to optimum", |e| format!("{:.2} %", e.summary.mean_gap_percent)),
                 ("Median gap to optimum", |e| format!("{:.2} %", e.summary.median_gap_percent)),
+                ("Best cost", |e| {
+                    let s = &e.summary;
+                    match (&s.cost_reference, &s.cost_reference_error) {
+                        (Some(b), _) => format!("{:.3} ({})", b.best_cost, bound_text(b)),
+                        (None, Some(_)) => "none".into(),
+                        (None, None) => "—".into(),
+                    }
+                }),
+                ("Mean cost ratio", |e| ratio_text(e.summary.mean_cost_ratio)),
+                ("Worst cost ratio", |e| ratio_text(e.summary.worst_cost_ratio)),
             ];
             for (name, f) in rows {
                 ui.label(name);
@@ -367,5 +383,35 @@ impl ExperimentsPanel {
                     p.bar_chart(c);
                 }
             });
+    }
+}
+
+/// A ratio with four decimals, or "—".
+fn ratio_text(v: Option<f64>) -> String {
+    v.map_or_else(|| "—".to_string(), |v| format!("{v:.4}"))
+}
+
+/// "exact", or the bound below every route.
+fn bound_text(b: &crate::experiment::BestCost) -> String {
+    if b.exact { "exact".into() } else { format!("every route ≥ {:.3}", b.lower_bound) }
+}
+
+/// The query's best cost beside the table, or why there is none.
+fn best_cost_line(ui: &mut egui::Ui, best: Option<&crate::experiment::BestCost>, error: Option<&str>) {
+    match (best, error) {
+        (Some(b), _) => {
+            ui.label(format!(
+                "Best cost {:.3} ({}) over {} Pareto routes, in {:.0} ms",
+                b.best_cost,
+                bound_text(b),
+                b.front_size,
+                b.elapsed_ms
+            ))
+            .on_hover_text("The least cost (length + fuzzy weight) over the exact Pareto front of length and effort: the cost ratios are measured beside it");
+        }
+        (None, Some(e)) => {
+            ui.colored_label(ui.visuals().warn_fg_color, format!("No best cost, so no cost ratios: {e}"));
+        }
+        (None, None) => {}
     }
 }
