@@ -66,7 +66,7 @@ const DIAGONAL_CAP: u32 = 8;
 /// How many labels [`front`] may generate by default: about 1 GB at most, seconds of search.
 pub const DEFAULT_MAX_LABELS: usize = 20_000_000;
 /// `Y` and `Z` closer than this fraction of `Y` make the best cost exact.
-pub const EXACT_TOLERANCE: f64 = 1e-6;
+pub const EXACT_TOLERANCE: f64 = 1e-5;
 /// The most boxes the branch and bound of the lower bound opens before it settles for the bound
 /// it has (still a true bound, only looser).
 pub const MAX_BOXES: usize = 200_000;
@@ -108,7 +108,7 @@ fn units(h: usize, d: usize) -> u32 {
 /// Ten times the effort of turning from heading `h`, after `k` steps in it, to heading `d`.
 fn turn_tenths(h: usize, k: u32, d: usize) -> Surd {
     let t = units(h, d);
-    if h % 2 == 0 {
+    if h.is_multiple_of(2) {
         Surd { a: t * (10 + k.min(STRAIGHT_CAP)), b: 0 }
     } else if k >= DIAGONAL_CAP {
         Surd { a: 20 * t, b: 0 }
@@ -465,7 +465,9 @@ pub fn front_in(
                 continue;
             }
             let (eff, k) = match heading {
-                Some(h) if h == d => (x.eff, (run + 1).min(if d % 2 == 0 { STRAIGHT_CAP } else { DIAGONAL_CAP })),
+                Some(h) if h == d => {
+                    (x.eff, (run + 1).min(if d.is_multiple_of(2) { STRAIGHT_CAP } else { DIAGONAL_CAP }))
+                }
                 Some(h) if units(h, d) == 4 => continue,
                 Some(h) => (x.eff.plus(turn_tenths(h, run, d)), 1),
                 None => (x.eff, 1),
@@ -615,7 +617,7 @@ impl PartialOrd for CostBox {
 /// `best` is a cost some route reaches (it starts the upper bound).
 fn lower_bound(front: &Front, cost: &PathCost, d0: f64, best: f64) -> f64 {
     let (l_sat, e_sat) = cost.saturation(d0);
-    let tol = 0.1 * EXACT_TOLERANCE * best.max(1.0);
+    let tol = 0.5 * EXACT_TOLERANCE * best.max(1.0);
     let mut upper = best;
     let mut heap = BinaryHeap::new();
     let bounded = |len: (f64, f64), eff: (f64, f64)| CostBox { bound: cost.cost_lower_bound(len, eff, d0), len, eff };

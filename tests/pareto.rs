@@ -16,6 +16,7 @@ fn enumerate(cs: &CSpace, s: Cell, t: Cell, cost: &PathCost, cap: usize) -> Opti
     let mut path = vec![s];
     let mut out = Vec::new();
     seen[(s.1 * w + s.0) as usize] = true;
+    #[allow(clippy::too_many_arguments)]
     fn dfs(
         cs: &CSpace,
         t: Cell,

@@ -27,8 +27,11 @@ pub(crate) struct Scratch {
     /// converging colony walk the same routes again).
     best_in_corridor: std::collections::HashMap<Vec<u32>, Option<Vec<u32>>>,
     /// The best-cost route found in the memory for its ends, while no cell was added to it.
-    best_in_memory: Option<((u32, u32), Option<Vec<u32>>)>,
+    best_in_memory: Option<MemoryBest>,
 }
+
+/// The ends of a relinking search in the memory and the best-cost route it found.
+type MemoryBest = ((u32, u32), Option<Vec<u32>>);
 
 impl Scratch {
     fn next_stamp(&mut self, n: usize) -> u32 {
@@ -80,7 +83,7 @@ const CORRIDOR_ROUNDS: usize = 4;
 
 /// The label budget of the best-cost search in a corridor or the colony's memory (it falls back
 /// to the shortest route there past it).
-const REGION_FRONT_LABELS: usize = 2_000_000;
+const REGION_FRONT_LABELS: usize = 200_000;
 
 /// The most corridors whose best-cost route a run remembers.
 const CORRIDOR_CACHE: usize = 512;

@@ -403,9 +403,9 @@ impl Fis {
         let (mut least, mut greatest) = (f64::INFINITY, f64::NEG_INFINITY);
         let (mut up_num, mut up_den) = (0.0, 0.0);
         let (mut up_num_after, mut up_den_after) = (0.0, 0.0);
-        for s in 0..n {
-            up_num_after += upper[s] * self.weighted_x[s];
-            up_den_after += upper[s] * self.weights[s];
+        for ((u, wx), w) in upper.iter().zip(&self.weighted_x).zip(&self.weights) {
+            up_num_after += u * wx;
+            up_den_after += u * w;
         }
         // Upper set below the switch k, lower above (least); lower below, upper above (greatest).
         let (mut lo_num_before, mut lo_den_before) = (0.0, 0.0);
