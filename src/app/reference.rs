@@ -21,9 +21,10 @@ use crate::fuzzy::PathCost;
 use crate::map::{CSpace, GridMap};
 use crate::pareto::{self, CostReference, Front, FrontError, FrontOptions};
 
-/// The window's label budget: about 150 MB of labels, a few seconds of search at most (a
+/// The window's label budget, the same as beside every batch result
+/// ([`crate::experiment::REFERENCE_MAX_LABELS`]: about 100 MB of labels, a few seconds at most; a
 /// 256 × 256 city map needs about half a million).
-pub const MAX_LABELS: usize = 3_000_000;
+pub const MAX_LABELS: usize = crate::experiment::REFERENCE_MAX_LABELS;
 /// The largest map the window searches: the search keeps 80 states a cell (about 170 MB of
 /// state at 512 × 512).
 pub const MAX_CELLS: usize = 512 * 512;
