@@ -9,8 +9,11 @@ fn shipped(name: &str) -> GridMap {
     formats::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("maps").join(name)).expect("map")
 }
 
+/// The recommended colony, length first: the clearance term is weighed against the length (with
+/// the fuzzy objective the weight-0 route is the best-cost one, which already turns away from
+/// some walls, so the comparison would measure the objective, not the weight).
 fn plan(map: &GridMap, clearance: f64, seed: u64) -> aco::RunResult {
-    let params = Params { clearance, ..Params::recommended(aco::Algorithm::Mmas) };
+    let params = Params { clearance, objective: aco::Objective::Length, ..Params::recommended(aco::Algorithm::Mmas) };
     aco::run(map, &params, &mut rand_pcg::Pcg64::seed_from_u64(seed), &mut ()).expect("a route")
 }
 

@@ -98,7 +98,22 @@ impl Colony {
     /// an equal-length straightening pass, so the route has as few turns as its stretches allow.
     pub(super) fn corridor_search(&mut self, k: usize, radius: usize) {
         let r = radius as i32;
-        for _ in 0..if self.params.relink { 1 } else { CORRIDOR_ROUNDS } {
+        let rounds = if self.params.relink { 1 } else { CORRIDOR_ROUNDS };
+        if self.best_cost_local() {
+            // The paper's objective: the best-cost route of the corridor (exact there), re-centred
+            // while it gets cheaper; a shorter route of higher cost would undo what the ant found.
+            for _ in 0..rounds {
+                let route = std::mem::take(&mut self.paths[k]);
+                let found = self.best_in_corridor(&route, r);
+                let kept = route.clone();
+                self.paths[k] = self.cheaper(route, found);
+                if self.paths[k] == kept {
+                    break;
+                }
+            }
+            return;
+        }
+        for _ in 0..rounds {
             let route = std::mem::take(&mut self.paths[k]);
             let old = self.route_len(&route);
             let better = self.shortest_in_corridor(&route, r).filter(|(_, len)| *len + 1e-9 < old);
@@ -111,25 +126,21 @@ impl Colony {
             }
         }
         self.straighten(k);
-        // With relinking the memory holds every corridor, so its best-cost search (once an epoch,
-        // in Colony::relink_epoch) finds what this one would, for a fraction of the searches.
-        if self.best_cost_local() && !self.params.relink {
-            let route = std::mem::take(&mut self.paths[k]);
-            let found = match self.scratch.best_in_corridor.get(&route) {
-                Some(found) => found.clone(),
-                None => {
-                    let stamp = self.scratch.next_stamp(self.map.len());
-                    mark_tube(&mut self.scratch.tube, &route, r, self.map.width(), self.map.height(), stamp);
-                    let found = self.best_cost_in_tube(&route, stamp, false);
-                    if self.scratch.best_in_corridor.len() >= CORRIDOR_CACHE {
-                        self.scratch.best_in_corridor.clear();
-                    }
-                    self.scratch.best_in_corridor.insert(route.clone(), found.clone());
-                    found
-                }
-            };
-            self.paths[k] = self.cheaper(route, found);
+    }
+
+    /// The best-cost route in the corridor of radius `r` around `route` (remembered for the run).
+    fn best_in_corridor(&mut self, route: &[u32], r: i32) -> Option<Vec<u32>> {
+        if let Some(found) = self.scratch.best_in_corridor.get(route) {
+            return found.clone();
         }
+        let stamp = self.scratch.next_stamp(self.map.len());
+        mark_tube(&mut self.scratch.tube, route, r, self.map.width(), self.map.height(), stamp);
+        let found = self.best_cost_in_tube(route, stamp, false);
+        if self.scratch.best_in_corridor.len() >= CORRIDOR_CACHE {
+            self.scratch.best_in_corridor.clear();
+        }
+        self.scratch.best_in_corridor.insert(route.to_vec(), found.clone());
+        found
     }
 
     /// Whether the corridor search and the relinking also look for the route of least fuzzy cost
