@@ -119,7 +119,7 @@ impl BestCost {
     /// `cost / best_cost` (1 when both are 0): the cost ratio of a route of paper cost `cost`.
     #[must_use]
     pub fn ratio(&self, cost: f64) -> f64 {
-        if self.best_cost > 0.0 { cost / self.best_cost } else { 1.0 }
+        pareto::cost_ratio(cost, self.best_cost)
     }
 
     /// `100 × (ratio − 1)`.

@@ -580,10 +580,10 @@ impl CostReference {
         })
     }
 
-    /// `cost / best_cost` (1 when both are 0).
+    /// `cost / best_cost` ([`cost_ratio`]).
     #[must_use]
     pub fn ratio(&self, cost: f64) -> f64 {
-        if self.best_cost > 0.0 { cost / self.best_cost } else { 1.0 }
+        cost_ratio(cost, self.best_cost)
     }
 
     /// `100 × (ratio − 1)`.
@@ -591,6 +591,13 @@ impl CostReference {
     pub fn gap_percent(&self, cost: f64) -> f64 {
         100.0 * (self.ratio(cost) - 1.0)
     }
+}
+
+/// A route's cost beside the best cost: `cost / best_cost` (1 when the best cost is 0, a route
+/// of no length): the one definition of the cost ratio.
+#[must_use]
+pub fn cost_ratio(cost: f64, best_cost: f64) -> f64 {
+    if best_cost > 0.0 { cost / best_cost } else { 1.0 }
 }
 
 /// A box of (length, effort) and a lower bound on the cost over it.

@@ -96,12 +96,16 @@ impl Colony {
     /// C-space) among the cells within Chebyshev distance `radius` of the route replaces it when
     /// it is shorter; the corridor is re-centred on the result until nothing improves. Ends with
     /// an equal-length straightening pass, so the route has as few turns as its stretches allow.
+    /// With the paper's objective and no relinking, the corridor's best-cost route instead.
     pub(super) fn corridor_search(&mut self, k: usize, radius: usize) {
         let r = radius as i32;
         let rounds = if self.params.relink { 1 } else { CORRIDOR_ROUNDS };
-        if self.best_cost_local() {
+        if self.best_cost_local() && !self.params.relink {
             // The paper's objective: the best-cost route of the corridor (exact there), re-centred
             // while it gets cheaper; a shorter route of higher cost would undo what the ant found.
+            // With relinking the memory holds every corridor, and its best-cost search (once an
+            // epoch, in Colony::relink_epoch) finds the same for a fraction of the searches (on
+            // maps/cluttered50.json 40 ms a run against 150 ms, the same cost ratios).
             for _ in 0..rounds {
                 let route = std::mem::take(&mut self.paths[k]);
                 let found = self.best_in_corridor(&route, r);

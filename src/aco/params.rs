@@ -311,7 +311,7 @@ impl Params {
     /// The recommended settings of each algorithm (what the window's Run and the CLI without a
     /// preset use; `compare` runs each algorithm with its own). All share the colony of the
     /// paper's Experiment 3 (15 epochs, α 2, γ 7) with 4 ants, two of them walking backwards, the
-    /// corridor local search (radius 4, which makes the octile shortcut redundant: off), path
+    /// corridor local search (radius 6, which makes the octile shortcut redundant: off), path
     /// relinking (which, with the paper's objective, also takes the best-cost route among the
     /// cells near the routes walked: [`crate::pareto::best_cost_in`]), a patience of a third of the
     /// epochs, the paper's objective (the fuzzy cost) and the pheromone convergence rule, so that
@@ -328,7 +328,7 @@ impl Params {
             ants: 4,
             beta: 0.2,
             smooth: false,
-            local_search: 4,
+            local_search: 6,
             relink: true,
             bidirectional: true,
             patience: 1.0 / 3.0,

@@ -347,7 +347,7 @@ pub fn draw_heat_map(area: &Area<'_>, hm: &HeatMap) -> Result<(), PlotError> {
 }
 
 /// Marching squares: the segments where `z` crosses `level`, in data coordinates.
-fn contour_segments(xs: &[f64], ys: &[f64], z: &[f64], level: f64) -> Vec<((f64, f64), (f64, f64))> {
+pub(super) fn contour_segments(xs: &[f64], ys: &[f64], z: &[f64], level: f64) -> Vec<((f64, f64), (f64, f64))> {
     let nx = xs.len();
     let mut out = Vec::new();
     let at = |ix: usize, iy: usize| z[iy * nx + ix];
@@ -355,8 +355,8 @@ fn contour_segments(xs: &[f64], ys: &[f64], z: &[f64], level: f64) -> Vec<((f64,
         let t = if (zb - za).abs() < 1e-15 { 0.5 } else { (level - za) / (zb - za) };
         (xa + (xb - xa) * t, ya + (yb - ya) * t)
     };
-    for iy in 0..ys.len() - 1 {
-        for ix in 0..nx - 1 {
+    for iy in 0..ys.len().saturating_sub(1) {
+        for ix in 0..nx.saturating_sub(1) {
             let c = [
                 (xs[ix], ys[iy], at(ix, iy)),
                 (xs[ix + 1], ys[iy], at(ix + 1, iy)),

@@ -8,6 +8,7 @@
 
 use plotters::prelude::*;
 
+use super::chart::contour_segments;
 use super::map::{draw_mark, font_sizes, legend_size};
 use super::{Area, INK, Key, MarkerShape, PlotError, RGBColor, draw_err, draw_legend};
 
@@ -185,38 +186,6 @@ fn legend_keys(chart: &ParetoChart) -> Vec<(Key, String)> {
         ));
     }
     keys
-}
-
-/// Marching squares: the segments where `z` crosses `level`, in data coordinates.
-fn contour_segments(xs: &[f64], ys: &[f64], z: &[f64], level: f64) -> Vec<((f64, f64), (f64, f64))> {
-    let nx = xs.len();
-    let at = |ix: usize, iy: usize| z[iy * nx + ix];
-    let cross = |(xa, ya, za): (f64, f64, f64), (xb, yb, zb): (f64, f64, f64)| {
-        let t = if (zb - za).abs() < 1e-15 { 0.5 } else { (level - za) / (zb - za) };
-        (xa + (xb - xa) * t, ya + (yb - ya) * t)
-    };
-    let mut out = Vec::new();
-    for iy in 0..ys.len().saturating_sub(1) {
-        for ix in 0..nx.saturating_sub(1) {
-            let c = [
-                (xs[ix], ys[iy], at(ix, iy)),
-                (xs[ix + 1], ys[iy], at(ix + 1, iy)),
-                (xs[ix + 1], ys[iy + 1], at(ix + 1, iy + 1)),
-                (xs[ix], ys[iy + 1], at(ix, iy + 1)),
-            ];
-            if c.iter().any(|p| !p.2.is_finite()) {
-                continue;
-            }
-            let pts: Vec<(f64, f64)> = (0..4)
-                .filter(|&k| (c[k].2 < level) != (c[(k + 1) % 4].2 < level))
-                .map(|k| cross(c[k], c[(k + 1) % 4]))
-                .collect();
-            for pair in pts.chunks_exact(2) {
-                out.push((pair[0], pair[1]));
-            }
-        }
-    }
-    out
 }
 
 #[cfg(test)]
