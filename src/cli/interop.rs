@@ -23,7 +23,7 @@ use crate::aco::{self, Algorithm};
 use crate::baseline;
 use crate::experiment;
 use crate::map::formats::{self, Format, LoadOptions, ros, scen::Scenario};
-use crate::map::{CSpace, Cell, GridMap};
+use crate::map::{CSpace, GridMap};
 
 /// What unknown cells of a ROS map (or bare PGM) become.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -376,44 +376,7 @@ fn run_query(
         };
         return Query { length, cost: None, why, ms: t0.elapsed().as_secs_f64() * 1e3 };
     }
-    colony_query(map, params, s.start, s.goal, a.aco.seed.wrapping_add(i as u64), a.query_ms)
-}
-
-/// The colony once on `map` from `start` to `goal` with `seed`, stopped after the first epoch past
-/// `query_ms`: the same run as `acotc tune`'s evaluator ([`crate::tune::eval::run_query`], same
-/// map, seed and deadline, so the same lengths), which does not report the route's cost.
-fn colony_query(
-    map: &GridMap,
-    params: &aco::Params,
-    start: Cell,
-    goal: Cell,
-    seed: u64,
-    query_ms: Option<f64>,
-) -> Query {
-    struct Deadline {
-        t0: Instant,
-        ms: Option<f64>,
-    }
-    impl aco::Observer for Deadline {
-        fn epoch(&mut self, _r: &aco::EpochRecord) -> aco::Control {
-            match self.ms {
-                Some(ms) if self.t0.elapsed().as_secs_f64() * 1e3 > ms => aco::Control::Stop,
-                _ => aco::Control::Continue,
-            }
-        }
-    }
-    let t0 = Instant::now();
-    let (length, cost, why) = if start == goal {
-        (Some(0.0), Some(0.0), None)
-    } else {
-        let mut m = map.clone();
-        m.set_start(start);
-        m.set_target(goal);
-        match aco::run(&m, params, &mut experiment::rng(seed), &mut Deadline { t0, ms: query_ms }) {
-            Ok(r) if !r.path.is_empty() => (Some(r.cost.length), Some(experiment::paper_cost(&r.cost)), None),
-            Ok(_) => (None, None, Some("no ant reached the goal".into())),
-            Err(e) => (None, None, Some(e.to_string())),
-        }
-    };
-    Query { length, cost, why, ms: t0.elapsed().as_secs_f64() * 1e3 }
+    // The same run as `acotc tune`'s evaluator: same map, seed and deadline, so the same routes.
+    let o = crate::tune::eval::run_query(map, params, s.start, s.goal, a.aco.seed.wrapping_add(i as u64), a.query_ms);
+    Query { length: o.length, cost: o.cost, why: o.why, ms: o.ms }
 }

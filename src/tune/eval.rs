@@ -85,6 +85,8 @@ impl QuerySet {
 pub struct Outcome {
     /// The route's length (`None`: no route).
     pub length: Option<f64>,
+    /// The route's paper cost, length + fuzzy weight ([`crate::experiment::paper_cost`]).
+    pub cost: Option<f64>,
     /// Planning time in ms, measured around the query.
     pub ms: f64,
     /// Why no route was found.
@@ -111,20 +113,22 @@ impl aco::Observer for Deadline {
 /// stops after the first epoch that ends past that many ms.
 pub fn run_query(map: &GridMap, params: &Params, start: Cell, goal: Cell, seed: u64, query_ms: Option<f64>) -> Outcome {
     let t0 = Instant::now();
-    let (length, why, steps) = if start == goal {
-        (Some(0.0), None, 0)
+    let (length, cost, why, steps) = if start == goal {
+        (Some(0.0), Some(0.0), None, 0)
     } else {
         let mut m = map.clone();
         m.set_start(start);
         m.set_target(goal);
         let mut rng = crate::experiment::rng(seed);
         match aco::run(&m, params, &mut rng, &mut Deadline { t0, ms: query_ms }) {
-            Ok(r) if !r.path.is_empty() => (Some(r.cost.length), None, r.total_steps),
-            Ok(r) => (None, Some("no ant reached the goal".into()), r.total_steps),
-            Err(e) => (None, Some(e.to_string()), 0),
+            Ok(r) if !r.path.is_empty() => {
+                (Some(r.cost.length), Some(crate::experiment::paper_cost(&r.cost)), None, r.total_steps)
+            }
+            Ok(r) => (None, None, Some("no ant reached the goal".into()), r.total_steps),
+            Err(e) => (None, None, Some(e.to_string()), 0),
         }
     };
-    Outcome { length, ms: t0.elapsed().as_secs_f64() * 1e3, why, steps }
+    Outcome { length, cost, ms: t0.elapsed().as_secs_f64() * 1e3, why, steps }
 }
 
 /// Runs every query of `set` on `jobs` threads (query `q` with seed `seed + q.index`); the
