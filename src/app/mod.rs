@@ -20,6 +20,7 @@ mod files;
 mod fuzzy_panel;
 pub mod input;
 mod layout;
+mod legend;
 mod navigate;
 mod persisted;
 mod planning;
