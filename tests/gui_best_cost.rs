@@ -1,4 +1,4 @@
-//! The best-cost reference in the window (issue 18): the exact Pareto front of the current task is
+//! The best-cost reference in the window: the exact Pareto front of the current task is
 //! computed off the UI thread, drawn as a map layer and a plot on the Fuzzy cost tab, and the
 //! Result panel shows the run's cost gap to the best cost beside its length gap to the shortest
 //! route.

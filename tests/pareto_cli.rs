@@ -1,5 +1,5 @@
 //! `acotc pareto`, `optimal --objective fuzzy` and the best cost beside the colony's routes in
-//! `run`, `experiment`, `compare` and `scen` (issue 18), through the real binary.
+//! `run`, `experiment`, `compare` and `scen`, through the real binary.
 
 #[allow(dead_code, reason = "only the binary's path is used here")]
 mod common;

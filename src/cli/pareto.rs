@@ -1,5 +1,5 @@
 //! `acotc pareto MAP` and `acotc optimal MAP --objective fuzzy`: the paper's objective exactly
-//! (issue 18, [`crate::pareto`]): the Pareto front of (length, effort), the best fuzzy cost `Y`
+//! ([`crate::pareto`]): the Pareto front of (length, effort), the best fuzzy cost `Y`
 //! over it and a proven lower bound `Z` on the cost of every route; `--plot` draws the front
 //! ([`crate::plot::pareto`]). And what the other commands share to judge a colony's routes by
 //! that best cost: `--max-labels` ([`ReferenceArgs`]) and the error of a failed search.
