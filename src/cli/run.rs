@@ -152,6 +152,8 @@ pub(super) fn cmd_run(a: RunArgs, out: &mut dyn Write) -> Result<(), Failure> {
         )
         .map_err(io)?;
         if let (Some(o), Some(g)) = (opt_len, gap) {
+            // A route as short as the optimum up to the rounding of √2 sums has no gap, not "-0.00%".
+            let g = if g.abs() < 5e-3 { 0.0 } else { g };
             writeln!(out, "  optimal length {o:.3} ({optimal_ms:.2} ms), gap {g:.2}%").map_err(io)?;
             if let Some(oc) = opt_cost {
                 writeln!(out, "  a shortest route's effort {:.3}, cost {:.3}", oc.effort, oc.cost).map_err(io)?;
