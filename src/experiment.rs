@@ -75,24 +75,14 @@ pub fn paper_cost(c: &CostParts) -> f64 {
 }
 
 /// The best fuzzy cost of a query, beside which routes are judged: the cheapest route of the
-/// Pareto front of (length, effort) and a proven bound below every route ([`CostReference`],
-/// without the route, and timed).
+/// Pareto front of (length, effort) and a proven bound below every route ([`CostReference`], whose
+/// fields and [`CostReference::ratio`] it shows through `Deref`), and what finding it took.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BestCost {
-    /// `Y`: the least paper cost over the Pareto front.
-    pub best_cost: f64,
-    /// `Z`: no route costs less.
-    pub lower_bound: f64,
-    /// `Y − Z` within [`pareto::EXACT_TOLERANCE`]: no route is cheaper than `Y`.
-    pub exact: bool,
-    /// The best-cost route's length.
-    pub length: f64,
-    /// Its effort.
-    pub effort: f64,
-    /// Its fuzzy weight.
-    pub fuzzy_weight: f64,
-    /// Pareto-optimal routes.
-    pub front_size: usize,
+    /// `Y`, `Z`, exactness and the best-cost route's figures (serialised inline; the route itself
+    /// is not kept).
+    #[serde(flatten)]
+    pub reference: CostReference,
     /// Labels the search generated.
     pub labels: usize,
     /// Time of the search and the bound, in ms.
@@ -100,32 +90,18 @@ pub struct BestCost {
 }
 
 impl BestCost {
-    /// The figures of `r`, found in `elapsed_ms` with `labels` labels.
+    /// The figures of `r`, found in `elapsed_ms` with `labels` labels, without its route (a summary
+    /// keeps the figures only, so that it reads back from its JSON as it was).
     #[must_use]
     pub fn from_reference(r: &CostReference, labels: usize, elapsed_ms: f64) -> BestCost {
-        BestCost {
-            best_cost: r.best_cost,
-            lower_bound: r.lower_bound,
-            exact: r.exact,
-            length: r.length,
-            effort: r.effort,
-            fuzzy_weight: r.fuzzy_weight,
-            front_size: r.front_size,
-            labels,
-            elapsed_ms,
-        }
+        BestCost { reference: CostReference { path: Vec::new(), ..r.clone() }, labels, elapsed_ms }
     }
+}
 
-    /// `cost / best_cost` (1 when both are 0): the cost ratio of a route of paper cost `cost`.
-    #[must_use]
-    pub fn ratio(&self, cost: f64) -> f64 {
-        pareto::cost_ratio(cost, self.best_cost)
-    }
-
-    /// `100 × (ratio − 1)`.
-    #[must_use]
-    pub fn gap_percent(&self, cost: f64) -> f64 {
-        100.0 * (self.ratio(cost) - 1.0)
+impl std::ops::Deref for BestCost {
+    type Target = CostReference;
+    fn deref(&self) -> &CostReference {
+        &self.reference
     }
 }
 

@@ -52,7 +52,7 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::fuzzy::{self, PathCost};
 use crate::map::{CSpace, Cell, DIRS, SQRT2};
@@ -535,7 +535,7 @@ pub fn best_cost_in(
 }
 
 /// The best fuzzy cost beside the front, and a proven lower bound on the cost of any route.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CostReference {
     /// `Y`: the least cost (length + fuzzy weight) over the front, the cost of [`Self::path`].
     pub best_cost: f64,
