@@ -480,8 +480,13 @@ pub fn decode_line<M: Message>(line: &[u8]) -> Result<Frame<M>, ProtocolError> {
     let rest = line.strip_prefix(b"$").ok_or_else(|| malformed("no leading '$'"))?;
     let star = rest.iter().rposition(|&b| b == b'*').ok_or_else(|| malformed("no '*' before the checksum"))?;
     let (body, ck) = (&rest[..star], &rest[star + 1..]);
-    let ck = std::str::from_utf8(ck).ok().filter(|s| s.len() == 2).and_then(|s| u8::from_str_radix(s, 16).ok());
-    let ck = ck.ok_or_else(|| malformed("checksum is not two hex digits"))?;
+    // Exactly two upper-case hex digits: `from_str_radix` alone would take "+0" (a corrupted "00") or a
+    // case-flipped "0b" for a valid checksum.
+    let upper_hex = |b: &u8| b.is_ascii_digit() || (b'A'..=b'F').contains(b);
+    let ck = (ck.len() == 2 && ck.iter().all(upper_hex))
+        .then(|| u8::from_str_radix(std::str::from_utf8(ck).unwrap_or_default(), 16).ok())
+        .flatten();
+    let ck = ck.ok_or_else(|| malformed("checksum is not two upper-case hex digits"))?;
     let computed = checksum(body);
     if ck != computed {
         return Err(ProtocolError::Checksum { line: text(), computed });
@@ -622,6 +627,23 @@ mod tests {
             encode(&Frame { seq: 9, msg: ToRobot::Waypoint { route: 1, index: 12, x_cm: 150, y_cm: -2 } }).len()
                 < MAX_LINE
         );
+    }
+
+    #[test]
+    fn a_checksum_is_two_upper_case_hex_digits() {
+        // "100,DONE,100" XORs to 0x00; "+0" (a corrupted "00") and "0a"/"0A" must not pass as each other.
+        assert!(decode_line::<FromRobot>(b"$100,DONE,100*00").is_ok());
+        for bad in ["$100,DONE,100*+0", "$100,DONE,100*-0", "$100,DONE,100* 0", "$100,DONE,100*0"] {
+            let e = decode_line::<FromRobot>(bad.as_bytes()).unwrap_err();
+            assert!(matches!(e, ProtocolError::Malformed { .. }), "{bad}: {e}");
+        }
+        let ck = checksum(b"1,DONE,3");
+        let upper = format!("$1,DONE,3*{ck:02X}");
+        let lower = format!("$1,DONE,3*{ck:02x}");
+        assert!(decode_line::<FromRobot>(upper.as_bytes()).is_ok());
+        if upper != lower {
+            assert!(decode_line::<FromRobot>(lower.as_bytes()).is_err(), "{lower}");
+        }
     }
 
     #[test]
