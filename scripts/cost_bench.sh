@@ -39,7 +39,7 @@ for c in $CONFIGS; do
     out=$(mktemp)
     for seed in $(seq 1 "$SEEDS"); do
       # shellcheck disable=SC2086
-      $B scen "$scen" --map "$map" --json --quiet --jobs 1 --seed "$seed" $(opts "$c") $extra >>"$out"
+      $B scen "$scen" --map "$map" --json --quiet --jobs 1 --seed "$seed" $(opts "$c") ${COST_EXTRA:-} $extra >>"$out"
       echo >>"$out"
     done
     python3 - "$out" "$c" "$name" <<'PY'

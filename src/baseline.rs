@@ -1,13 +1,16 @@
-//! The exact optimal route under the same moves and configuration space as the ant colony:
-//! 8-connected, straight step 1, diagonal √2, no corner cutting, the robot inflated by its radius.
+//! The exact optimal route under the same moves and configuration space as the ant colony: the
+//! map's movement rule ([`crate::map::Moves`]; by default 8-connected, straight step 1, diagonal
+//! √2, no corner cutting), the robot inflated by its radius.
 //!
-//! A* from the [`pathfinding`] crate with the octile distance as heuristic. Costs are fixed-point
+//! A* from the [`pathfinding`] crate with the free-space distance of the rule as heuristic (the
+//! octile distance for the 8-connected rules, with or without corner cutting; the Manhattan
+//! distance for 4-connected moves), admissible and consistent under each. Costs are fixed-point
 //! integers (`SCALE` units per cell) so that they are totally ordered; the reported length is
 //! recomputed exactly from the route (straight steps + √2 · diagonal steps).
 
 use pathfinding::prelude::{astar, bfs_reach};
 
-use crate::map::{CSpace, Cell, DIRS, SQRT2};
+use crate::map::{CSpace, Cell, DIRS, Moves, SQRT2};
 
 const SCALE: f64 = 1_000_000_000.0;
 const STRAIGHT: u64 = SCALE as u64;
@@ -22,15 +25,21 @@ pub struct Optimal {
     pub length: f64,
 }
 
-/// The octile distance between two cells: the free-space optimum under these moves.
+/// The octile distance between two cells: the free-space optimum under 8-connected moves (and a
+/// lower bound of every route's length under any [`Moves`] rule).
 pub fn octile(a: Cell, b: Cell) -> f64 {
     let (dx, dy) = ((a.0 - b.0).unsigned_abs(), (a.1 - b.1).unsigned_abs());
     let (lo, hi) = (dx.min(dy), dx.max(dy));
     f64::from(hi - lo) + SQRT2 * f64::from(lo)
 }
 
-fn octile_fixed(a: Cell, b: Cell) -> u64 {
+/// The free-space distance under `rule` in fixed point: octile for 8-connected moves, Manhattan
+/// for 4-connected ones.
+fn heuristic_fixed(rule: Moves, a: Cell, b: Cell) -> u64 {
     let (dx, dy) = ((a.0 - b.0).unsigned_abs(), (a.1 - b.1).unsigned_abs());
+    if !rule.diagonal() {
+        return (u64::from(dx) + u64::from(dy)) * STRAIGHT;
+    }
     let (lo, hi) = (u64::from(dx.min(dy)), u64::from(dx.max(dy)));
     (hi - lo) * STRAIGHT + lo * DIAGONAL
 }
@@ -63,7 +72,8 @@ pub fn optimal(cs: &CSpace, start: Cell, target: Cell) -> Option<Optimal> {
     if !cs.is_free(start) || !cs.is_free(target) {
         return None;
     }
-    let (path, _) = astar(&start, |&c| successors(cs, c), |&c| octile_fixed(c, target), |&c| c == target)?;
+    let rule = cs.rule();
+    let (path, _) = astar(&start, |&c| successors(cs, c), |&c| heuristic_fixed(rule, c, target), |&c| c == target)?;
     let length = path_length(&path);
     Some(Optimal { path, length })
 }
@@ -71,7 +81,8 @@ pub fn optimal(cs: &CSpace, start: Cell, target: Cell) -> Option<Optimal> {
 /// The route of least clearance-weighted length from `start` to `target` (the cost the colony
 /// minimises with `Params::clearance` = `weight`): every step of length `l` from `a` to `b` costs
 /// `l · (1 + weight · (p(a) + p(b)) / 2)`, `p` the [`crate::map::ClearanceLayer::penalty`]. A*
-/// with the octile distance (a lower bound, the penalty is never negative), fixed-point costs;
+/// with the rule's free-space distance (a lower bound, the penalty is never negative), fixed-point
+/// costs;
 /// `length` is the route's plain length. Weight 0 is [`optimal`]. `None` as for [`optimal`].
 pub fn optimal_with_clearance(
     cs: &CSpace,
@@ -90,10 +101,11 @@ pub fn optimal_with_clearance(
         let f = 1.0 + weight * 0.5 * (layer.penalty(a) + layer.penalty(b));
         (base as f64 * f).round() as u64
     };
+    let rule = cs.rule();
     let (path, _) = astar(
         &start,
         |&c| successors(cs, c).map(move |(n, base)| (n, step(c, n, base))),
-        |&c| octile_fixed(c, target),
+        |&c| heuristic_fixed(rule, c, target),
         |&c| c == target,
     )?;
     let length = path_length(&path);
@@ -138,11 +150,25 @@ mod tests {
     }
 
     #[test]
+    fn each_rule_has_its_free_space_optimum() {
+        for rule in Moves::ALL {
+            let m = GridMap::new(20, 10).expect("size").with_moves(rule);
+            let cs = CSpace::new(&m);
+            let o = optimal(&cs, (1, 1), (15, 8)).expect("route");
+            assert!((o.length - rule.free_distance((1, 1), (15, 8))).abs() < 1e-12, "{rule}: {}", o.length);
+            assert_eq!(cs.route_length(&o.path).expect("valid"), o.length);
+        }
+    }
+
+    #[test]
     fn corner_cutting_is_forbidden() {
         // Two obstacles touching diagonally: the diagonal gap between them is closed.
         let mut m = GridMap::new(2, 2).expect("size");
         m.set_obstacle((1, 0), true);
         m.set_obstacle((0, 1), true);
         assert!(optimal(&CSpace::new(&m), (0, 0), (1, 1)).is_none());
+        let o = optimal(&CSpace::new(&m.clone().with_moves(Moves::EightCorner)), (0, 0), (1, 1)).expect("cut");
+        assert_eq!(o.path, vec![(0, 0), (1, 1)]);
+        assert!(optimal(&CSpace::new(&m.with_moves(Moves::Four)), (0, 0), (1, 1)).is_none());
     }
 }

@@ -11,7 +11,7 @@ use serde::Serialize;
 use crate::aco::{Params, Preset};
 use crate::baseline;
 use crate::experiment::{self, Summary};
-use crate::map::{CSpace, GridMap, MapError, formats};
+use crate::map::{CSpace, GridMap, MapError, Moves, formats};
 
 /// What the paper reports for one experiment (§5, Table 3).
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -41,6 +41,8 @@ pub struct BenchRow {
     pub time_ratio_to_astar: f64,
     /// Mean ant steps per run.
     pub mean_steps: f64,
+    /// The movement rule of the runs and of A*.
+    pub moves: Moves,
 }
 
 /// The experiments, their maps and the paper's figures.
@@ -69,14 +71,23 @@ fn astar_ms(map: &GridMap) -> f64 {
 ///
 /// - `maps`: the folder with the shipped maps.
 /// - `runs`: seeded runs per experiment (the paper used 20).
+/// - `moves`: the movement rule instead of the maps' own (theirs: `8`, no corner cutting).
 /// - `log`: told what is running.
 ///
 /// # Errors
 /// A map that does not load, or one the planner cannot run on.
-pub fn paper_benchmarks(maps: &Path, runs: usize, log: &mut dyn FnMut(&str)) -> Result<Vec<BenchRow>, anyhow::Error> {
+pub fn paper_benchmarks(
+    maps: &Path,
+    runs: usize,
+    moves: Option<Moves>,
+    log: &mut dyn FnMut(&str),
+) -> Result<Vec<BenchRow>, anyhow::Error> {
     let mut rows = Vec::new();
     for (preset, file, paper) in cases() {
-        let map = formats::load(&maps.join(file)).map_err(|e: MapError| anyhow::anyhow!(e))?;
+        let mut map = formats::load(&maps.join(file)).map_err(|e: MapError| anyhow::anyhow!(e))?;
+        if let Some(rule) = moves {
+            map.set_moves(rule);
+        }
         for smooth in [false, true] {
             let params = Params { smooth, ..preset.params() };
             let name = format!("{}{}", preset.name(), if smooth { "+smooth" } else { "" });
@@ -92,6 +103,7 @@ pub fn paper_benchmarks(maps: &Path, runs: usize, log: &mut dyn FnMut(&str)) -> 
                 astar_ms: astar,
                 mean_steps: steps,
                 summary: e.summary,
+                moves: map.moves(),
             });
         }
     }
@@ -143,6 +155,9 @@ pub fn markdown_table(rows: &[BenchRow]) -> String {
             a.summary.time_ms.mean / b.summary.time_ms.mean,
             a.paper.time_s / b.paper.time_s
         );
+    }
+    if let Some(r) = rows.first() {
+        s += &format!("Every run and A* with {}.\n", r.moves.label());
     }
     s
 }

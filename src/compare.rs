@@ -9,6 +9,10 @@
 //!
 //! Each run's length is measured beside the shortest route (`ratio`) and its paper cost beside the
 //! best cost of the query (`cost_ratio`, [`crate::experiment::BestCost`], computed once).
+//!
+//! Which colony is better: [`Comparison::pairs`] tests every pair of colonies on both ratios
+//! ([`crate::stats`]: Mann–Whitney U, Vargha–Delaney A₁₂, Holm over the pairs of one metric), and
+//! each [`AlgorithmResult`] carries a bootstrap interval of its mean ratios.
 
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
@@ -17,9 +21,47 @@ use serde::{Deserialize, Serialize};
 
 use crate::aco::{self, Algorithm, Params, PlanError};
 use crate::baseline;
-use crate::experiment::{self, BesideOptimum, BestCost, StopFlag};
+use crate::experiment::{self, BesideOptimum, BestCost, Learning, LearningSummary, StopFlag};
 use crate::map::{CSpace, Cell, GridMap};
 use crate::pareto::FrontOptions;
+use crate::stats::{self, Magnitude, UMethod};
+
+/// The significance level of [`Comparison::pairs`] unless told otherwise.
+pub const DEFAULT_ALPHA: f64 = 0.05;
+
+/// Seeds the bootstrap intervals of [`summarise`], so the same runs give the same interval.
+pub const BOOTSTRAP_SEED: u64 = 0x5EED_B007;
+
+/// Confidence level of the bootstrap intervals.
+pub const CI_LEVEL: f64 = 0.95;
+
+/// One pair of colonies tested on one metric ([`pair_tests`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PairTest {
+    /// The first colony's algorithm name.
+    pub a: String,
+    /// The second colony's algorithm name.
+    pub b: String,
+    /// `ratio` (length over the optimum's) or `cost_ratio` (paper cost over the best cost).
+    pub metric: String,
+    /// Mann–Whitney U of `a`'s runs against `b`'s.
+    pub u: f64,
+    /// How the p-value was computed (SciPy's `auto` rule: exact for a sample of at most 8 runs
+    /// without ties, else the normal approximation with tie and continuity corrections).
+    pub method: UMethod,
+    /// The two-sided p-value.
+    pub p_value: f64,
+    /// The p-value after Holm's correction over every pair of this metric.
+    pub p_holm: f64,
+    /// Vargha–Delaney A₁₂ of `a` against `b`: below 0.5, `a`'s ratios tend to be lower (better).
+    pub a12: f64,
+    /// The reading of A₁₂ (on max(A, 1 − A)).
+    pub magnitude: Magnitude,
+    /// `p_holm ≤ alpha`.
+    pub significant: bool,
+    /// The algorithm whose ratios tend to be lower (`None`: A₁₂ = 0.5).
+    pub better: Option<String>,
+}
 
 /// What to compare.
 #[derive(Clone, Debug)]
@@ -65,6 +107,9 @@ pub struct CompareRun {
     pub epochs_to_best: usize,
     /// Best-so-far cost after each epoch (`None` before the first route).
     pub best_so_far: Vec<Option<f64>>,
+    /// How the run learned ([`experiment::Learning`]: `improvement`, `epochs_to_within_1pct`).
+    #[serde(flatten)]
+    pub learning: Learning,
     /// Why the run found no route.
     pub error: Option<String>,
 }
@@ -74,6 +119,12 @@ pub struct CompareRun {
 pub struct AlgorithmResult {
     /// Algorithm name (`saco`, `sacodm`, `mmas`, `acs`).
     pub algorithm: String,
+    /// The colony with its helpers ([`Params::label`]: "MMAS (pure)", "MMAS + corridor search + …").
+    #[serde(default)]
+    pub label: String,
+    /// Whether no helper was on ([`Params::is_pure`]).
+    #[serde(default)]
+    pub pure: bool,
     /// Runs done.
     pub runs: usize,
     /// Runs that found a route.
@@ -90,6 +141,13 @@ pub struct AlgorithmResult {
     /// Worst (largest) cost ratio.
     #[serde(default)]
     pub worst_cost_ratio: Option<f64>,
+    /// Percentile bootstrap 95 % interval `[lo, hi]` of `mean_ratio` ([`stats::bootstrap_mean_ci`],
+    /// 10 000 resamples seeded with [`BOOTSTRAP_SEED`]).
+    #[serde(default)]
+    pub mean_ratio_ci: Option<[f64; 2]>,
+    /// The same for `mean_cost_ratio`.
+    #[serde(default)]
+    pub mean_cost_ratio_ci: Option<[f64; 2]>,
     /// Runs whose route is as short as the optimum.
     pub optimum_found: usize,
     /// Mean planning time per run in ms.
@@ -99,6 +157,10 @@ pub struct AlgorithmResult {
     /// Mean best-so-far cost per epoch over the runs that have a route by then; a run that
     /// stopped early keeps its last value.
     pub mean_best_so_far: Vec<Option<f64>>,
+    /// How the runs learned (`improvement`, `epochs_to_within_1pct`, `reached_within_1pct`;
+    /// [`experiment::LearningSummary`]).
+    #[serde(flatten)]
+    pub learning: LearningSummary,
     /// Every run, in index order.
     pub run_rows: Vec<CompareRun>,
 }
@@ -130,6 +192,68 @@ pub struct Comparison {
     pub params: Vec<Params>,
     /// One result per algorithm, in the order asked.
     pub algorithms: Vec<AlgorithmResult>,
+    /// The map's movement rule the runs followed.
+    #[serde(default)]
+    pub moves: crate::map::Moves,
+}
+
+impl Comparison {
+    /// Every pair of colonies on each metric at significance level `alpha` ([`pair_tests`]),
+    /// the length ratio's pairs first.
+    pub fn pairs(&self, alpha: f64) -> Vec<PairTest> {
+        pair_tests(&self.algorithms, alpha)
+    }
+}
+
+/// Every pair of colonies (in the order given, `a` before `b`) tested on the length ratio and on
+/// the cost ratio of their successful runs: a two-sided Mann–Whitney U test ([`UMethod::Auto`]),
+/// A₁₂ and Holm's correction over the pairs of one metric; a pair is significant when its Holm
+/// p-value is at most `alpha`. A pair where either colony has no value of a metric is left out.
+pub fn pair_tests(algorithms: &[AlgorithmResult], alpha: f64) -> Vec<PairTest> {
+    let mut out = Vec::new();
+    for metric in ["ratio", "cost_ratio"] {
+        let sample = |a: &AlgorithmResult| -> Vec<f64> {
+            a.run_rows.iter().filter_map(|r| if metric == "ratio" { r.ratio } else { r.cost_ratio }).collect()
+        };
+        let mut family = Vec::new();
+        for (i, a) in algorithms.iter().enumerate() {
+            for b in &algorithms[i + 1..] {
+                let (x, y) = (sample(a), sample(b));
+                let (Some(t), Some(a12)) =
+                    (stats::mann_whitney_u(&x, &y, UMethod::Auto), stats::vargha_delaney_a12(&x, &y))
+                else {
+                    continue;
+                };
+                let better = if a12 < 0.5 {
+                    Some(a.algorithm.clone())
+                } else if a12 > 0.5 {
+                    Some(b.algorithm.clone())
+                } else {
+                    None
+                };
+                family.push(PairTest {
+                    a: a.algorithm.clone(),
+                    b: b.algorithm.clone(),
+                    metric: metric.to_string(),
+                    u: t.u,
+                    method: t.method,
+                    p_value: t.p_value,
+                    p_holm: t.p_value,
+                    a12,
+                    magnitude: Magnitude::of(a12),
+                    significant: false,
+                    better,
+                });
+            }
+        }
+        let p: Vec<f64> = family.iter().map(|t| t.p_value).collect();
+        for (t, h) in family.iter_mut().zip(stats::holm(&p)) {
+            t.p_holm = h;
+            t.significant = h <= alpha;
+        }
+        out.extend(family);
+    }
+    out
 }
 
 /// Runs the comparison, beside the optimum and the best cost ([`compare_beside`] with
@@ -241,7 +365,13 @@ pub fn compare_beside(
             rows[tasks[t].0].push(r);
         }
     }
-    let algorithms = options.algorithms.iter().zip(rows).map(|(a, rows)| summarise(a.name(), rows)).collect();
+    let algorithms = options
+        .algorithms
+        .iter()
+        .zip(rows)
+        .zip(&used)
+        .map(|((a, rows), p)| AlgorithmResult { label: p.label(), pure: p.is_pure(), ..summarise(a.name(), rows) })
+        .collect();
     Ok(Comparison {
         map: map.name().to_string(),
         start: map.start(),
@@ -253,6 +383,98 @@ pub fn compare_beside(
         runs_per_algorithm: options.runs,
         params: used,
         algorithms,
+        moves: map.moves(),
+    })
+}
+
+/// One row of an ablation ladder: one algorithm with the helpers of its row.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AblationRow {
+    /// What the row adds to the one before ("ants alone", "+ straightening", …;
+    /// [`Params::ablation`]).
+    pub row: String,
+    /// Its runs and statistics (`algorithm`, `label`, `pure`, …, serialised inline).
+    #[serde(flatten)]
+    pub result: AlgorithmResult,
+}
+
+/// Each algorithm's ablation ladder on one query: the ants alone, then one helper added per row,
+/// the last row the colony with every helper of the recommended settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Ablation {
+    /// Map name.
+    pub map: String,
+    /// Start cell.
+    pub start: Cell,
+    /// Target cell.
+    pub target: Cell,
+    /// The optimal length under the same rules.
+    pub optimal_length: f64,
+    /// The best cost of the query, beside which the cost ratios are measured.
+    #[serde(default)]
+    pub cost_reference: Option<BestCost>,
+    /// Why there is no `cost_reference`, when it was asked for.
+    #[serde(default)]
+    pub cost_reference_error: Option<String>,
+    /// First seed (every row runs with the same seeds).
+    pub seed: u64,
+    /// Runs per row.
+    pub runs_per_row: usize,
+    /// The parameters as run, one set per row in the order of `ablation`.
+    pub params: Vec<Params>,
+    /// Every algorithm's rows, algorithm after algorithm, each ladder in its order.
+    pub ablation: Vec<AblationRow>,
+    /// The map's movement rule the runs followed.
+    #[serde(default)]
+    pub moves: crate::map::Moves,
+}
+
+/// Runs the ablation ladder ([`Params::ablation`]) of each of `options.algorithms`, its base
+/// `Params { algorithm, ..options.params[i] }` (one shared set or one per algorithm, as in
+/// [`compare`]), beside the optimum and the best cost within `reference`'s label budget: every
+/// row is a colony of [`compare_beside`], all in one batch, with the same seeds. `on_run` hears
+/// of each finished run (`total` counts the runs of every row); `options.shard` must be `(0, 1)`.
+///
+/// # Errors
+/// As [`compare`]; a shard other than the whole.
+pub fn ablation(
+    map: &GridMap,
+    options: &CompareOptions,
+    reference: Option<FrontOptions>,
+    on_run: impl FnMut(usize, usize, Algorithm, &CompareRun),
+    cancelled: impl FnMut() -> bool,
+) -> Result<Ablation, PlanError> {
+    if options.shard != (0, 1) {
+        let (k, n) = options.shard;
+        return Err(PlanError::BadParams(format!("shard {k}/{n}: an ablation runs whole")));
+    }
+    let mut names = Vec::new();
+    let mut algorithms = Vec::new();
+    let mut params = Vec::new();
+    for (a, &algorithm) in options.algorithms.iter().enumerate() {
+        let base = options.params.get(a).or(options.params.first()).cloned().unwrap_or_default();
+        for (name, p) in Params::ablation(&Params { algorithm, ..base }) {
+            names.push(name);
+            algorithms.push(algorithm);
+            params.push(p);
+        }
+    }
+    let ladder = CompareOptions { algorithms, params, ..options.clone() };
+    let c = compare_beside(map, &ladder, reference, on_run, cancelled)?;
+    let ablation =
+        names.iter().zip(c.algorithms).map(|(n, result)| AblationRow { row: n.to_string(), result }).collect();
+    Ok(Ablation {
+        map: c.map,
+        start: c.start,
+        target: c.target,
+        optimal_length: c.optimal_length,
+        cost_reference: c.cost_reference,
+        cost_reference_error: c.cost_reference_error,
+        seed: c.seed,
+        runs_per_row: c.runs_per_algorithm,
+        params: c.params,
+        ablation,
+        moves: c.moves,
     })
 }
 
@@ -281,6 +503,7 @@ fn one_run(
         epochs_run: 0,
         epochs_to_best: 0,
         best_so_far: Vec::new(),
+        learning: Learning::default(),
         error: None,
     };
     match result {
@@ -292,6 +515,7 @@ fn one_run(
             row.epochs_run = r.epochs_run;
             row.epochs_to_best = r.best_epoch + 1;
             row.best_so_far = r.history.iter().map(|h| h.best_so_far).collect();
+            row.learning = Learning::of(&r, optimal_length);
         }
         Ok(r) => {
             row.epochs_run = r.epochs_run;
@@ -313,9 +537,12 @@ pub fn summarise(algorithm: &str, mut rows: Vec<CompareRun>) -> AlgorithmResult 
     let (mean_cost_ratio, worst_cost_ratio) = experiment::mean_and_worst(&cost_ratios);
     let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
     let epochs: Vec<f64> = ok.iter().map(|r| r.epochs_to_best as f64).collect();
+    let ci = |v: &[f64]| stats::bootstrap_mean_ci(v, stats::BOOTSTRAP_RESAMPLES, CI_LEVEL, BOOTSTRAP_SEED);
     let times: Vec<f64> = rows.iter().map(|r| r.elapsed_ms).collect();
     AlgorithmResult {
         algorithm: algorithm.to_string(),
+        label: String::new(),
+        pure: false,
         runs: rows.len(),
         success: ok.len(),
         success_rate: if rows.is_empty() { 0.0 } else { ok.len() as f64 / rows.len() as f64 },
@@ -323,10 +550,13 @@ pub fn summarise(algorithm: &str, mut rows: Vec<CompareRun>) -> AlgorithmResult 
         worst_ratio: ratios.iter().copied().reduce(f64::max),
         mean_cost_ratio,
         worst_cost_ratio,
+        mean_ratio_ci: ci(&ratios),
+        mean_cost_ratio_ci: ci(&cost_ratios),
         optimum_found: ratios.iter().filter(|&&r| r <= 1.0 + 1e-9).count(),
         mean_ms: mean(&times).unwrap_or(0.0),
         epochs_to_best: mean(&epochs),
         mean_best_so_far: mean_curve(&rows),
+        learning: LearningSummary::of(ok.iter().map(|r| r.learning)),
         run_rows: rows,
     }
 }
@@ -359,6 +589,7 @@ mod tests {
             epochs_run: curve.len(),
             epochs_to_best: curve.len(),
             best_so_far: curve.to_vec(),
+            learning: Learning::default(),
             error: None,
         }
     }
@@ -378,6 +609,34 @@ mod tests {
         assert_eq!(r.worst_cost_ratio, Some(12.0 / 9.0));
         assert!((r.mean_cost_ratio.expect("a mean") - 11.0 / 9.0).abs() < 1e-12);
         assert_eq!(r.epochs_to_best, Some(1.0));
+    }
+
+    #[test]
+    fn the_ablation_runs_every_row_in_the_ladders_order() {
+        let map = GridMap::new(12, 12).expect("size");
+        let o = CompareOptions {
+            algorithms: vec![Algorithm::Mmas, Algorithm::Saco],
+            params: vec![Params::default()],
+            runs: 2,
+            seed: 1,
+            jobs: 2,
+            shard: (0, 1),
+        };
+        let a = ablation(&map, &o, None, |_, _, _, _| {}, || false).expect("runs");
+        let ladder: Vec<&str> = Params::ablation(&Params::default()).iter().map(|(n, _)| *n).collect();
+        let rows: Vec<(&str, &str)> =
+            a.ablation.iter().map(|r| (r.result.algorithm.as_str(), r.row.as_str())).collect();
+        let expected: Vec<(&str, &str)> =
+            ["mmas", "saco"].iter().flat_map(|alg| ladder.iter().map(move |n| (*alg, *n))).collect();
+        assert_eq!(rows, expected);
+        assert!(a.ablation[0].result.pure && a.ablation[0].result.label == "MMAS (pure)");
+        assert_eq!(a.params[ladder.len() - 1], Params::recommended(Algorithm::Mmas), "the ladder ends at the hybrid");
+        assert!(a.ablation.iter().all(|r| r.result.runs == 2 && r.result.success == 2));
+        let v = serde_json::to_value(&a).expect("serialises");
+        assert_eq!(v["ablation"][1]["row"], "+ straightening");
+        assert!(v["ablation"][0]["improvement"].is_number() && v["ablation"][0]["label"].is_string());
+        let shard = CompareOptions { shard: (0, 2), ..o };
+        assert!(ablation(&map, &shard, None, |_, _, _, _| {}, || false).is_err());
     }
 
     #[test]

@@ -233,6 +233,105 @@ pub struct RunSummary {
     /// (`None` without a reference).
     #[serde(default)]
     pub cost_ratio: Option<f64>,
+    /// How the run learned ([`Learning`]: `improvement`, `epochs_to_within_1pct`).
+    #[serde(flatten)]
+    pub learning: Learning,
+    /// The epoch (1-based) in which the best route was found.
+    #[serde(default)]
+    pub epochs_to_best: usize,
+    /// Best-so-far cost after each epoch (`None` before the first route); kept for the benchmark
+    /// logs ([`crate::ompl`]), not in the JSON.
+    #[serde(default, skip_serializing)]
+    pub best_so_far: Vec<Option<f64>>,
+}
+
+/// A route within this share of the shortest length counts as found by
+/// [`Learning::epochs_to_within_1pct`].
+pub const NEAR_OPTIMUM: f64 = 0.01;
+
+/// How much a run learned: how far its routes got beyond what the first epoch's ants walked.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Learning {
+    /// `1 − final length / first-epoch length`: the final length is the returned route's; the
+    /// first-epoch length is the shortest route an ant of the first epoch with any arrival (epoch 0
+    /// unless no ant arrived in it) returned, after the helpers that work on each ant's route (the
+    /// shortcut, the corridor search) but before relinking. 0: no better than the first epoch; it
+    /// can be below 0 when the fuzzy objective prefers a longer, less winding route. `None` without
+    /// a route or when the first length is 0.
+    pub improvement: Option<f64>,
+    /// The first epoch, counted from 1, after which the shortest route walked so far (any ant's
+    /// route, or the returned route from the epoch that found it) is within [`NEAR_OPTIMUM`] of
+    /// the shortest length; `None` when no epoch got there. The length, not the colony's
+    /// objective, decides, so a colony ranking by the fuzzy cost counts as soon as it walked such
+    /// a route.
+    pub epochs_to_within_1pct: Option<usize>,
+}
+
+impl Learning {
+    /// The learning figures of `r` beside the shortest length `optimal_length`.
+    #[must_use]
+    pub fn of(r: &aco::RunResult, optimal_length: f64) -> Learning {
+        let first = r
+            .history
+            .iter()
+            .map(|h| h.ants.iter().filter_map(|a| a.cost.map(|c| c.length)).reduce(f64::min))
+            .find(Option::is_some)
+            .flatten();
+        let improvement = first.filter(|&f| f > 0.0 && !r.path.is_empty()).map(|f| 1.0 - r.cost.length / f);
+        let limit = optimal_length * (1.0 + NEAR_OPTIMUM) + LENGTH_EPS;
+        let epochs_to_within_1pct =
+            shortest_so_far(r).iter().position(|l| l.is_some_and(|l| l <= limit)).map(|e| e + 1);
+        Learning { improvement, epochs_to_within_1pct }
+    }
+}
+
+/// The length of the shortest route walked up to each epoch of `r`'s history: every ant's route
+/// (as judged, after the per-ant helpers) and, from the epoch that found it on, the returned route
+/// (which relinking may have made without any ant walking it); `None` before the first route.
+#[must_use]
+pub fn shortest_so_far(r: &aco::RunResult) -> Vec<Option<f64>> {
+    let mut best: Option<f64> = None;
+    r.history
+        .iter()
+        .map(|h| {
+            let returned = (h.epoch >= r.best_epoch && !r.path.is_empty()).then_some(r.cost.length);
+            for l in h.ants.iter().filter_map(|a| a.cost.map(|c| c.length)).chain(returned) {
+                best = Some(best.map_or(l, |b| b.min(l)));
+            }
+            best
+        })
+        .collect()
+}
+
+/// The learning figures of a set of runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct LearningSummary {
+    /// Mean [`Learning::improvement`] over the runs that have one.
+    pub improvement: Option<f64>,
+    /// Mean [`Learning::epochs_to_within_1pct`] over the runs that got within 1 % of the shortest
+    /// length (`None`: none did).
+    pub epochs_to_within_1pct: Option<f64>,
+    /// How many runs got within 1 % of the shortest length.
+    pub reached_within_1pct: usize,
+}
+
+impl LearningSummary {
+    /// The means of `runs`.
+    #[must_use]
+    pub fn of(runs: impl IntoIterator<Item = Learning>) -> LearningSummary {
+        let (mut improvements, mut epochs) = (Vec::new(), Vec::new());
+        for l in runs {
+            improvements.extend(l.improvement);
+            epochs.extend(l.epochs_to_within_1pct.map(|e| e as f64));
+        }
+        LearningSummary {
+            improvement: mean_and_worst(&improvements).0,
+            epochs_to_within_1pct: mean_and_worst(&epochs).0,
+            reached_within_1pct: epochs.len(),
+        }
+    }
 }
 
 /// Mean, standard deviation (population), minimum and maximum of a sample.
@@ -317,6 +416,9 @@ pub struct Summary {
     /// Worst (largest) cost ratio.
     #[serde(default)]
     pub worst_cost_ratio: Option<f64>,
+    /// How the runs learned (`improvement`, `epochs_to_within_1pct`, `reached_within_1pct`).
+    #[serde(flatten)]
+    pub learning: LearningSummary,
 }
 
 /// An experiment's runs and their summary.
@@ -328,6 +430,9 @@ pub struct Experiment {
     pub failures: Vec<(u64, String)>,
     /// The statistics.
     pub summary: Summary,
+    /// The map's movement rule the runs followed.
+    #[serde(default)]
+    pub moves: crate::map::Moves,
 }
 
 /// Told about each finished run; may cancel the rest.
@@ -431,6 +536,9 @@ pub fn run_experiment_beside<P: Progress + ?Sized>(
             optimal: BesideOptimum::new(r.cost.length, optimal.length).optimal,
             total_steps: r.total_steps,
             cost_ratio: best_ref.map(|b| b.ratio(paper_cost(&r.cost))),
+            learning: Learning::of(&r, optimal.length),
+            epochs_to_best: r.best_epoch + 1,
+            best_so_far: r.history.iter().map(|h| h.best_so_far).collect(),
         })
     };
     let progress = std::cell::RefCell::new(progress);
@@ -459,7 +567,7 @@ pub fn run_experiment_beside<P: Progress + ?Sized>(
     let mut summary = summarise(&out, runs, optimal.length, optimal_ms);
     summary.cost_reference = best;
     summary.cost_reference_error = best_error;
-    Ok(Experiment { runs: out, failures, summary })
+    Ok(Experiment { runs: out, failures, summary, moves: map.moves() })
 }
 
 /// Experiments as CSV, one line per run (and one per failed run): the export of the CLI's
@@ -467,12 +575,12 @@ pub fn run_experiment_beside<P: Progress + ?Sized>(
 pub fn to_csv(results: &[(aco::Algorithm, Experiment)]) -> String {
     use std::fmt::Write as _;
     let mut s =
-        String::from("algorithm,seed,cost,length,effort,fuzzy_weight,epochs_run,elapsed_ms,optimal,cost_ratio\n");
+        String::from("algorithm,seed,cost,length,effort,fuzzy_weight,epochs_run,elapsed_ms,optimal,cost_ratio,moves\n");
     for (alg, e) in results {
         for r in &e.runs {
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{}",
                 alg.name(),
                 r.seed,
                 r.cost,
@@ -482,11 +590,12 @@ pub fn to_csv(results: &[(aco::Algorithm, Experiment)]) -> String {
                 r.epochs_run,
                 r.elapsed_ms,
                 r.optimal,
-                r.cost_ratio.map_or_else(String::new, |c| c.to_string())
+                r.cost_ratio.map_or_else(String::new, |c| c.to_string()),
+                e.moves
             );
         }
         for (seed, why) in &e.failures {
-            let _ = writeln!(s, "{},{seed},,,,,,,\"failed: {}\",", alg.name(), why.replace('"', "'"));
+            let _ = writeln!(s, "{},{seed},,,,,,,\"failed: {}\",,{}", alg.name(), why.replace('"', "'"), e.moves);
         }
     }
     s
@@ -539,6 +648,7 @@ pub fn summarise(runs: &[RunSummary], asked: usize, optimal_length: f64, optimal
         cost_reference_error: None,
         mean_cost_ratio,
         worst_cost_ratio,
+        learning: LearningSummary::of(runs.iter().map(|r| r.learning)),
     }
 }
 
@@ -553,6 +663,80 @@ mod tests {
         assert!((s.std - 1.25f64.sqrt()).abs() < 1e-12);
         assert_eq!(Stats::median(&[3.0, 1.0, 2.0]), 2.0);
         assert_eq!(Stats::median(&[4.0, 1.0, 2.0, 3.0]), 2.5);
+    }
+
+    /// A run whose epochs' ants returned routes of these lengths (`None`: did not arrive), and
+    /// which returned a route of length `returned` found in epoch `best_epoch`.
+    fn history(epochs: &[&[Option<f64>]], returned: f64, best_epoch: usize) -> aco::RunResult {
+        let parts = |length: f64| CostParts { length, effort: 0.0, fuzzy_weight: 0.0, clearance: 0.0, cost: length };
+        let ants = |ls: &[Option<f64>]| {
+            ls.iter().map(|l| aco::AntRecord { path: None, cost: l.map(parts), steps: 1, escaped: false }).collect()
+        };
+        let history: Vec<aco::EpochRecord> = epochs
+            .iter()
+            .enumerate()
+            .map(|(epoch, ls)| aco::EpochRecord {
+                epoch,
+                best_cost: None,
+                mean_cost: None,
+                best_so_far: None,
+                reached: ls.iter().flatten().count(),
+                ants: ants(ls),
+            })
+            .collect();
+        aco::RunResult {
+            path: vec![(0, 0), (1, 1)],
+            cost: parts(returned),
+            start: (0, 0),
+            target: (1, 1),
+            epochs_run: history.len(),
+            best_epoch,
+            stop: aco::StopReason::MaxEpochs,
+            total_steps: 0,
+            escapes: 0,
+            restarts: 0,
+            helper_calls: aco::HelperCalls::default(),
+            history,
+        }
+    }
+
+    #[test]
+    fn learning_starts_at_the_first_epochs_shortest_route() {
+        // Epoch 0: 20 and 16; epoch 1: 12.5 (within 1 % of 12.4); returned: 12.5 from epoch 1.
+        let r = history(&[&[Some(20.0), Some(16.0)], &[None, Some(12.5)], &[Some(14.0), None]], 12.5, 1);
+        assert_eq!(shortest_so_far(&r), vec![Some(16.0), Some(12.5), Some(12.5)]);
+        let l = Learning::of(&r, 12.4);
+        assert!((l.improvement.expect("a route") - (1.0 - 12.5 / 16.0)).abs() < 1e-12);
+        assert_eq!(l.epochs_to_within_1pct, Some(2), "counted from 1");
+        // Never within 1 % of 10.
+        assert_eq!(Learning::of(&r, 10.0).epochs_to_within_1pct, None);
+        // No ant arrived in epoch 0: the first epoch with an arrival is the start.
+        let late = history(&[&[None], &[Some(30.0)], &[Some(24.0)]], 24.0, 2);
+        assert!((Learning::of(&late, 24.0).improvement.expect("a route") - 0.2).abs() < 1e-12);
+        assert_eq!(Learning::of(&late, 24.0).epochs_to_within_1pct, Some(3));
+    }
+
+    #[test]
+    fn a_relinked_route_counts_from_the_epoch_that_found_it() {
+        // No ant walked 10, the returned route (relinked in epoch 1) is 10 long.
+        let r = history(&[&[Some(14.0)], &[Some(13.0)], &[Some(13.0)]], 10.0, 1);
+        assert_eq!(shortest_so_far(&r), vec![Some(14.0), Some(10.0), Some(10.0)]);
+        assert_eq!(Learning::of(&r, 10.0).epochs_to_within_1pct, Some(2));
+    }
+
+    #[test]
+    fn learning_summary_means_over_the_runs_that_have_a_figure() {
+        let runs = [
+            Learning { improvement: Some(0.2), epochs_to_within_1pct: Some(3) },
+            Learning { improvement: Some(0.0), epochs_to_within_1pct: None },
+            Learning { improvement: None, epochs_to_within_1pct: Some(1) },
+        ];
+        let s = LearningSummary::of(runs);
+        assert!((s.improvement.expect("two runs") - 0.1).abs() < 1e-12);
+        assert_eq!((s.epochs_to_within_1pct, s.reached_within_1pct), (Some(2.0), 2));
+        assert_eq!(LearningSummary::of([]), LearningSummary::default());
+        let json = serde_json::to_value(s).expect("serialises");
+        assert_eq!(json["reached_within_1pct"], 2);
     }
 
     #[test]
@@ -570,5 +754,12 @@ mod tests {
             assert!(ratio >= best.lower_bound / best.best_cost - 1e-9, "{ratio}");
         }
         assert!(e.summary.worst_cost_ratio >= e.summary.mean_cost_ratio);
+        for r in &e.runs {
+            let i = r.learning.improvement.expect("a route");
+            assert!((-1.0..1.0).contains(&i), "{i}");
+            assert!(r.learning.epochs_to_within_1pct.is_none_or(|n| (1..=r.epochs_run).contains(&n)));
+        }
+        let l = e.summary.learning;
+        assert_eq!(l.reached_within_1pct, e.runs.iter().filter(|r| r.learning.epochs_to_within_1pct.is_some()).count());
     }
 }

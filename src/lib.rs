@@ -5,11 +5,14 @@
 //! - [`fuzzy`]: Mamdani fuzzy inference, the Simple Tuning Algorithm, the paper's route-cost FIS.
 //! - [`baseline`]: the exact optimal route under the same rules, for comparison.
 //! - [`pareto`]: the exact Pareto front of (length, effort), the best fuzzy cost and a bound below every route.
+//! - [`route`]: any route read from text, checked step by step against the C-space, and scored.
 //! - [`error`]: the kind of a failure (bad input, no route, link failure, cancelled).
 //! - [`compare`]: algorithms side by side, seeded runs on every core.
+//! - [`ompl`]: results in OMPL's benchmark log format and its SQLite results database (Planner Arena).
 //! - [`params_file`]: the parameter file that `acotc tune` writes and `--params` reads.
 //! - [`tune`]: automatic parameter choice (`acotc tune`).
 //! - [`plot`]: PNG figures (maps with routes, line charts, heat maps) for the CLI.
+//! - [`stats`]: Mann–Whitney U, Vargha–Delaney A₁₂, Holm's correction, bootstrap intervals (no I/O).
 //! - [`robot`]: Mode II: robot link protocol, transports, simulated Boe-Bot, navigator with replanning.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -24,8 +27,11 @@ pub mod error;
 pub mod experiment;
 pub mod fuzzy;
 pub mod map;
+pub mod ompl;
 pub mod params_file;
 pub mod pareto;
 pub mod plot;
 pub mod robot;
+pub mod route;
+pub mod stats;
 pub mod tune;

@@ -102,6 +102,9 @@ fn scen_optimal_reproduces_the_file() {
     for k in ["mean_ratio", "max_ratio", "elapsed_ms", "queries_per_second", "buckets"] {
         assert!(!v[k].is_null(), "{k}");
     }
+    // The rate is over the command's wall time.
+    let (qps, wall_s) = (v["queries_per_second"].as_f64().expect("rate"), v["elapsed_ms"].as_f64().expect("ms") / 1e3);
+    assert!((qps * wall_s - 333.0).abs() < 1e-6 * 333.0, "{qps} queries/s over {wall_s} s");
     // Moving AI layout: `maps/dao/arena.map` named from a scenario file in another folder.
     let root = dir.path().join("bench");
     std::fs::create_dir_all(root.join("maps/dao")).expect("mkdir");

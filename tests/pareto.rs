@@ -2,7 +2,7 @@
 //! enumeration of every simple route on small maps.
 
 use acotc::fuzzy::{self, PathCost};
-use acotc::map::{CSpace, Cell, DIRS, GridMap};
+use acotc::map::{CSpace, Cell, DIRS, GridMap, Moves};
 use acotc::pareto::{self, CostReference, Front, FrontOptions};
 use proptest::prelude::*;
 
@@ -143,9 +143,12 @@ fn small_maps_match_the_enumeration() {
         (&["..#...", "..#.#.", "....#.", "##.##.", "......"], (0, 0), (5, 0)),
     ];
     for (rows, s, t) in maps {
-        let m = map_from(rows);
-        for k in [0.0, 0.5, 0.75, 1.0] {
-            assert!(check(&CSpace::new(&m), s, t, &PathCost::paper(k)).expect("front matches"), "{rows:?} enumerated");
+        for rule in Moves::ALL {
+            let m = map_from(rows).with_moves(rule);
+            for k in [0.0, 0.5, 0.75, 1.0] {
+                let ok = check(&CSpace::new(&m), s, t, &PathCost::paper(k)).expect("front matches");
+                assert!(ok, "{rows:?} enumerated under {rule}");
+            }
         }
     }
 }
@@ -211,8 +214,12 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 96, failure_persistence: None, ..ProptestConfig::default() })]
 
     #[test]
-    fn random_small_maps_match_the_enumeration(m in arb_map(), k in prop_oneof![Just(0.5), Just(0.75), 0.0f64..1.0]) {
+    fn random_small_maps_match_the_enumeration(
+        m in arb_map(),
+        k in prop_oneof![Just(0.5), Just(0.75), 0.0f64..1.0],
+        rule in prop::sample::select(Moves::ALL.to_vec()),
+    ) {
         let t = (m.width() as i32 - 1, m.height() as i32 - 1);
-        check(&CSpace::new(&m), (0, 0), t, &PathCost::paper(k))?;
+        check(&CSpace::new(&m.with_moves(rule)), (0, 0), t, &PathCost::paper(k))?;
     }
 }

@@ -257,7 +257,7 @@ fn experiment_and_compare_carry_cost_ratios() {
     assert!((f(&s["mean_cost_ratio"]) - ratios.iter().sum::<f64>() / 3.0).abs() < 1e-12);
     assert_eq!(f(&s["worst_cost_ratio"]), ratios.iter().copied().fold(f64::MIN, f64::max));
     let text = std::fs::read_to_string(&csv).expect("csv");
-    assert!(text.lines().next().expect("header").ends_with(",cost_ratio"), "{text}");
+    assert!(text.lines().next().expect("header").ends_with(",cost_ratio,moves"), "{text}");
 
     let csv = dir.path().join("c.csv");
     let v = json(&on_maze(

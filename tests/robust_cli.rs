@@ -213,3 +213,14 @@ fn no_display_is_its_own_exit_code() {
     assert_eq!(out.status.code(), Some(4), "{e}");
     assert!(e.contains("cannot open a window"), "{e}");
 }
+
+#[test]
+fn a_missing_map_file_is_named_once_with_its_reason_once() {
+    let args = ["run", "maps/free5O.json"];
+    let o = acotc(&args);
+    no_panic(&args, &o);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("maps/free5O.json"), "names the file: {e}");
+    assert_eq!(e.matches("os error").count(), 1, "the OS reason once: {e}");
+}

@@ -42,7 +42,16 @@ fn maze_queries(n: usize) -> QuerySet {
 }
 
 fn config(trials: usize, budget_ms: Option<f64>) -> TuneConfig {
-    TuneConfig { algorithms: Vec::new(), trials, budget_ms, budget_defaults: None, seed: 3, jobs: 2, confirm: 0 }
+    TuneConfig {
+        algorithms: Vec::new(),
+        trials,
+        budget_ms,
+        budget_defaults: None,
+        seed: 3,
+        jobs: 2,
+        confirm: 0,
+        pure: false,
+    }
 }
 
 #[test]
@@ -166,6 +175,18 @@ fn the_search_is_repeatable_and_keeps_the_defaults_when_nothing_fits_the_budget(
     assert_eq!(r.chosen.number, 0);
     assert!(r.trials.iter().all(|t| !t.within_budget));
     assert!(r.why().contains("kept the defaults"));
+}
+
+#[test]
+fn a_pure_search_keeps_every_helper_off() {
+    let (train, _) = maze_queries(6).split();
+    let cfg = TuneConfig { pure: true, ..config(6, None) };
+    let report = tune::tune(&train, &cfg, &AtomicBool::new(false), &mut |_| {}).expect("not cancelled");
+    assert_eq!(report.defaults.params, Params::pure(acotc::aco::Algorithm::default()));
+    assert_eq!(report.trials.len(), 6);
+    for t in report.trials.iter().chain([&report.defaults, &report.chosen]) {
+        assert!(t.params.is_pure(), "trial {}: {}", t.number, t.params.label());
+    }
 }
 
 #[test]

@@ -1,10 +1,13 @@
 //! The colony variants (SACO, SACOdm, MMAS, ACS) at their recommended settings: valid routes on
 //! maps with rooms, walls and traps, seeded determinism, exploration that does not collapse, and
-//! more budget never buying a worse set of routes (issue 9).
+//! more budget never buying a worse set of routes. Pure colonies (the ants alone,
+//! [`Params::pure`]): no helper runs (the colony's own counter says so), their routes are valid on
+//! the same maps, a larger budget does not buy a worse mean, and the ablation ladder adds one
+//! helper per row in the configured order.
 
 use std::path::{Path, PathBuf};
 
-use acotc::aco::{self, Algorithm, Colony, Convergence, Params, Preset};
+use acotc::aco::{self, Algorithm, Colony, Convergence, HELPER_NAMES, Params, Preset};
 use acotc::baseline;
 use acotc::experiment::rng;
 use acotc::map::formats::{self, scen};
@@ -22,8 +25,9 @@ fn queries(map: &str, scen_file: &str, step: usize) -> (GridMap, Vec<(Cell, Cell
     (m, qs.iter().step_by(step).map(|s| (s.start, s.goal, s.optimal)).collect())
 }
 
-/// Runs `params` from `s` to `t`, checks the route against the C-space and returns length / optimum.
-fn ratio(map: &GridMap, s: Cell, t: Cell, optimal: f64, params: &Params, seed: u64) -> f64 {
+/// Runs `params` from `s` to `t`; checks the route against the C-space, and that no helper ran
+/// when the settings are pure; returns the run and length / optimum.
+fn checked_run(map: &GridMap, s: Cell, t: Cell, optimal: f64, params: &Params, seed: u64) -> (aco::RunResult, f64) {
     let mut m = map.clone();
     m.set_start(s);
     m.set_target(t);
@@ -36,25 +40,35 @@ fn ratio(map: &GridMap, s: Cell, t: Cell, optimal: f64, params: &Params, seed: u
     assert!(len >= optimal - 1e-6, "route {len} shorter than the optimum {optimal}");
     let mut seen = std::collections::HashSet::new();
     assert!(r.path.iter().all(|c| seen.insert(*c)), "route has no cycles");
-    len / optimal
+    if params.is_pure() {
+        assert_eq!(r.helper_calls, aco::HelperCalls::default(), "a pure run calls no helper ({s:?} → {t:?})");
+    }
+    (r, len / optimal)
+}
+
+/// [`checked_run`]'s length / optimum.
+fn ratio(map: &GridMap, s: Cell, t: Cell, optimal: f64, params: &Params, seed: u64) -> f64 {
+    checked_run(map, s, t, optimal, params, seed).1
 }
 
 fn mean(xs: &[f64]) -> f64 {
     xs.iter().sum::<f64>() / xs.len() as f64
 }
 
+/// Maps with rooms, walls, traps and mazes: (map, scenario file, every n-th query).
+const SETS: [(&str, &str, usize); 5] = [
+    ("traps/rooms64.map", "traps/rooms64.map.scen", 8),
+    ("traps/walls50.map", "traps/walls50.map.scen", 8),
+    ("traps/traps50.map", "traps/traps50.map.scen", 8),
+    ("maze-32-32-2.map", "maze-32-32-2-random-1.scen", 60),
+    ("room-32-32-4.map", "room-32-32-4-random-1.scen", 60),
+];
+
 #[test]
 fn every_variant_gives_valid_routes_on_rooms_walls_traps_and_mazes() {
-    let sets = [
-        ("traps/rooms64.map", "traps/rooms64.map.scen", 8),
-        ("traps/walls50.map", "traps/walls50.map.scen", 8),
-        ("traps/traps50.map", "traps/traps50.map.scen", 8),
-        ("maze-32-32-2.map", "maze-32-32-2-random-1.scen", 60),
-        ("room-32-32-4.map", "room-32-32-4-random-1.scen", 60),
-    ];
     for algo in Algorithm::ALL {
         let params = Params { epochs: 6, ..Params::recommended(algo) };
-        for (map, sc, step) in sets {
+        for (map, sc, step) in SETS {
             let (m, qs) = queries(map, sc, step);
             for (i, &(s, t, opt)) in qs.iter().enumerate() {
                 let r = ratio(&m, s, t, opt, &params, i as u64);
@@ -253,4 +267,84 @@ fn patience_ends_a_run_whose_route_is_settled() {
     let off = aco::run(&map, &Params { patience: 0.0, ..p.clone() }, &mut rng(3), &mut ()).expect("route");
     assert!(off.epochs_run > r.epochs_run, "without patience {} epochs", off.epochs_run);
     assert!(off.cost.cost <= r.cost.cost + 1e-9, "more epochs gave a worse route");
+}
+
+#[test]
+fn pure_colonies_run_no_helper_and_give_valid_routes_on_rooms_walls_traps_and_mazes() {
+    for algo in Algorithm::ALL {
+        let params = Params { epochs: 8, ..Params::pure(algo) };
+        assert!(params.is_pure() && params.helpers().is_empty(), "{algo:?}");
+        assert!(params.label().ends_with("(pure)"), "{}", params.label());
+        for (map, sc, step) in SETS {
+            let (m, qs) = queries(map, sc, step);
+            for (i, &(s, t, opt)) in qs.iter().enumerate() {
+                checked_run(&m, s, t, opt, &params, i as u64);
+            }
+        }
+    }
+}
+
+#[test]
+fn the_counter_sees_the_helpers_of_a_hybrid() {
+    let (m, qs) = queries("traps/walls50.map", "traps/walls50.map.scen", 10);
+    let (s, t, opt) = qs[0];
+    let (r, _) = checked_run(&m, s, t, opt, &Params::recommended(Algorithm::Mmas), 1);
+    assert!(r.helper_calls.region_searches > 0, "the corridor search and the relinking search regions");
+    let straight = Params { smooth: true, ..Params::pure(Algorithm::Mmas) };
+    let (r, _) = checked_run(&m, s, t, opt, &straight, 1);
+    assert_eq!(r.helper_calls.region_searches, 0, "straightening searches no region");
+    assert!(r.helper_calls.route_rewrites > 0, "it rewrites routes");
+}
+
+#[test]
+fn more_epochs_do_not_worsen_the_mean_on_a_fixed_set() {
+    // Walls and traps: where a pure colony must learn. A fixed set of queries and seeds.
+    let mut means = Vec::new();
+    for epochs in [5, 40] {
+        let params = Params { epochs, patience: 0.0, ..Params::pure(Algorithm::Mmas) };
+        let mut ratios = Vec::new();
+        for (map, sc, step) in [SETS[1], SETS[2]] {
+            let (m, qs) = queries(map, sc, step);
+            for (i, &(s, t, opt)) in qs.iter().enumerate() {
+                ratios.push(ratio(&m, s, t, opt, &params, 7 + i as u64));
+            }
+        }
+        means.push(ratios.iter().sum::<f64>() / ratios.len() as f64);
+    }
+    assert!(means[1] <= means[0] + 1e-9, "mean ratio at 5 epochs {} vs at 40 {}", means[0], means[1]);
+    assert!(means[1] < means[0], "the colony learns: {means:?}");
+}
+
+#[test]
+fn the_ablation_adds_one_helper_per_row_in_order() {
+    for algo in Algorithm::ALL {
+        let base = Params::recommended(algo);
+        let rows = Params::ablation(&base);
+        let names: Vec<&str> = rows.iter().map(|(n, _)| *n).collect();
+        assert_eq!(names, ["ants alone", "+ straightening", "+ corridor search", "+ relinking", "+ backward ants"]);
+        assert!(rows[0].1.is_pure());
+        assert_eq!(rows[1].1.helpers(), [HELPER_NAMES[0]]);
+        assert_eq!(rows[1].1.smooth_window, aco::ABLATION_SMOOTH_WINDOW);
+        assert_eq!(rows[2].1.helpers(), [HELPER_NAMES[1]]);
+        assert_eq!(rows[3].1.helpers(), [HELPER_NAMES[1], HELPER_NAMES[2]]);
+        assert_eq!(rows[4].1, base, "the last row is the recommended hybrid");
+        for (_, p) in &rows {
+            assert_eq!((p.ants, p.epochs, p.beta, p.algorithm), (base.ants, base.epochs, base.beta, algo));
+        }
+        assert_eq!(base.label(), format!("{} + corridor search + relinking + backward ants", algo.label()));
+    }
+}
+
+#[test]
+fn persistence_zero_leaves_the_walk_as_it_was() {
+    // The paper's presets have no persistence; a run with it explicitly 0 is the same run.
+    let (m, qs) = queries("traps/rooms64.map", "traps/rooms64.map.scen", 10);
+    let (s, t, opt) = qs[1];
+    let p = aco::Preset::Exp3b.params();
+    assert_eq!(p.persistence, 0.0);
+    let a = checked_run(&m, s, t, opt, &p, 3).0;
+    let b = checked_run(&m, s, t, opt, &Params { persistence: 0.0, ..p }, 3).0;
+    assert_eq!(a.path, b.path);
+    let c = checked_run(&m, s, t, opt, &Params { persistence: 1.0, ..aco::Preset::Exp3b.params() }, 3).0;
+    assert_ne!(a.history, c.history, "persistence changes the walk");
 }

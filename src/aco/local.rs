@@ -4,7 +4,7 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use super::colony::{Colony, SHORTCUT_WINDOW};
+use super::colony::Colony;
 use crate::map::{Cell, step_len};
 
 /// Buffers of the corridor search, reused between routes.
@@ -158,6 +158,7 @@ impl Colony {
     /// `stamp` in the tube (or, with `memory`, the remembered cells); `None` when the region's
     /// front exceeds its label budget.
     pub(super) fn best_cost_in_tube(&mut self, route: &[u32], stamp: u32, memory: bool) -> Option<Vec<u32>> {
+        self.helper_calls.region_searches += 1;
         let (&s, &t) = (route.first()?, route.last()?);
         if memory
             && let Some((ends, found)) = &self.scratch.best_in_memory
@@ -209,6 +210,7 @@ impl Colony {
 
     /// A* from the route's first to its last node inside the corridor around it.
     fn shortest_in_corridor(&mut self, route: &[u32], r: i32) -> Option<(Vec<u32>, f64)> {
+        self.helper_calls.region_searches += 1;
         let (&s, &t) = (route.first()?, route.last()?);
         let stamp = self.scratch.next_stamp(self.map.len());
         mark_tube(&mut self.scratch.tube, route, r, self.map.width(), self.map.height(), stamp);
@@ -247,6 +249,7 @@ impl Colony {
     /// near, and it can only get better as the run goes on. `None` when no remembered route joins
     /// `s` and `t`.
     pub(super) fn shortest_in_memory(&mut self, s: u32, t: u32) -> Option<(Vec<u32>, f64)> {
+        self.helper_calls.region_searches += 1;
         let stamp = self.scratch.next_stamp(self.map.len());
         self.shortest_in_tube(s, t, stamp, true)
     }
@@ -314,16 +317,17 @@ impl Colony {
         self.octile_pass(k, true, STRAIGHTEN_WINDOW);
     }
 
-    /// Shortens ant `k`'s route: from each node, the farthest node within [`SHORTCUT_WINDOW`]
+    /// Shortens ant `k`'s route: from each node, the farthest node within [`crate::aco::Params::smooth_window`]
     /// steps ahead that a free octile stretch (diagonal then straight, or straight then diagonal)
     /// reaches more briefly than the route does replaces the stretch between them.
     pub(super) fn shortcut(&mut self, k: usize) {
-        self.octile_pass(k, false, SHORTCUT_WINDOW);
+        self.octile_pass(k, false, self.params.smooth_window);
     }
 
     /// [`Colony::shortcut`]; with `equal`, a stretch as long as the route's is taken too (fewer
     /// turns at the same length: the farthest such node wins); `window` nodes ahead at most.
     fn octile_pass(&mut self, k: usize, equal: bool, window: usize) {
+        self.helper_calls.route_rewrites += 1;
         let path = std::mem::take(&mut self.paths[k]);
         let n = path.len();
         if n < 3 {

@@ -286,6 +286,12 @@ pub struct Params {
     /// is settled does not walk its whole budget, while a larger budget still waits longer.
     /// In [0, 1]; 0 = off (the paper's presets).
     pub patience: f64,
+    /// Heading persistence (a pure mechanism, not in the paper): a move that turns `t` eighths of a
+    /// circle from the ant's last move weighs `exp(−persistence · t)` more lightly, so an ant keeps
+    /// its heading unless the pheromone or the target says otherwise (fewer turns, and straight
+    /// runs where the map has room). It uses only the ant's own last move. ≥ 0; 0 = off (the
+    /// paper's presets).
+    pub persistence: f64,
     /// Which route is better ([`Objective`]): the fuzzy cost (the paper) or the length first.
     pub objective: Objective,
     /// When criterion c may end a run (see [`Convergence`]).
@@ -294,6 +300,9 @@ pub struct Params {
     /// is replaced by a straight-and-diagonal one between the same two nodes when that is free
     /// and shorter. Off in the paper's presets.
     pub smooth: bool,
+    /// How far ahead (in route nodes) [`Params::smooth`] looks for a shorter stretch (at least 2).
+    /// 48 by default; the ablation's straightening row uses [`ABLATION_SMOOTH_WINDOW`].
+    pub smooth_window: usize,
     /// Weight of the clearance term (not in the paper): a route cell near an obstacle costs
     /// `clearance` × [`crate::map::ClearanceLayer::penalty`] more, like nav2's inflation layer.
     /// 0 (the default and every preset) leaves every result as it was.
@@ -313,7 +322,8 @@ impl Params {
     /// paper's Experiment 3 (15 epochs, α 2, γ 7) with 4 ants, two of them walking backwards, the
     /// corridor local search (radius 6, which makes the octile shortcut redundant: off), path
     /// relinking (which, with the paper's objective, also takes the best-cost route among the
-    /// cells near the routes walked: [`crate::pareto::best_cost_in`]), a patience of a third of the
+    /// cells near the routes walked: [`crate::pareto::best_cost_in`]), heading persistence 1 (the
+    /// pure colonies' walk mechanism: [`Params::persistence`]), a patience of a third of the
     /// epochs, the paper's objective (the fuzzy cost) and the pheromone convergence rule, so that
     /// a comparison is about the colonies; they differ where the literature does:
     /// - SACO: β = 0 (pheromone only), ρ 0.2, every ant deposits (the paper's eq. 9).
@@ -328,13 +338,14 @@ impl Params {
             ants: 4,
             beta: 0.2,
             smooth: false,
-            local_search: 6,
+            local_search: RECOMMENDED_CORRIDOR,
             relink: true,
             bidirectional: true,
             patience: 1.0 / 3.0,
             objective: Objective::Fuzzy,
             convergence: Convergence::Pheromone,
             escape_scale: 4,
+            persistence: RECOMMENDED_PERSISTENCE,
             ..Preset::Exp3b.params()
         };
         match algorithm {
@@ -346,7 +357,7 @@ impl Params {
 
     /// The recommended settings for a route a robot drives (`acotc navigate`): as
     /// [`Params::recommended`], with a narrower corridor (radius 2), the octile shortcut and the
-    /// paper's escape scale (20), and the length-first objective (a robot drives the shortest
+    /// paper's escape scale (20), no heading persistence, and the length-first objective (a robot drives the shortest
     /// route; the drift measurements were made with it). Such routes lie less tightly against
     /// obstacle corners; with the simulated Boe-Bot under odometry drift they reached the target
     /// more often and touched nothing (docs/BENCHMARKS.md, "Mode II under drift": 75 % against
@@ -357,8 +368,105 @@ impl Params {
             smooth: true,
             escape_scale: 20,
             objective: Objective::Length,
+            persistence: 0.0,
             ..Params::recommended(algorithm)
         }
+    }
+
+    /// The recommended settings of a **pure** colony: the ants alone — the variant's own
+    /// construction and pheromone update with the walk's own mechanisms (memory, loop erasure,
+    /// dead-end steps back, the stagnation escape, MMAS's bounds and restarts), and no helper: no
+    /// shortcut or straightening, no corridor search, no relinking, no backward ants. The budget
+    /// and the walk's settings were chosen by measurement (docs/BENCHMARKS.md, "Pure colonies").
+    ///
+    /// Against the recommended (hybrid) settings the ants walk with a much softer distance
+    /// influence (β 0.05 instead of 0.2: a sharp pull to the target traps goal-directed ants in
+    /// every pocket of a maze) and keep their heading (persistence 1), and the colony is larger
+    /// (10 ants × 30 epochs), since nothing repairs its routes. ACS chooses greedily less often
+    /// (q0 0.6): with a soft distance influence its greedy branch only follows the pheromone; and
+    /// its τ0 is small (0.005, as ACS's τ0 = 1 / (n · L) is), since its local update pulls every
+    /// walked node back to τ0 and its global update moves the best route towards a deposit
+    /// `Q · ξ0 / f` ≤ 1 — with the paper's τ0 0.5 a trail hardly differs from untrodden ground.
+    /// The stagnation escape comes as late as in the paper's presets (after 20 (W + H) steps, not 4):
+    /// its depth-first routes wind, and a colony that learns from them learns detours.
+    /// MMAS re-initialises its pheromone after 15 epochs without a better route (a colony that
+    /// settled on a detour, as on the 16×16 map of a published Ant System, starts again).
+    pub fn pure(algorithm: Algorithm) -> Params {
+        let base = Params {
+            ants: PURE_ANTS,
+            epochs: PURE_EPOCHS,
+            beta: PURE_BETA,
+            persistence: PURE_PERSISTENCE,
+            escape_scale: PURE_ESCAPE_SCALE,
+            ..Params::recommended(algorithm).without_helpers()
+        };
+        match algorithm {
+            Algorithm::Saco => Params { beta: 0.0, ..base },
+            Algorithm::Sacodm => base,
+            Algorithm::Mmas => Params { restart_after: PURE_MMAS_RESTART, ..base },
+            Algorithm::Acs => Params { q0: PURE_ACS_Q0, tau0: PURE_ACS_TAU0, ..base },
+        }
+    }
+
+    /// These settings with every helper switched off (see [`Params::pure`]).
+    pub fn without_helpers(self) -> Params {
+        Params { smooth: false, local_search: 0, relink: false, bidirectional: false, ..self }
+    }
+
+    /// Whether no helper is on: the routes are the ants' own.
+    pub fn is_pure(&self) -> bool {
+        self.helpers().is_empty()
+    }
+
+    /// The helpers that are on, in the order of [`Params::ablation`]: what the colony does to
+    /// routes beyond the ants' walks.
+    pub fn helpers(&self) -> Vec<&'static str> {
+        let mut on = Vec::new();
+        if self.smooth {
+            on.push(HELPER_NAMES[0]);
+        }
+        if self.local_search > 0 {
+            on.push(HELPER_NAMES[1]);
+        }
+        if self.relink {
+            on.push(HELPER_NAMES[2]);
+        }
+        if self.bidirectional {
+            on.push(HELPER_NAMES[3]);
+        }
+        on
+    }
+
+    /// The colony's name with its helpers: "MMAS (pure)" or "MMAS + corridor search +
+    /// relinking + backward ants", so a hybrid is never shown as the colony alone.
+    pub fn label(&self) -> String {
+        let helpers = self.helpers();
+        if helpers.is_empty() {
+            format!("{} (pure)", self.algorithm.label())
+        } else {
+            format!("{} + {}", self.algorithm.label(), helpers.join(" + "))
+        }
+    }
+
+    /// The ablation ladder of `base` (its budget, walk and update kept): the ants alone, then one
+    /// helper added per row — a straightening that looks [`ABLATION_SMOOTH_WINDOW`] steps ahead,
+    /// the corridor search (radius [`RECOMMENDED_CORRIDOR`]), path relinking, backward ants — so
+    /// the last row is `base` with every helper of the recommended settings. Each row is named by
+    /// what it adds.
+    pub fn ablation(base: &Params) -> Vec<(&'static str, Params)> {
+        let alone = base.clone().without_helpers();
+        let straight = Params { smooth: true, smooth_window: ABLATION_SMOOTH_WINDOW, ..alone.clone() };
+        // The corridor search makes the straightening redundant (the recommended settings drop it).
+        let corridor = Params { smooth: false, local_search: RECOMMENDED_CORRIDOR, ..alone.clone() };
+        let relink = Params { relink: true, ..corridor.clone() };
+        let backward = Params { bidirectional: true, ..relink.clone() };
+        vec![
+            ("ants alone", alone),
+            ("+ straightening", straight),
+            ("+ corridor search", corridor),
+            ("+ relinking", relink),
+            ("+ backward ants", backward),
+        ]
     }
 
     /// β as used: 0 for SACO.
@@ -434,6 +542,16 @@ impl Params {
         if !(finite(self.clearance) && self.clearance >= 0.0) {
             return bad("clearance", self.clearance.to_string(), "must be a number ≥ 0");
         }
+        if !(finite(self.persistence) && (0.0..=MAX_PERSISTENCE).contains(&self.persistence)) {
+            return bad("persistence", self.persistence.to_string(), &format!("must lie in [0, {MAX_PERSISTENCE}]"));
+        }
+        if !(2..=MAX_SMOOTH_WINDOW).contains(&self.smooth_window) {
+            return bad(
+                "smooth_window",
+                self.smooth_window.to_string(),
+                &format!("must lie in [2, {MAX_SMOOTH_WINDOW}]"),
+            );
+        }
         if self.local_search > MAX_LOCAL_SEARCH {
             return bad("local_search", self.local_search.to_string(), &format!("must lie in [0, {MAX_LOCAL_SEARCH}]"));
         }
@@ -446,6 +564,43 @@ pub const MAX_ESCAPE_SCALE: usize = 1000;
 
 /// The fewest epochs without a better route after which [`Params::patience`] ends a run.
 pub const MIN_PATIENCE: usize = 3;
+
+/// Ants per epoch of [`Params::pure`].
+pub const PURE_ANTS: usize = 10;
+/// Epochs of [`Params::pure`].
+pub const PURE_EPOCHS: usize = 30;
+/// The distance influence β of [`Params::pure`] (detour form).
+pub const PURE_BETA: f64 = 0.05;
+/// The heading persistence of [`Params::pure`].
+pub const PURE_PERSISTENCE: f64 = 1.0;
+/// The escape scale of [`Params::pure`] (the paper's presets' 20).
+pub const PURE_ESCAPE_SCALE: usize = 20;
+/// MMAS's restart patience in [`Params::pure`] (epochs without a better route).
+pub const PURE_MMAS_RESTART: usize = 15;
+/// ACS's initial (and local-update) pheromone τ0 in [`Params::pure`].
+pub const PURE_ACS_TAU0: f64 = 0.005;
+/// ACS's greedy probability q0 in [`Params::pure`].
+pub const PURE_ACS_Q0: f64 = 0.6;
+
+/// The largest [`Params::persistence`].
+pub const MAX_PERSISTENCE: f64 = 10.0;
+
+/// The farthest look-ahead [`Params::smooth_window`] accepts.
+pub const MAX_SMOOTH_WINDOW: usize = 1000;
+
+/// The look-ahead of the straightening row of [`Params::ablation`]: a window-bounded
+/// straightening that sees no farther than a dozen steps of the route.
+pub const ABLATION_SMOOTH_WINDOW: usize = 12;
+
+/// The helpers' names, in the order of [`Params::ablation`].
+pub const HELPER_NAMES: [&str; 4] = ["straightening", "corridor search", "relinking", "backward ants"];
+
+/// The heading persistence of the recommended (hybrid) settings: measured by the cost ratio
+/// (docs/BENCHMARKS.md, "The paper's objective").
+pub const RECOMMENDED_PERSISTENCE: f64 = 1.0;
+
+/// The corridor radius of the recommended settings (chosen by the cost ratio: docs/BENCHMARKS.md).
+pub const RECOMMENDED_CORRIDOR: usize = 6;
 
 /// The widest corridor [`Params::local_search`] accepts.
 pub const MAX_LOCAL_SEARCH: usize = 16;
@@ -519,6 +674,7 @@ impl Preset {
             escape_after: 0,
             keep_routes: false,
             smooth: false,
+            smooth_window: super::colony::SHORTCUT_WINDOW,
             beta_decay: 0.0,
             q0: 0.9,
             local_rho: 0.1,
@@ -532,6 +688,7 @@ impl Preset {
             convergence: Convergence::SameRoute,
             escape_scale: 20,
             clearance: 0.0,
+            persistence: 0.0,
         }
     }
 }

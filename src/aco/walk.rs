@@ -42,6 +42,10 @@ impl Colony {
         let mut cur = s;
         let mut steps = 0usize;
         let mut weights = [0.0f64; 8];
+        // Heading persistence: the factor of a move that turns `t` eighths of a circle from the last one.
+        let turn = turn_factors(self.params.persistence);
+        let persist = self.params.persistence > 0.0;
+        let mut heading: Option<usize> = None;
         let acs = self.params.algorithm == Algorithm::Acs;
         let mut result = Walk { reached: false, cancelled: false, escaped: false, steps: 0 };
         let escape_at = match self.params.escape_after {
@@ -86,7 +90,7 @@ impl Colony {
                 if (gamma > 0 || result.escaped) && self.mark[j] == self.stamp {
                     continue;
                 }
-                let w = self.heur[8 * cur + d] * self.tau_alpha[j];
+                let w = self.heur[8 * cur + d] * self.tau_alpha[j] * heading.map_or(1.0, |h| turn[turn_steps(h, d)]);
                 *wd = if w > 0.0 && w.is_finite() { w } else { f64::MIN_POSITIVE };
                 total += *wd;
                 count += 1;
@@ -131,6 +135,9 @@ impl Colony {
             };
             // Memory (§4): the node just left is marked as an obstacle; once γ nodes are marked,
             // the marks are released before a new one is made.
+            if persist {
+                heading = self.offsets.iter().position(|&o| cur as isize + o == next as isize);
+            }
             if result.escaped {
                 self.mark[next] = self.stamp;
             } else if gamma > 0 {
@@ -212,6 +219,8 @@ impl Colony {
         let mut p = 1.0f64;
         self.next_stamp();
         let mut marks = 0usize;
+        let turn = turn_factors(self.params.persistence);
+        let mut heading: Option<usize> = None;
         for pair in route.windows(2) {
             let (cur, next) = (pair[0] as usize, pair[1] as usize);
             if self.heur_version[cur] != self.version {
@@ -219,6 +228,7 @@ impl Colony {
             }
             let m = self.cs.moves(cur);
             let (mut total, mut chosen, mut top) = (0.0, 0.0, 0.0f64);
+            let mut taken = None;
             for d in 0..8 {
                 if m & (1 << d) == 0 {
                     continue;
@@ -227,17 +237,19 @@ impl Colony {
                 if gamma > 0 && self.mark[j] == self.stamp {
                     continue;
                 }
-                let w = self.heur[8 * cur + d] * self.tau_alpha[j];
+                let w = self.heur[8 * cur + d] * self.tau_alpha[j] * heading.map_or(1.0, |h| turn[turn_steps(h, d)]);
                 let w = if w > 0.0 && w.is_finite() { w } else { f64::MIN_POSITIVE };
                 total += w;
                 top = top.max(w);
                 if j == next {
                     chosen = w;
+                    taken = Some(d);
                 }
             }
             if total <= 0.0 {
                 return 0.0;
             }
+            heading = taken;
             let share = chosen / total;
             p *= if acs {
                 let q0 = self.params.q0;
@@ -259,4 +271,18 @@ impl Colony {
         }
         p
     }
+}
+
+/// `exp(−persistence · t)` for a move that turns `t` ∈ 0..=4 eighths of a circle from the ant's
+/// last move (see [`crate::aco::Params::persistence`]).
+fn turn_factors(persistence: f64) -> [f64; 5] {
+    std::array::from_fn(|t| (-persistence * t as f64).exp())
+}
+
+/// How many eighths of a circle move `d` turns from move `h` (indices into [`DIRS`], which lists
+/// the moves in circular order): 0 straight on, 4 back.
+#[inline]
+fn turn_steps(h: usize, d: usize) -> usize {
+    let t = (d + 8 - h) % 8;
+    t.min(8 - t)
 }

@@ -10,7 +10,7 @@ use std::sync::mpsc::{Receiver, Sender, channel};
 use super::experiments::{self, BatchSettings, BatchState};
 use super::worker::{self, BatchJob, Msg};
 use crate::aco::{Algorithm, Params};
-use crate::compare::{CompareOptions, Comparison};
+use crate::compare::{Ablation, CompareOptions, Comparison};
 use crate::experiment::Experiment;
 use crate::map::GridMap;
 
@@ -62,20 +62,17 @@ impl BatchSession {
         self.state.comparison.as_ref().map(experiments::curves).unwrap_or_default()
     }
 
-    /// Starts a comparison of `settings.algorithms` on `settings.threads()` threads: each at its
-    /// recommended settings, or all at `params` (the Run panel's). Ignored while a job is on the
-    /// worker or when no algorithm is ticked.
+    /// Starts a comparison of `settings.algorithms` on `settings.threads()` threads: each pure
+    /// (the ants alone) or, with `settings.hybrid`, with its helpers, at its own settings or at
+    /// `params` (the Run panel's; [`BatchSettings::compare_params`]). Ignored while a job is on
+    /// the worker or when no algorithm is ticked.
     pub fn start_compare(&mut self, ctx: &egui::Context, map: &GridMap, params: &Params, settings: &BatchSettings) {
         let algorithms = settings.algorithms.clone();
         if self.state.running || algorithms.is_empty() {
             return;
         }
         let runs = settings.runs.max(1);
-        let params = if settings.recommended {
-            algorithms.iter().map(|&a| Params::recommended(a)).collect()
-        } else {
-            vec![params.clone()]
-        };
+        let params = algorithms.iter().map(|&a| settings.compare_params(a, params)).collect();
         let options = CompareOptions {
             algorithms: algorithms.clone(),
             params,
@@ -86,6 +83,41 @@ impl BatchSession {
         };
         self.begin(runs * algorithms.len(), algorithms);
         worker::spawn_compare(ctx.clone(), map.clone(), options, self.tx.clone(), self.cancel.clone(), self.generation);
+    }
+
+    /// Starts the ablation ladder ([`Params::ablation`]) of each of `settings.algorithms`, from
+    /// [`BatchSettings::ablation_base`] (its recommended settings or the Run panel's `params`):
+    /// every row with the same seeds. Ignored while a job is on the worker or when no algorithm
+    /// is ticked.
+    pub fn start_ablation(&mut self, ctx: &egui::Context, map: &GridMap, params: &Params, settings: &BatchSettings) {
+        let algorithms = settings.algorithms.clone();
+        if self.state.running || algorithms.is_empty() {
+            return;
+        }
+        let runs = settings.runs.max(1);
+        let options = CompareOptions {
+            algorithms: algorithms.clone(),
+            params: algorithms.iter().map(|&a| settings.ablation_base(a, params)).collect(),
+            runs,
+            seed: settings.seed,
+            jobs: settings.threads(),
+            shard: (0, 1),
+        };
+        let rows = Params::ablation(params).len();
+        self.begin(runs * rows * algorithms.len(), algorithms);
+        worker::spawn_ablation(
+            ctx.clone(),
+            map.clone(),
+            options,
+            self.tx.clone(),
+            self.cancel.clone(),
+            self.generation,
+        );
+    }
+
+    /// The ablation of the last job, if it was one (with the finished runs when cancelled).
+    pub fn ablation(&self) -> Option<&Ablation> {
+        self.state.ablation.as_ref()
     }
 
     fn begin(&mut self, total: usize, algorithms: Vec<Algorithm>) {
@@ -109,6 +141,8 @@ impl BatchSession {
         }
         let runs = settings.runs.max(1);
         self.begin(runs * algorithms.len(), algorithms.clone());
+        self.state.labels =
+            algorithms.iter().map(|&algorithm| Params { algorithm, ..params.clone() }.label()).collect();
         let job = BatchJob {
             map: map.clone(),
             params: params.clone(),
@@ -153,6 +187,14 @@ impl BatchSession {
                     self.state.cancelled = self.cancel.load(Ordering::Relaxed);
                     match *result {
                         Ok(c) => self.state.comparison = Some(c),
+                        Err(e) => self.state.error = Some(e),
+                    }
+                }
+                Msg::AblationDone(g, result) if g == self.generation => {
+                    self.state.running = false;
+                    self.state.cancelled = self.cancel.load(Ordering::Relaxed);
+                    match *result {
+                        Ok(a) => self.state.ablation = Some(a),
                         Err(e) => self.state.error = Some(e),
                     }
                 }
@@ -205,6 +247,7 @@ mod tests {
             jobs: 2,
             algorithms: vec![Algorithm::Mmas, Algorithm::Acs],
             recommended: true,
+            hybrid: true,
         };
         let mut s = BatchSession::default();
         s.start_compare(&ctx, &map, &Params::default(), &settings);

@@ -201,6 +201,15 @@ impl Document {
                 self.history.push(&before);
                 self.edited();
             }
+            EditCommand::SetMoves(rule) => {
+                if rule == self.map.moves() {
+                    return Ok(None);
+                }
+                self.history.push(&self.map);
+                self.map.set_moves(rule);
+                self.edited();
+                return Ok(Some(format!("{}: {}", rule.label(), rule.describe())));
+            }
             EditCommand::Undo => match self.history.undo(&self.map) {
                 Some(m) => {
                     self.map = m;
@@ -356,6 +365,26 @@ mod tests {
         d.settle(false);
         assert!(d.cspace_is_current());
         assert!(d.cspace().is_free((9, 5)));
+    }
+
+    #[test]
+    fn a_new_movement_rule_rebuilds_the_cspace_and_undoes() {
+        use crate::map::Moves;
+        let mut d = doc();
+        let v = d.version();
+        assert_eq!(d.edit(EditCommand::SetMoves(Moves::Eight)), Ok(None), "the same rule changes nothing");
+        assert_eq!(d.version(), v);
+        let note = d.edit(EditCommand::SetMoves(Moves::Four)).expect("allowed").expect("a note");
+        assert!(note.starts_with("moves 4 (4-connected)"), "{note}");
+        assert!(d.is_dirty() && d.version() > v);
+        d.settle(false);
+        assert!(d.cspace_is_current());
+        assert_eq!(d.cspace().rule(), Moves::Four);
+        assert!(!d.cspace().step_ok((1, 1), (2, 2)));
+        d.edit(EditCommand::Undo).unwrap();
+        d.settle(false);
+        assert_eq!((d.map().moves(), d.cspace().rule()), (Moves::Eight, Moves::Eight));
+        assert!(d.cspace().step_ok((1, 1), (2, 2)));
     }
 
     #[test]

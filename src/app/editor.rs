@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::commands::{Command, EditCommand, FileCommand};
-use crate::map::{Cell, GridMap};
+use crate::map::{Cell, GridMap, Moves};
 
 /// What a primary-button press on the canvas does.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -185,8 +185,16 @@ pub fn line_cells(a: Cell, b: Cell) -> Vec<Cell> {
 pub struct EditorPanel;
 
 impl EditorPanel {
-    /// Draws the toolbar; returns the command the user asked for.
-    pub fn ui(&mut self, ui: &mut egui::Ui, s: &mut EditorSettings, history: &History, radius: f64) -> Option<Command> {
+    /// Draws the toolbar; returns the command the user asked for. `radius` and `moves` are the
+    /// map's robot radius and movement rule.
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        s: &mut EditorSettings,
+        history: &History,
+        radius: f64,
+        moves: Moves,
+    ) -> Option<Command> {
         let mut cmd = None;
         ui.horizontal_wrapped(|ui| {
             for tool in Tool::ALL {
@@ -224,6 +232,9 @@ impl EditorPanel {
             {
                 cmd = Some(Command::Edit(EditCommand::SetRadius(r)));
             }
+            if let Some(rule) = moves_selector(ui, moves) {
+                cmd = Some(Command::Edit(EditCommand::SetMoves(rule)));
+            }
         });
         ui.horizontal_wrapped(|ui| {
             ui.label("Density");
@@ -247,6 +258,24 @@ impl EditorPanel {
         });
         cmd
     }
+}
+
+/// The movement-rule selector: a combo box of [`Moves::ALL`]; the rule picked when it changes.
+fn moves_selector(ui: &mut egui::Ui, moves: Moves) -> Option<Moves> {
+    let mut picked = moves;
+    egui::ComboBox::from_label("Moves")
+        .selected_text(moves.name())
+        .show_ui(ui, |ui| {
+            for rule in Moves::ALL {
+                ui.selectable_value(&mut picked, rule, rule.name()).on_hover_text(rule.describe());
+            }
+        })
+        .response
+        .on_hover_text(format!(
+            "Movement rule of the map (saved with it): {}. The colony, the optimum and the Pareto front follow it",
+            moves.describe()
+        ));
+    (picked != moves).then_some(picked)
 }
 
 #[cfg(test)]

@@ -112,11 +112,12 @@ impl StatusBar {
             }
             ui.separator();
             ui.label(format!(
-                "{} · {} × {} · {obstacles} obstacles · radius {}",
+                "{} · {} × {} · {obstacles} obstacles · radius {} · {}",
                 map.name(),
                 map.width(),
                 map.height(),
-                map.robot_radius()
+                map.robot_radius(),
+                map.moves().label()
             ));
             if doc.is_dirty() {
                 ui.label("· modified");

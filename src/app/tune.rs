@@ -144,6 +144,7 @@ impl TunePanel {
             seed: self.seed,
             jobs: crate::experiment::all_cores(),
             confirm: tune::DEFAULT_CONFIRM,
+            pure: false,
         };
         let (tx, rx) = channel();
         self.cancel = Arc::new(AtomicBool::new(false));

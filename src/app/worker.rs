@@ -60,6 +60,8 @@ pub enum Msg {
     ExpDone(u64, Box<Result<Vec<(Algorithm, Experiment)>, String>>),
     /// The comparison finished (possibly cancelled: then it holds the finished runs).
     CompareDone(u64, Box<Result<Comparison, String>>),
+    /// The ablation finished (possibly cancelled: then it holds the finished runs).
+    AblationDone(u64, Box<Result<compare::Ablation, String>>),
 }
 
 /// Sends every epoch and stops when asked.
@@ -276,6 +278,28 @@ pub fn spawn_compare(
         };
         let result = compare::compare(&map, &options, on_run, || cancel.load(Ordering::Relaxed));
         let _ = tx.send(Msg::CompareDone(generation, Box::new(result.map_err(|e| e.to_string()))));
+        ctx.request_repaint();
+    });
+}
+
+/// Starts the ablation ladders of `options`' algorithms ([`compare::ablation`]) on its own
+/// thread, reporting every finished run as progress.
+pub fn spawn_ablation(
+    ctx: egui::Context,
+    map: GridMap,
+    options: CompareOptions,
+    tx: Sender<Msg>,
+    cancel: Arc<AtomicBool>,
+    generation: u64,
+) {
+    std::thread::spawn(move || {
+        let on_run = |done: usize, total: usize, _: Algorithm, _: &compare::CompareRun| {
+            let _ = tx.send(Msg::ExpProgress(generation, done, total));
+            ctx.request_repaint();
+        };
+        let reference = crate::pareto::FrontOptions { max_labels: experiment::REFERENCE_MAX_LABELS };
+        let result = compare::ablation(&map, &options, Some(reference), on_run, || cancel.load(Ordering::Relaxed));
+        let _ = tx.send(Msg::AblationDone(generation, Box::new(result.map_err(|e| e.to_string()))));
         ctx.request_repaint();
     });
 }

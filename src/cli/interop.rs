@@ -23,7 +23,7 @@ use crate::aco::{self, Algorithm};
 use crate::baseline;
 use crate::experiment;
 use crate::map::formats::{self, Format, LoadOptions, ros, scen::Scenario};
-use crate::map::{CSpace, GridMap};
+use crate::map::{CSpace, GridMap, Moves};
 
 /// What unknown cells of a ROS map (or bare PGM) become.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -112,6 +112,14 @@ pub struct ScenArgs {
     /// ACO: the best cost of each query, beside which its route's cost is measured.
     #[command(flatten)]
     pub reference: super::pareto::ReferenceArgs,
+    /// Movement rule: 8 (Moving AI's, no corner cutting; the default), 8-corner or 4. With a rule
+    /// other than 8 the file's optimal lengths (Moving AI's rule) are replaced by the exact optimum
+    /// of each query under the rule.
+    #[arg(long, value_parser = super::described::<Moves>(Moves::ALL.map(|m| (m.name(), m.describe()))))]
+    pub moves: Option<Moves>,
+    /// `--ompl-log FILE`, `--db FILE.sqlite`: one run per query for OMPL's tools.
+    #[command(flatten)]
+    pub ompl: super::bench_log::OmplArgs,
 }
 
 /// Runs `acotc convert`.
@@ -149,6 +157,13 @@ pub fn convert(a: ConvertArgs, out: &mut dyn Write) -> Result<(), Failure> {
             "note: {} keeps only the obstacles; the robot radius ({:.3} cells) and cell size are not stored",
             out_format.name(),
             map.robot_radius()
+        );
+    }
+    if out_format != Format::Native && map.moves() != Moves::Eight {
+        eprintln!(
+            "note: {} does not store the movement rule ({}); it loads as moves 8 (give --moves to run it as before)",
+            out_format.name(),
+            map.moves().label()
         );
     }
     writeln!(
@@ -244,6 +259,7 @@ impl ScenArgs {
 /// A bad-input [`Failure`] (exit 2) for an unreadable scenario file or map, a scenario made for
 /// another map size, bad options; exit 1 when `--algo optimal` finds a mismatch.
 pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    let started = super::bench_log::Started::now();
     let method = a.planner();
     let scens = choose(formats::scen::load(&a.file).map_err(bad)?, a.limit, a.sample);
     let mut params = a.aco.params_for(Some(match method {
@@ -267,7 +283,10 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
                 Some(p) => p.clone(),
                 None => find_map(&a.file, &s.map)?,
             };
-            let m = formats::load(&path).map_err(bad)?;
+            let mut m = formats::load(&path).map_err(bad)?;
+            if let Some(rule) = a.moves {
+                m.set_moves(rule);
+            }
             let cs = CSpace::new(&m);
             maps.insert(key.clone(), (path, m, cs));
         }
@@ -283,8 +302,10 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
         let i = chosen[j];
         let s = &scens[i];
         let key = if a.map.is_some() { "" } else { s.map.as_str() };
+        let mut optimal = s.optimal;
         let (q, best) = match maps.get(key) {
             Some((_, map, cs)) => {
+                optimal = rule_optimum(cs, s);
                 let q = run_query(&a, method, &params, map, cs, s, i);
                 // The colony's routes beside the query's best cost, searched apart from the query's time.
                 let best = reference.filter(|_| method != ScenAlgo::Optimal).map(|opts| {
@@ -307,7 +328,7 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
             index: i,
             line: s.line,
             bucket: s.bucket,
-            optimal: s.optimal,
+            optimal,
             length: q.length,
             ms: q.ms,
             why: q.why,
@@ -335,7 +356,10 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
         params: if method == ScenAlgo::Optimal { serde_json::Value::Null } else { json!(params) },
         elapsed_ms: t_all.elapsed().as_secs_f64() * 1e3,
         shard,
+        moves: maps.values().next().map_or(a.moves.unwrap_or_default(), |(_, m, _)| m.moves()),
     };
+    let colony = (method != ScenAlgo::Optimal).then_some(&params);
+    a.ompl.write(|| super::bench_log::scen_log(&meta, &rows, colony, a.query_ms, &started.context()))?;
     let v = scen_summary(&meta, &rows);
     if a.json {
         writeln!(out, "{v}").map_err(io)?;
@@ -348,6 +372,16 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
         return Err(super::no_route(anyhow!("{mismatches} of {n} optimal lengths do not match the file")));
     }
     Ok(())
+}
+
+/// The optimal length of query `s` under the rule of `cs`: the file's for Moving AI's rule
+/// ([`Moves::Eight`]), otherwise the exact optimum under the rule (the file's when there is none,
+/// and the query then fails).
+pub fn rule_optimum(cs: &CSpace, s: &Scenario) -> f64 {
+    if cs.rule() == Moves::Eight {
+        return s.optimal;
+    }
+    baseline::optimal(cs, s.start, s.goal).map_or(s.optimal, |o| o.length)
 }
 
 /// What one query gave: the route's length and paper cost (`None`: no route; the cost also for

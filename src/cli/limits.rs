@@ -100,6 +100,10 @@ pub const BETA_DECAY: Limit = Limit::closed(0.0, 0.99, "");
 pub const PATIENCE: Limit = Limit::closed(0.0, 1.0, "");
 /// Weight of the clearance term (`--clearance`).
 pub const CLEARANCE: Limit = Limit::closed(0.0, 100.0, "");
+/// Heading persistence (`--persistence`).
+pub const PERSISTENCE: Limit = Limit::closed(0.0, 10.0, "");
+/// Look-ahead of the shortcut (`--smooth-window`).
+pub const SMOOTH_WINDOW: Limit = Limit::closed(2.0, 1000.0, "route nodes");
 /// ACS greedy probability (`--q0`).
 pub const Q0: Limit = Limit::closed(0.0, 1.0, "");
 /// ACS local evaporation (`--local-rho`).
@@ -114,6 +118,8 @@ pub const ESCAPE_SCALE: Limit = Limit::closed(1.0, crate::aco::MAX_ESCAPE_SCALE 
 pub const LOCAL_SEARCH: Limit = Limit::closed(0.0, crate::aco::MAX_LOCAL_SEARCH as f64, "cells");
 /// Seeded runs of `experiment` and `bench`.
 pub const RUNS: Limit = Limit::closed(1.0, 100_000.0, "");
+/// Significance level of `compare`'s pair tests (`--significance`).
+pub const SIGNIFICANCE: Limit = Limit::above(0.0, 0.5, "");
 /// `navigate --link-timeout`.
 pub const LINK_TIMEOUT: Limit = Limit::above(0.0, 3600.0, "s");
 /// `navigate --timeout`.
@@ -193,11 +199,11 @@ parsers!(
     fault_rate: FAULT_RATE as f64, fault_duration: FAULT_DURATION as f64, threshold: THRESHOLD as f64,
     cell_cm: CELL_CM as f64, query_ms: QUERY_MS as f64, beta_decay: BETA_DECAY as f64, q0: Q0 as f64,
     local_rho: LOCAL_RHO as f64, p_best: P_BEST as f64, patience: PATIENCE as f64,
-    clearance: CLEARANCE as f64;
+    clearance: CLEARANCE as f64, persistence: PERSISTENCE as f64, significance: SIGNIFICANCE as f64;
     ants: ANTS as usize, epochs: EPOCHS as usize, gamma: GAMMA as usize, max_steps: MAX_STEPS as usize,
     escape_after: ESCAPE_AFTER as usize, runs: RUNS as usize, restart_after: RESTART_AFTER as usize,
     local_search: LOCAL_SEARCH as usize, escape_scale: ESCAPE_SCALE as usize, max_labels: MAX_LABELS as usize,
-    reference_labels: REFERENCE_LABELS as usize, colony_runs: COLONY_RUNS as usize
+    reference_labels: REFERENCE_LABELS as usize, smooth_window: SMOOTH_WINDOW as usize, colony_runs: COLONY_RUNS as usize
 );
 
 #[cfg(test)]

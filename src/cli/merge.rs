@@ -80,6 +80,10 @@ pub struct ScenMeta {
     pub elapsed_ms: f64,
     /// `(K, N)` of `--shard` (`(0, 1)` for the whole).
     pub shard: (usize, usize),
+    /// The movement rule of the queries (with a rule other than `8` each query's `optimal` is the
+    /// exact optimum under it, not the file's).
+    #[serde(default)]
+    pub moves: crate::map::Moves,
 }
 
 #[derive(Default)]
@@ -157,6 +161,9 @@ pub fn scen_summary(meta: &ScenMeta, rows: &[QueryRow]) -> Value {
         "file": meta.file,
         "maps": meta.maps,
         "algorithm": meta.algorithm,
+        "moves": meta.moves,
+        "label": colony_label(&meta.params),
+        "pure": serde_json::from_value::<crate::aco::Params>(meta.params.clone()).ok().map(|p| p.is_pure()),
         "scenarios": n,
         "answered": succeeded,
         "mismatches": mismatches,
@@ -171,7 +178,9 @@ pub fn scen_summary(meta: &ScenMeta, rows: &[QueryRow]) -> Value {
         "elapsed_ms": meta.elapsed_ms,
         "query_ms_total": query_ms,
         "ms_per_query": if n > 0 { query_ms / n as f64 } else { 0.0 },
-        "queries_per_second": if query_ms > 0.0 { n as f64 / (query_ms / 1e3) } else { 0.0 },
+        // Queries over the wall time of the whole command (with the references and any parallel jobs),
+        // not 1000 / ms_per_query.
+        "queries_per_second": if meta.elapsed_ms > 0.0 { n as f64 / (meta.elapsed_ms / 1e3) } else { 0.0 },
         "max_query_ms": slowest_ms,
         "median_query_ms": median_ms,
         "within_1s_rate": rate(within_1s),
@@ -184,17 +193,25 @@ pub fn scen_summary(meta: &ScenMeta, rows: &[QueryRow]) -> Value {
     })
 }
 
+/// The colony's name with its helpers ([`crate::aco::Params::label`]) of a `params` object;
+/// `None` for the optimal baseline (null parameters).
+fn colony_label(params: &Value) -> Option<String> {
+    serde_json::from_value::<crate::aco::Params>(params.clone()).ok().map(|p| p.label())
+}
+
 /// The summary of [`scen_summary`] as text.
 pub fn scen_text(v: &Value) -> String {
     let f = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
     let n = v["scenarios"].as_u64().unwrap_or(0);
     let maps: Vec<&str> =
         v["maps"].as_array().map(|m| m.iter().filter_map(Value::as_str).collect()).unwrap_or_default();
+    let moves = v["moves"].as_str().and_then(|m| m.parse::<crate::map::Moves>().ok()).unwrap_or_default();
     let mut s = format!(
-        "{} on {} ({}): {n} scenarios\n",
-        v["algorithm"].as_str().unwrap_or("?"),
+        "{} on {} ({}), {}: {n} scenarios\n",
+        v["label"].as_str().or(v["algorithm"].as_str()).unwrap_or("?"),
         v["file"].as_str().unwrap_or("?"),
-        maps.join(", ")
+        maps.join(", "),
+        moves.label()
     );
     s += &format!(
         "  answered {}/{n} ({:.1}%), mismatches {}, length ratio mean {:.4} max {:.4}\n",
@@ -205,7 +222,7 @@ pub fn scen_text(v: &Value) -> String {
         f("max_ratio")
     );
     s += &format!(
-        "  {:.1} ms in all, {:.3} ms per query (median {:.3}, slowest {:.1} ms), {:.0} queries/s; {:.0}/{n} answered within 1 s\n",
+        "  {:.1} ms in all, {:.3} ms per query (median {:.3}, slowest {:.1} ms), {:.0} queries/s of wall time; {:.0}/{n} answered within 1 s\n",
         f("elapsed_ms"),
         f("ms_per_query"),
         f("median_query_ms"),
@@ -266,13 +283,16 @@ pub fn merge(a: MergeArgs, out: &mut dyn Write) -> Result<(), Failure> {
         };
     }
     let c = merge_compare(&docs)?;
+    // The shards' significance level (they were run alike), the pairs tested on every run.
+    let alpha = docs[0].1["alpha"].as_f64().unwrap_or(crate::compare::DEFAULT_ALPHA);
     if a.json {
         let mut v = serde_json::to_value(&c).map_err(|e| bad(anyhow!(e)))?;
         v["kind"] = json!("compare");
         v["shard"] = json!([0, 1]);
+        super::compare::add_pairs(&mut v, &c, alpha)?;
         writeln!(out, "{v}").map_err(io)?;
     } else {
-        write!(out, "{}", super::compare::table(&c)).map_err(io)?;
+        write!(out, "{}", super::compare::table_at(&c, alpha)).map_err(io)?;
     }
     Ok(())
 }
@@ -312,7 +332,7 @@ fn same(docs: &[(String, Value)], keys: &[&str]) -> Result<(), Failure> {
 }
 
 fn merge_scen(docs: &[(String, Value)]) -> Result<(ScenMeta, Vec<QueryRow>), Failure> {
-    same(docs, &["file", "algorithm", "seed", "params"])?;
+    same(docs, &["file", "algorithm", "seed", "params", "moves"])?;
     let mut rows = Vec::new();
     let mut maps = BTreeSet::new();
     let mut elapsed_ms = 0.0;
@@ -332,12 +352,13 @@ fn merge_scen(docs: &[(String, Value)]) -> Result<(ScenMeta, Vec<QueryRow>), Fai
         params: v0["params"].clone(),
         elapsed_ms,
         shard: (0, 1),
+        moves: v0["moves"].as_str().and_then(|m| m.parse().ok()).unwrap_or_default(),
     };
     Ok((meta, rows))
 }
 
 fn merge_compare(docs: &[(String, Value)]) -> Result<Comparison, Failure> {
-    same(docs, &["map", "start", "target", "seed", "runs_per_algorithm", "params"])?;
+    same(docs, &["map", "start", "target", "seed", "runs_per_algorithm", "params", "moves"])?;
     let mut parts = Vec::new();
     for (p, v) in docs {
         let c: Comparison = serde_json::from_value(v.clone()).map_err(|e| bad(anyhow!("{p}: does not read: {e}")))?;
@@ -353,7 +374,7 @@ fn merge_compare(docs: &[(String, Value)]) -> Result<Comparison, Failure> {
                 .flat_map(|c| c.algorithms.iter().filter(|b| b.algorithm == a.algorithm))
                 .flat_map(|b| b.run_rows.iter().cloned())
                 .collect();
-            compare::summarise(&a.algorithm, rows)
+            compare::AlgorithmResult { label: a.label.clone(), pure: a.pure, ..compare::summarise(&a.algorithm, rows) }
         })
         .collect();
     Ok(whole)

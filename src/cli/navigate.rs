@@ -228,6 +228,7 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
         };
         // The shortest route on the true world, for the robot's radius on the planner's map.
         let mut truth = world.clone();
+        truth.set_moves(map.moves());
         if truth.set_robot_radius(map.robot_radius()).is_ok() {
             let best = crate::baseline::optimal(&crate::map::CSpace::new(&truth), map.start(), map.target());
             optimum_cm = best.map(|b| b.length * map.cell_size_cm());
@@ -282,6 +283,7 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
             o.insert("cell_size_cm".into(), json!(map.cell_size_cm()));
             o.insert("robot_radius_cm".into(), json!(radius_cm));
             o.insert("cspace_radius_cells".into(), json!(map.robot_radius()));
+            o.insert("moves".into(), json!(map.moves()));
             o.insert("start".into(), json!(map.start()));
             o.insert("target".into(), json!(map.target()));
             // What only the simulated world knows: real contacts and the distance truly driven.
@@ -310,7 +312,8 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
             report.elapsed_s
         )
         .map_err(io)?;
-        writeln!(out, "footprint: {}", crate::robot::navigator::footprint(radius_cm, &map)).map_err(io)?;
+        writeln!(out, "footprint: {}; {}", crate::robot::navigator::footprint(radius_cm, &map), map.moves().label())
+            .map_err(io)?;
         if let Some(p) = report.paths.last() {
             let wps: Vec<String> = p
                 .waypoints

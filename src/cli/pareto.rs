@@ -164,8 +164,8 @@ pub fn pareto(a: ParetoArgs, out: &mut dyn Write) -> Result<(), Failure> {
             .map(|(p, w, c)| json!({"length": p.length, "effort": p.effort, "fuzzy_weight": w, "cost": c, "path": p.path}))
             .collect();
         let v = json!({
-            "map": map.name(), "start": s, "target": t, "radius": map.robot_radius(), "k": x.cost.k(),
-            "front": front,
+            "map": map.name(), "start": s, "target": t, "radius": map.robot_radius(), "moves": map.moves(),
+            "k": x.cost.k(), "front": front,
             "best_cost": r.best_cost, "lower_bound": r.lower_bound, "exact": r.exact,
             "best": {"length": r.length, "effort": r.effort, "fuzzy_weight": r.fuzzy_weight, "path": r.path},
             "front_size": r.front_size, "labels": x.front.labels, "expanded": x.front.expanded,
@@ -175,13 +175,14 @@ pub fn pareto(a: ParetoArgs, out: &mut dyn Write) -> Result<(), Failure> {
         return Ok(());
     }
     let mut text = format!(
-        "Pareto front of (length, effort) on {} from ({},{}) to ({},{}), robot radius {}, k {}: {} routes\n",
+        "Pareto front of (length, effort) on {} from ({},{}) to ({},{}), robot radius {}, {}, k {}: {} routes\n",
         map.name(),
         s.0,
         s.1,
         t.0,
         t.1,
         map.robot_radius(),
+        map.moves().label(),
         x.cost.k(),
         points.len()
     );
@@ -217,7 +218,7 @@ pub fn pareto(a: ParetoArgs, out: &mut dyn Write) -> Result<(), Failure> {
 fn plot(map: &GridMap, x: &Exact, colony: &[serde_json::Value], path: &Path) -> anyhow::Result<()> {
     let r = &x.reference;
     let mut chart = ParetoChart {
-        title: format!("{}: Pareto front of (length, effort), k {}", map.name(), x.cost.k()),
+        title: format!("{}: Pareto front of (length, effort), k {}, {}", map.name(), x.cost.k(), map.moves().label()),
         front: x.front.points.iter().map(|p| (p.length, p.effort)).collect(),
         best: (r.length, r.effort),
         best_cost: r.best_cost,

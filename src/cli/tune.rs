@@ -69,6 +69,14 @@ pub struct TuneArgs {
     /// No per-trial lines on stderr.
     #[arg(long)]
     pub quiet: bool,
+    /// Search pure colonies only (the ants alone): trial 0 is the default algorithm's pure
+    /// settings, and every candidate keeps every helper off (no corridor search radius to search).
+    #[arg(long)]
+    pub pure: bool,
+    /// Movement rule of the maps: 8 (Moving AI's, the default), 8-corner or 4; with a rule other
+    /// than 8 each query's optimum is the exact one under it.
+    #[arg(long, value_parser = super::described::<crate::map::Moves>(crate::map::Moves::ALL.map(|m| (m.name(), m.describe()))))]
+    pub moves: Option<crate::map::Moves>,
 }
 
 /// The scenario files named, folders expanded (their `.scen` files, sorted).
@@ -112,11 +120,16 @@ fn load_queries(a: &TuneArgs, files: &[PathBuf]) -> Result<QuerySet, Failure> {
             Some(p) => p.clone(),
             None => super::interop::find_map(file, &first.map)?,
         };
-        let map = formats::load(&path).map_err(bad)?;
+        let mut map = formats::load(&path).map_err(bad)?;
+        if let Some(rule) = a.moves {
+            map.set_moves(rule);
+        }
+        let cs = crate::map::CSpace::new(&map);
         for (i, s) in scens.iter().enumerate() {
             crate::tune::eval::check_scenario_size(s, file, &map, &path.display().to_string())
                 .map_err(|e| bad(anyhow!(e)))?;
-            set.queries.push(Query::from_scenario(k, i, s));
+            let optimal = super::interop::rule_optimum(&cs, s);
+            set.queries.push(Query { optimal, ..Query::from_scenario(k, i, s) });
         }
         set.maps.push((path, map));
     }
@@ -172,11 +185,12 @@ fn reproduce(a: &TuneArgs, set: &QuerySet, files: &[PathBuf]) -> Vec<String> {
         .zip(&set.maps)
         .map(|(f, (m, _))| {
             format!(
-                "acotc scen {} --map {} --params {} --seed {}{pick} --shard 1/2",
+                "acotc scen {} --map {} --params {} --seed {}{pick}{} --shard 1/2",
                 f.display(),
                 m.display(),
                 a.out.display(),
-                a.seed
+                a.seed,
+                a.moves.map_or(String::new(), |r| format!(" --moves {r}"))
             )
         })
         .collect()
@@ -218,12 +232,14 @@ pub fn tune(a: TuneArgs, out: &mut dyn Write) -> Result<(), Failure> {
         seed: a.seed,
         jobs: super::compare::jobs(a.jobs),
         confirm: a.confirm as usize,
+        pure: a.pure,
     };
     let cancel = Arc::new(AtomicBool::new(false));
     on_ctrl_c(cancel.clone());
     if !a.quiet {
         eprintln!(
-            "tune: {} training and {} held-out queries from {} scenario file(s), {} trials, budget {}, seed {}",
+            "tune{}: {} training and {} held-out queries from {} scenario file(s), {} trials, budget {}, seed {}",
+            if a.pure { " (pure colonies)" } else { "" },
             train.queries.len(),
             held.queries.len(),
             files.len(),
@@ -278,6 +294,7 @@ pub fn tune(a: TuneArgs, out: &mut dyn Write) -> Result<(), Failure> {
     if a.json {
         let v = json!({
             "kind": "tune",
+            "moves": a.moves.unwrap_or_default(),
             "out": a.out.display().to_string(),
             "trials": report.trials.iter().map(|t| json!({"trial": t.number, "params": t.params,
                 "training": figures_json(&t.figures), "within_budget": t.within_budget,

@@ -1,6 +1,6 @@
-//! Configuration space by inflation, and the 8-connected move rules.
+//! Configuration space by inflation, and the moves of the map's movement rule ([`Moves`]).
 
-use super::{Cell, GridMap};
+use super::{Cell, GridMap, Moves};
 
 /// The eight moves, clockwise from north: `(dx, dy)` with `y` growing downwards.
 pub const DIRS: [(i32, i32); 8] = [(0, -1), (1, -1), (1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1)];
@@ -49,13 +49,16 @@ fn near_border(x: usize, y: usize, w: usize, h: usize, radius: f64) -> bool {
 /// The configuration space: the cells where the robot centre may stand, and the feasible moves.
 ///
 /// A cell is free when no obstacle cell and no cell outside the map lies within Euclidean distance
-/// ≤ radius (in cells) of it. A move goes to one of the 8 neighbours; a diagonal move also needs both
-/// orthogonal neighbours free (no corner cutting).
+/// ≤ radius (in cells) of it. A move goes from a free cell to a free neighbour as the map's
+/// movement rule allows ([`Moves`]): under the default [`Moves::Eight`] to one of the 8 neighbours,
+/// a diagonal move also needing both orthogonal neighbours free (no corner cutting); under
+/// [`Moves::EightCorner`] to any free 8-neighbour; under [`Moves::Four`] to the 4 orthogonal ones.
 #[derive(Clone, Debug)]
 pub struct CSpace {
     width: usize,
     height: usize,
     radius: f64,
+    rule: Moves,
     free: Vec<bool>,
     moves: Vec<u8>,
 }
@@ -124,12 +127,14 @@ fn envelope(f: &[f64], out: &mut [f64], v: &mut [usize], z: &mut [f64]) {
 }
 
 impl CSpace {
-    /// Inflates the map's obstacles (and its border) by the map's robot radius.
+    /// Inflates the map's obstacles (and its border) by the map's robot radius; the moves follow
+    /// the map's movement rule.
     pub fn new(map: &GridMap) -> Self {
         Self::with_radius(map, map.robot_radius())
     }
 
-    /// Inflates the map's obstacles (and its border) by `radius` cells.
+    /// Inflates the map's obstacles (and its border) by `radius` cells; the moves follow the map's
+    /// movement rule ([`GridMap::moves`]).
     ///
     /// A cell is blocked when an obstacle lies within the radius (from the exact distance
     /// transform, so the cost is O(cells) whatever the radius) or an off-map cell does. A
@@ -148,7 +153,7 @@ impl CSpace {
                 }
             }
         }
-        let mut cs = Self { width: w, height: h, radius, free, moves: vec![0; w * h] };
+        let mut cs = Self { width: w, height: h, radius, rule: map.moves(), free, moves: vec![0; w * h] };
         cs.recompute_moves();
         cs
     }
@@ -167,7 +172,7 @@ impl CSpace {
         let mut m = 0u8;
         for (d, &(dx, dy)) in DIRS.iter().enumerate() {
             let ok = self.is_free((x + dx, y + dy))
-                && (dx == 0 || dy == 0 || (self.is_free((x + dx, y)) && self.is_free((x, y + dy))));
+                && self.rule.admits(dx, dy, || self.is_free((x + dx, y)) && self.is_free((x, y + dy)));
             if ok {
                 m |= 1 << d;
             }
@@ -186,6 +191,10 @@ impl CSpace {
     /// The inflation radius in cells.
     pub fn radius(&self) -> f64 {
         self.radius
+    }
+    /// The movement rule the moves follow.
+    pub fn rule(&self) -> Moves {
+        self.rule
     }
     /// True when the robot centre may stand on `c`.
     pub fn is_free(&self, c: Cell) -> bool {
@@ -314,6 +323,30 @@ mod tests {
         assert!(cs.step_ok((0, 0), (0, 1)));
         assert!(cs.step_ok((0, 1), (1, 2)));
         assert!(!cs.step_ok((0, 0), (2, 2)), "not a single move");
+    }
+
+    #[test]
+    fn each_rule_has_its_moves() {
+        // (1, 0) and (0, 1) blocked: the diagonal (0, 0) → (1, 1) passes between them.
+        let mut m = GridMap::new(3, 3).expect("size");
+        m.set_obstacle((1, 0), true);
+        m.set_obstacle((0, 1), true);
+        let cs = |rule| CSpace::new(&m.clone().with_moves(rule));
+        let (eight, corner, four) = (cs(Moves::Eight), cs(Moves::EightCorner), cs(Moves::Four));
+        assert_eq!(eight.rule(), Moves::Eight);
+        assert!(!eight.step_ok((0, 0), (1, 1)));
+        assert!(corner.step_ok((0, 0), (1, 1)) && corner.step_ok((1, 1), (0, 0)));
+        assert!(!four.step_ok((0, 0), (1, 1)));
+        assert!(!corner.step_ok((0, 0), (1, 0)), "the target cell must be free");
+        // 4-connected: never a diagonal bit.
+        let open = CSpace::new(&GridMap::new(4, 4).expect("size").with_moves(Moves::Four));
+        assert!(open.move_masks().iter().all(|&b| b & 0b1010_1010 == 0));
+        assert_eq!(open.moves(open.width() + 1), 0b0101_0101);
+        // Blocking keeps the rule.
+        let mut c = CSpace::new(&GridMap::new(5, 5).expect("size").with_moves(Moves::EightCorner));
+        c.block(&[(2, 1)]);
+        assert!(c.step_ok((1, 1), (2, 2)), "corner cutting past a new obstacle");
+        assert!(!c.step_ok((1, 1), (2, 1)));
     }
 
     #[test]

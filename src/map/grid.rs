@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::MapError;
+use super::{MapError, Moves};
 
 /// A cell `(x, y)`: `x` is the column, `y` the row, both 0-based, `(0, 0)` the top-left cell.
 pub type Cell = (i32, i32);
@@ -20,10 +20,11 @@ pub const MIN_CELL_CM: f64 = 0.01;
 /// Largest supported cell size, cm (100 m).
 pub const MAX_CELL_CM: f64 = 10_000.0;
 
-/// A W × H occupancy grid with a start, a target, a cell size and a robot radius.
+/// A W × H occupancy grid with a start, a target, a cell size, a robot radius and a movement rule.
 ///
 /// The robot radius is measured in cells; `0` is the point robot. Which cells the robot centre may
-/// occupy is the configuration space, see [`crate::map::CSpace`].
+/// occupy, and which steps between them are moves ([`Moves`]), is the configuration space, see
+/// [`crate::map::CSpace`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GridMap {
     name: String,
@@ -34,12 +35,15 @@ pub struct GridMap {
     target: Cell,
     cell_size_cm: f64,
     robot_radius: f64,
+    #[serde(default)]
+    moves: Moves,
 }
 
 impl GridMap {
     /// An obstacle-free map of `width` × `height` cells with the paper's defaults for everything
     /// else: start (2, 2) and target (W−2, H−2) when the map is large enough (the paper's (2, 2) and
-    /// (48, 48) on 50 × 50), otherwise the two opposite corners; 4 cm cells; point robot.
+    /// (48, 48) on 50 × 50), otherwise the two opposite corners; 4 cm cells; point robot; 8-connected
+    /// moves without corner cutting ([`Moves::Eight`]).
     ///
     /// # Errors
     /// [`MapError::Size`] when a side is outside [`MIN_SIDE`]..=[`MAX_SIDE`].
@@ -55,6 +59,7 @@ impl GridMap {
             target,
             cell_size_cm: DEFAULT_CELL_CM,
             robot_radius: 0.0,
+            moves: Moves::default(),
         })
     }
 
@@ -157,6 +162,23 @@ impl GridMap {
         }
         self.robot_radius = r;
         Ok(())
+    }
+
+    /// The movement rule.
+    pub fn moves(&self) -> Moves {
+        self.moves
+    }
+
+    /// Sets the movement rule.
+    pub fn set_moves(&mut self, moves: Moves) {
+        self.moves = moves;
+    }
+
+    /// The map with movement rule `moves` (a builder form of [`GridMap::set_moves`]).
+    #[must_use]
+    pub fn with_moves(mut self, moves: Moves) -> Self {
+        self.moves = moves;
+        self
     }
 
     /// Checks that `c` lies on the map; `what` names it in the message ("start", "--target").

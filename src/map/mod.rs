@@ -1,4 +1,5 @@
-//! Grid maps: cells, obstacles, start and target, the robot's configuration space, and file formats.
+//! Grid maps: cells, obstacles, start and target, the movement rule, the robot's configuration
+//! space, and file formats.
 
 mod clearance;
 mod cspace;
@@ -7,6 +8,7 @@ mod endpoints;
 pub mod formats;
 mod grid;
 mod measure;
+mod moves;
 
 pub use clearance::{ClearanceLayer, DEFAULT_DECAY_CELLS};
 pub use cspace::{Blocked, CSpace, DIRS, SQRT2, step_len};
@@ -16,6 +18,7 @@ pub use grid::{
     max_robot_radius,
 };
 pub use measure::{cell_centre_cm, cell_of_cm, distance, nearest_point_of_cell_cm, route_length, step_length};
+pub use moves::Moves;
 
 use std::path::PathBuf;
 
@@ -44,12 +47,12 @@ pub enum MapError {
         message: String,
     },
     /// The file could not be read or written.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
+        /// The I/O error (in the message, not a `source()`, so a chain prints it once).
+        error: std::io::Error,
     },
     /// The file's extension names no supported format.
     #[error("{}: unknown map format (expected .json, .map, .yaml/.yml, .pgm, .png, .jpg/.jpeg)", path.display())]

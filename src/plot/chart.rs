@@ -2,7 +2,7 @@
 
 use plotters::prelude::*;
 
-use super::map::font_sizes;
+use super::map::{MarkerShape, draw_marker_px, font_sizes};
 use super::{Area, INK, Key, PlotError, RGBColor, draw_err, draw_legend, viridis};
 
 /// One labelled curve of a [`LineChart`].
@@ -18,12 +18,33 @@ pub struct Series {
     pub width: u32,
     /// Drawn dashed.
     pub dashed: bool,
+    /// Markers along the curve, so that curves on top of each other stay apart ([`Series::marked`]).
+    pub marker: Option<SeriesMarker>,
+}
+
+/// Markers along a [`Series`]: a shape on every `every`-th point, from point `offset`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SeriesMarker {
+    /// The shape.
+    pub shape: MarkerShape,
+    /// A marker on every this many points (at least 1).
+    pub every: usize,
+    /// The first point with a marker (curves sharing x values get different offsets, so their
+    /// markers do not sit on each other).
+    pub offset: usize,
 }
 
 impl Series {
     /// A solid curve, 2 px wide.
     pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>, color: RGBColor) -> Self {
-        Self { label: label.into(), points, color, width: 2, dashed: false }
+        Self { label: label.into(), points, color, width: 2, dashed: false, marker: None }
+    }
+
+    /// The same curve with `shape` markers on every `every`-th point from point `offset`.
+    #[must_use]
+    pub fn marked(mut self, shape: MarkerShape, every: usize, offset: usize) -> Self {
+        self.marker = Some(SeriesMarker { shape, every: every.max(1), offset });
+        self
     }
 
     /// The same curve, dashed.
@@ -149,7 +170,13 @@ pub fn draw_line_chart(area: &Area<'_>, chart: &LineChart) -> Result<(), PlotErr
         .series
         .iter()
         .filter(|s| !s.label.is_empty())
-        .map(|s| (Key::Line { color: s.color, width: s.width, dashed: s.dashed }, s.label.clone()))
+        .map(|s| {
+            let key = match s.marker {
+                Some(m) => Key::LineMark { color: s.color, width: s.width, dashed: s.dashed, shape: m.shape },
+                None => Key::Line { color: s.color, width: s.width, dashed: s.dashed },
+            };
+            (key, s.label.clone())
+        })
         .collect();
     let area = area.titled(&chart.title, (super::FONT, title_px).into_font().color(&INK)).map_err(draw_err)?;
     let (lw, lh) = super::map::legend_size(&area, &keys, font_px);
@@ -184,6 +211,7 @@ pub fn draw_line_chart(area: &Area<'_>, chart: &LineChart) -> Result<(), PlotErr
             c.draw_series(LineSeries::new(pts, style)).map_err(draw_err)?;
         }
     }
+    draw_series_markers(&c, &chart.series, (label_px as i32 / 3).max(4))?;
     match (chart.legend, side) {
         (ChartLegend::Inside { right, top }, _) if !keys.is_empty() => {
             let plot = c.plotting_area().strip_coord_spec();
@@ -196,6 +224,29 @@ pub fn draw_line_chart(area: &Area<'_>, chart: &LineChart) -> Result<(), PlotErr
             draw_legend(&side, (4, 10), &keys, font_px)?;
         }
         _ => {}
+    }
+    Ok(())
+}
+
+/// Draws the markers of the `series` that have them, `r` pixels in radius, on `c`'s plotting area.
+fn draw_series_markers(
+    c: &ChartContext<
+        '_,
+        BitMapBackend<'_>,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    series: &[Series],
+    r: i32,
+) -> Result<(), PlotError> {
+    let plot = c.plotting_area().strip_coord_spec();
+    let (bx, by) = c.plotting_area().get_base_pixel();
+    for s in series {
+        let Some(m) = s.marker else { continue };
+        let pts = s.points.iter().filter(|p| p.0.is_finite() && p.1.is_finite());
+        for &(x, y) in pts.skip(m.offset).step_by(m.every) {
+            let (px, py) = c.backend_coord(&(x, y));
+            draw_marker_px(&plot, m.shape, s.color, (px - bx, py - by), r)?;
+        }
     }
     Ok(())
 }

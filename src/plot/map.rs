@@ -33,12 +33,12 @@ impl Polyline {
     /// A route through cell centres, 3 px wide.
     pub fn route(label: impl Into<String>, cells: &[Cell], color: RGBColor) -> Self {
         let points = cells.iter().map(|&(x, y)| (f64::from(x), f64::from(y))).collect();
-        Self { label: label.into(), points, color, width: 3, dashed: false }
+        Self::new(label, points, color).width(3)
     }
 
     /// A line through points in cells (a driven trajectory, see [`cm_to_cells`]), 2 px wide.
     pub fn trajectory(label: impl Into<String>, points: Vec<(f64, f64)>, color: RGBColor) -> Self {
-        Self { label: label.into(), points, color, width: 2, dashed: false }
+        Self::new(label, points, color).width(2)
     }
 }
 
@@ -384,7 +384,7 @@ pub(crate) fn legend_size(area: &Area<'_>, keys: &[(Key, String)], font_px: u32)
 
 /// `(ln min, ln max)` of a pheromone field over the free cells (all non-obstacle cells when
 /// `free` is empty).
-fn log_range(tau: &[f64], free: &[bool], obstacles: &[bool]) -> (f64, f64) {
+pub(crate) fn log_range(tau: &[f64], free: &[bool], obstacles: &[bool]) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for (i, &t) in tau.iter().enumerate() {
         let ok = if free.is_empty() { !obstacles[i] } else { free[i] };

@@ -23,6 +23,7 @@
 //! assert_eq!(&png[1..4], b"PNG");
 //! ```
 
+pub mod anim;
 mod chart;
 mod map;
 pub mod paper;
@@ -33,7 +34,7 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-pub use chart::{ChartLegend, HeatMap, LineChart, Series, draw_heat_map, draw_line_chart};
+pub use chart::{ChartLegend, HeatMap, LineChart, Series, SeriesMarker, draw_heat_map, draw_line_chart};
 pub use map::{LegendAt, MapView, Marker, MarkerShape, Polyline, cm_to_cells, draw_map};
 pub use plotters::style::RGBColor;
 
@@ -131,7 +132,7 @@ pub fn write_png(
 /// [`PlotError::Write`] naming the file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
     crate::map::formats::write_atomic(path, bytes).map_err(|e| match e {
-        crate::map::MapError::Io { source, .. } => PlotError::Write { path: path.to_path_buf(), source },
+        crate::map::MapError::Io { error, .. } => PlotError::Write { path: path.to_path_buf(), source: error },
         other => PlotError::Write { path: path.to_path_buf(), source: std::io::Error::other(other.to_string()) },
     })
 }
@@ -221,6 +222,8 @@ pub fn viridis(v: f64) -> RGBColor {
 pub(crate) enum Key {
     /// A line sample.
     Line { color: RGBColor, width: u32, dashed: bool },
+    /// A line sample with a marker in its middle.
+    LineMark { color: RGBColor, width: u32, dashed: bool, shape: MarkerShape },
     /// A marker.
     Mark { shape: MarkerShape, color: RGBColor },
     /// A filled square.
@@ -254,7 +257,7 @@ pub(crate) fn draw_legend(
         let cy = y0 + 5 + row * i as i32 + row / 2;
         let (sx0, sx1) = (x0 + 8, x0 + 8 + sample);
         match *key {
-            Key::Line { color, width, dashed } => {
+            Key::Line { color, width, dashed } | Key::LineMark { color, width, dashed, .. } => {
                 let style = color.stroke_width(width);
                 if dashed {
                     let seg = (sample / 5).max(3);
@@ -266,6 +269,9 @@ pub(crate) fn draw_legend(
                     }
                 } else {
                     area.draw(&PathElement::new(vec![(sx0, cy), (sx1, cy)], style)).map_err(draw_err)?;
+                }
+                if let Key::LineMark { shape, .. } = *key {
+                    map::draw_marker_px(area, shape, color, ((sx0 + sx1) / 2, cy), (font_px as i32 / 3).max(4))?;
                 }
             }
             Key::Mark { shape, color } => {

@@ -121,14 +121,29 @@ pub fn run_query(map: &GridMap, params: &Params, start: Cell, goal: Cell, seed: 
         m.set_target(goal);
         let mut rng = crate::experiment::rng(seed);
         match aco::run(&m, params, &mut rng, &mut Deadline { t0, ms: query_ms }) {
-            Ok(r) if !r.path.is_empty() => {
-                (Some(r.cost.length), Some(crate::experiment::paper_cost(&r.cost)), None, r.total_steps)
-            }
+            Ok(r) if !r.path.is_empty() => match valid_route(&m, &r.path, r.cost.length) {
+                Ok(()) => (Some(r.cost.length), Some(crate::experiment::paper_cost(&r.cost)), None, r.total_steps),
+                Err(why) => (None, None, Some(format!("invalid route: {why}")), r.total_steps),
+            },
             Ok(r) => (None, None, Some("no ant reached the goal".into()), r.total_steps),
             Err(e) => (None, None, Some(e.to_string()), 0),
         }
     };
     Outcome { length, cost, ms: t0.elapsed().as_secs_f64() * 1e3, why, steps }
+}
+
+/// Checks a planner's route on `map` (its start and target, robot radius and movement rule): it
+/// runs from the start to the target through the C-space with legal moves, and is as long as the
+/// planner says. A benchmark counts a route that fails as unanswered.
+fn valid_route(map: &GridMap, path: &[Cell], length: f64) -> Result<(), String> {
+    if path.first() != Some(&map.start()) || path.last() != Some(&map.target()) {
+        return Err(format!("it does not run from {:?} to {:?}", map.start(), map.target()));
+    }
+    let walked = crate::map::CSpace::new(map).route_length(path)?;
+    if (walked - length).abs() > 1e-6 * walked.max(1.0) {
+        return Err(format!("reported length {length} but the route is {walked} long"));
+    }
+    Ok(())
 }
 
 /// Runs every query of `set` on `jobs` threads (query `q` with seed `seed + q.index`); the

@@ -31,6 +31,17 @@ pub struct TuneConfig {
     /// Colony seeds beyond the first on which the best [`CONFIRM_CANDIDATES`] trials and the
     /// defaults are scored again before one is chosen (0: the lowest first score wins).
     pub confirm: usize,
+    /// Search pure colonies only ([`Params::pure`]): the defaults are `Params::pure` of the
+    /// default algorithm, and every candidate keeps every helper off.
+    pub pure: bool,
+}
+
+impl TuneConfig {
+    /// Trial 0: [`Params::default()`], or with [`TuneConfig::pure`] the pure settings of the
+    /// default algorithm.
+    pub fn defaults(&self) -> Params {
+        if self.pure { Params::pure(Algorithm::default()) } else { Params::default() }
+    }
 }
 
 /// How many of the best trials within the budget the confirmation scores again.
@@ -198,7 +209,7 @@ pub fn tune(
     cancel: &AtomicBool,
     progress: &mut dyn FnMut(Event<'_>),
 ) -> Option<TuneReport> {
-    let mut space = Space::new(&cfg.algorithms);
+    let mut space = if cfg.pure { Space::pure(&cfg.algorithms) } else { Space::new(&cfg.algorithms) };
     let mut rng = rand_pcg::Pcg64::seed_from_u64(cfg.seed);
     let total = train.queries.len();
     let measure = |number: usize, params: &Params, progress: &mut dyn FnMut(Event<'_>)| {
@@ -206,7 +217,7 @@ pub fn tune(
         let figures = evaluate_figures(train, params, cfg.seed, cfg.jobs, cancel, &mut on_query)?;
         Some(Trial { number, params: params.clone(), figures, within_budget: true, confirmed: Vec::new() })
     };
-    let mut defaults = measure(0, &Params::default(), progress)?;
+    let mut defaults = measure(0, &cfg.defaults(), progress)?;
     let budget_ms = cfg.budget_defaults.map(|f| f * defaults.figures.mean_ms).or(cfg.budget_ms);
     let within = |t: &mut Trial| t.within_budget = budget_ms.is_none_or(|b| t.figures.mean_ms <= b);
     within(&mut defaults);

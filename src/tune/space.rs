@@ -123,11 +123,12 @@ pub type Point = [f64; 13];
 pub struct Space {
     algorithms: Vec<Algorithm>,
     samplers: Vec<tpe::TpeOptimizer>,
+    pure: bool,
 }
 
 impl std::fmt::Debug for Space {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Space").field("algorithms", &self.algorithms).finish_non_exhaustive()
+        f.debug_struct("Space").field("algorithms", &self.algorithms).field("pure", &self.pure).finish_non_exhaustive()
     }
 }
 
@@ -151,7 +152,19 @@ impl Space {
                     .unwrap_or_else(|_| unreachable!("gamma 0.25 and 24 candidates are valid"))
             })
             .collect();
-        Space { algorithms, samplers }
+        Space { algorithms, samplers, pure: false }
+    }
+
+    /// A space of pure colonies over `algorithms`: each point is the algorithm's
+    /// [`Params::pure`] settings with the dimensions applied, and the corridor search (a helper)
+    /// is not a dimension, so every candidate runs the ants alone.
+    pub fn pure(algorithms: &[Algorithm]) -> Space {
+        Space { pure: true, ..Space::new(algorithms) }
+    }
+
+    /// Whether `d` is searched for `algo` here ([`Dim::used_by`], and no helper in a pure space).
+    fn searched(&self, d: Dim, algo: Algorithm) -> bool {
+        d.used_by(algo) && !(self.pure && d == Dim::LocalSearch)
     }
 
     /// The algorithms searched.
@@ -175,8 +188,8 @@ impl Space {
             };
         }
         let algo = self.algorithm_of(&p);
-        for (i, d) in Dim::ALL.iter().enumerate() {
-            if !d.used_by(algo) {
+        for (i, &d) in Dim::ALL.iter().enumerate() {
+            if !self.searched(d, algo) {
                 p[i] = f64::NAN;
             }
         }
@@ -198,14 +211,15 @@ impl Space {
         self.algorithms[i.min(self.algorithms.len() - 1)]
     }
 
-    /// The parameters of `point`: the algorithm's recommended settings, then every dimension.
+    /// The parameters of `point`: the algorithm's recommended settings (its pure ones in a
+    /// [`Space::pure`]), then every dimension.
     pub fn params(&self, p: &Point) -> Params {
         let algo = self.algorithm_of(p);
-        let mut q = Params::recommended(algo);
+        let mut q = if self.pure { Params::pure(algo) } else { Params::recommended(algo) };
         let int = |x: f64| x.max(0.0) as usize;
         for (i, d) in Dim::ALL.iter().enumerate() {
             let x = p[i];
-            if !x.is_finite() {
+            if !x.is_finite() || !self.searched(*d, algo) {
                 continue;
             }
             match d {
@@ -232,7 +246,7 @@ impl Space {
         let algo = self.algorithms.iter().position(|&a| a == q.algorithm).unwrap_or(0);
         let mut p = [f64::NAN; 13];
         for (i, d) in Dim::ALL.iter().enumerate() {
-            if !d.used_by(q.algorithm) {
+            if !self.searched(*d, q.algorithm) {
                 continue;
             }
             p[i] = match d {

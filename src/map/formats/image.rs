@@ -77,7 +77,7 @@ pub fn to_map(img: &DynamicImage, options: &ImageOptions, path: &Path) -> Result
 /// # Errors
 /// The I/O error, or see [`decode`] and [`to_map`].
 pub fn load_with(path: &Path, options: &ImageOptions) -> Result<GridMap, MapError> {
-    let bytes = std::fs::read(path).map_err(|source| MapError::Io { path: path.to_path_buf(), source })?;
+    let bytes = std::fs::read(path).map_err(|source| MapError::Io { path: path.to_path_buf(), error: source })?;
     to_map(&decode(&bytes, path)?, options, path)
 }
 

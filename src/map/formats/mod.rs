@@ -90,7 +90,7 @@ pub fn load(path: &Path) -> Result<GridMap, MapError> {
 }
 
 fn read_text(path: &Path) -> Result<String, MapError> {
-    let bytes = std::fs::read(path).map_err(|source| MapError::Io { path: path.to_path_buf(), source })?;
+    let bytes = std::fs::read(path).map_err(|source| MapError::Io { path: path.to_path_buf(), error: source })?;
     String::from_utf8(bytes).map_err(|e| {
         let off = e.utf8_error().valid_up_to();
         let line = 1 + e.as_bytes()[..off].iter().filter(|&&b| b == b'\n').count();
@@ -183,6 +183,7 @@ pub fn coarsen(map: &GridMap, cell_cm: f64) -> Result<GridMap, MapError> {
     out.set_start(scale(map.start()));
     out.set_target(scale(map.target()));
     out.set_robot_radius(map.robot_radius() / k as f64)?;
+    out.set_moves(map.moves());
     Ok(out)
 }
 
@@ -215,7 +216,7 @@ pub fn save(map: &GridMap, path: &Path) -> Result<(), MapError> {
 /// # Errors
 /// The I/O error, naming the file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), MapError> {
-    let io = |source| MapError::Io { path: path.to_path_buf(), source };
+    let io = |source| MapError::Io { path: path.to_path_buf(), error: source };
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),

@@ -8,6 +8,7 @@
 //!   "width": 4, "height": 2,
 //!   "cell_size_cm": 4.0,
 //!   "robot_radius": 0.0,
+//!   "moves": "8",
 //!   "start": [0, 0],
 //!   "target": [3, 1],
 //!   "rows": [
@@ -17,13 +18,15 @@
 //! }
 //! ```
 //! `.` is a free cell and `@` an obstacle. Cells are `[x, y]`, x the column, y the row, 0-based
-//! from the top-left corner.
+//! from the top-left corner. `moves` is the movement rule ([`crate::map::Moves`]: `"8"`,
+//! `"8-corner"` or `"4"`); a file without it has the default `"8"`, so files written before the
+//! field existed load unchanged.
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::map::{GridMap, MapError};
+use crate::map::{GridMap, MapError, Moves};
 
 /// The `format` tag of a native map file.
 pub const FORMAT_TAG: &str = "acotc-map";
@@ -40,6 +43,8 @@ struct File {
     height: usize,
     cell_size_cm: f64,
     robot_radius: f64,
+    #[serde(default)]
+    moves: Moves,
     start: [i32; 2],
     target: [i32; 2],
     rows: Vec<String>,
@@ -58,6 +63,7 @@ pub fn to_string(map: &GridMap) -> String {
         height: map.height(),
         cell_size_cm: map.cell_size_cm(),
         robot_radius: map.robot_radius(),
+        moves: map.moves(),
         start: [map.start().0, map.start().1],
         target: [map.target().0, map.target().1],
         rows,
@@ -132,6 +138,7 @@ pub fn parse(text: &str, path: &Path) -> Result<GridMap, MapError> {
     let robot_radius = exact_number(text, "robot_radius", file.robot_radius);
     map.set_cell_size_cm(cell_size_cm).map_err(|e| at("cell_size_cm", e))?;
     map.set_robot_radius(robot_radius).map_err(|e| at("robot_radius", e))?;
+    map.set_moves(file.moves);
     for (key, c) in [("start", file.start), ("target", file.target)] {
         map.check_on_map(key, (c[0], c[1])).map_err(|e| at(key, e))?;
     }
@@ -170,10 +177,26 @@ mod tests {
         m.set_robot_radius(1.25).expect("valid");
         m.set_start((0, 0));
         m.set_target((4, 3));
+        for rule in Moves::ALL {
+            m.set_moves(rule);
+            let text = to_string(&m);
+            assert!(text.contains(&format!("\"moves\": \"{rule}\"")), "{text}");
+            let back = parse(&text, Path::new("x.json")).expect("parses");
+            assert_eq!(back, m);
+            assert_eq!(to_string(&back), text);
+        }
+    }
+
+    #[test]
+    fn a_file_without_moves_is_8_connected_and_a_bad_rule_is_named() {
+        let m = GridMap::new(3, 2).expect("size").with_moves(Moves::Four);
         let text = to_string(&m);
-        let back = parse(&text, Path::new("x.json")).expect("parses");
-        assert_eq!(back, m);
-        assert_eq!(to_string(&back), text);
+        let old = text.replacen("  \"moves\": \"4\",\n", "", 1);
+        assert!(!old.contains("moves"), "{old}");
+        assert_eq!(parse(&old, Path::new("old.json")).expect("parses").moves(), Moves::Eight);
+        let bad = text.replacen("\"moves\": \"4\"", "\"moves\": \"6\"", 1);
+        let e = parse(&bad, Path::new("bad.json")).expect_err("bad rule").to_string();
+        assert!(e.contains("bad.json, line") && e.contains("unknown variant `6`") && e.contains("8-corner"), "{e}");
     }
 
     #[test]

@@ -167,7 +167,7 @@ pub fn decode(bytes: &[u8], path: &Path) -> Result<Gray, MapError> {
 /// # Errors
 /// The I/O error or the decoding error, naming the file.
 pub fn read(path: &Path) -> Result<Gray, MapError> {
-    let bytes = std::fs::read(path).map_err(|source| MapError::Io { path: path.to_path_buf(), source })?;
+    let bytes = std::fs::read(path).map_err(|source| MapError::Io { path: path.to_path_buf(), error: source })?;
     decode(&bytes, path)
 }
 

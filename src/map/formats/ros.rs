@@ -386,7 +386,7 @@ fn occupancy_of_image(meta: &RosMeta, file: &Path, bytes: &[u8]) -> Result<(usiz
 /// [`MapError::Parse`] naming the YAML (and its line) or the image (and its line or byte offset):
 /// see [`parse_yaml`], [`pgm::decode`]; a missing image is named with the YAML's `image` line.
 pub fn load_with(path: &Path, options: &RosOptions) -> Result<RosMap, MapError> {
-    let bytes = std::fs::read(path).map_err(|source| MapError::Io { path: path.to_path_buf(), source })?;
+    let bytes = std::fs::read(path).map_err(|source| MapError::Io { path: path.to_path_buf(), error: source })?;
     let text = String::from_utf8(bytes).map_err(|e| {
         let off = e.utf8_error().valid_up_to();
         let line = 1 + e.as_bytes()[..off].iter().filter(|&&b| b == b'\n').count();

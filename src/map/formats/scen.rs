@@ -68,7 +68,8 @@ pub fn parse(text: &str, path: &Path) -> Result<Vec<Scenario>, MapError> {
 /// # Errors
 /// The I/O error or the parse error, naming the file.
 pub fn load(path: &Path) -> Result<Vec<Scenario>, MapError> {
-    let text = std::fs::read_to_string(path).map_err(|source| MapError::Io { path: path.to_path_buf(), source })?;
+    let text =
+        std::fs::read_to_string(path).map_err(|source| MapError::Io { path: path.to_path_buf(), error: source })?;
     parse(&text, path)
 }
 
