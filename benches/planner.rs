@@ -12,7 +12,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 
 fn paper_experiments(c: &mut Criterion) {
     let maps = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps");
-    for (preset, file, _) in acotc::bench::cases() {
+    for (preset, file, _) in acotc::paper_timing::cases() {
         let map = formats::load(&maps.join(file)).expect("shipped map loads");
         let cs = CSpace::new(&map);
         let mut group = c.benchmark_group(format!("{}_{}", preset.name(), file.trim_end_matches(".json")));

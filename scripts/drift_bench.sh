@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Mode II under drift (issue 10), the table of docs/BENCHMARKS.md: `acotc navigate` with the
+# Mode II under drift, the table of docs/BENCHMARKS.md: `acotc navigate` with the
 # simulated Boe-Bot on a world with hidden obstacles, over SEEDS seeds per noise level.
 # Usage: scripts/drift_bench.sh [SEEDS] [MAP] [WORLD] [EXTRA NAVIGATE OPTIONS...]
 #   default: 20 seeds, maps/free50.json planned, maps/cluttered50.json driven (needs a release build);

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Experiment 4 (issue 10): `acotc exp4 --json` over SEEDS seeds at each noise level, and the figure
+# Experiment 4: `acotc exp4 --json` over SEEDS seeds at each noise level, and the figure
 # of seed 1. Usage: scripts/exp4_bench.sh [SEEDS] [OUT_DIR]   (needs a release build;
 # CARGO_TARGET_DIR honoured; default 10 seeds, figure to target/exp4/fig12a.png)
 set -u

@@ -59,7 +59,7 @@ rect(g, 42, 42, 49, 42)
 rect(g, 42, 42, 42, 49)
 save("unreachable50", g)
 
-# Mode II under drift (issue 10): worlds driven with free50 planned (every obstacle hidden).
+# Mode II under drift: worlds driven with free50 planned (every obstacle hidden).
 # Rooms: walls at x = 16, x = 33 and y = 25, doors two cells wide (rooms50_wide: three, so that a
 # robot of C-space radius 1.5 passes them on one cell).
 for name, door in [("rooms50", 2), ("rooms50_wide", 3)]:

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Route quality against the exact optimum (issue 9): every configuration on every map set, as a
+# Route quality against the exact optimum: every configuration on every map set, as a
 # Markdown table for docs/BENCHMARKS.md. Usage: scripts/quality_bench.sh [BIN] [CONFIG...]
 # CONFIG names: defaults large saco sacodm acs paper (default: all). Needs ../shared/benchmarks
 # (the Moving AI files) beside the checkout; the generated maps are in tests/data/traps.

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Automatic parameter choice over map families (issue 11): for each family (rooms, mazes) it
+# Automatic parameter choice over map families: for each family (rooms, mazes) it
 # generates maps (fixed seeds), tunes one parameter set on the training maps with `acotc tune`
 # (budget: the defaults' own mean time per query on those maps, measured first), then runs the
 # defaults and the tuned set with `acotc scen --params` on held-out maps of the same family, and
-# prints a Markdown table. docs/BENCHMARKS.md, "Automatic parameter choice (issue 11)".
+# prints a Markdown table. docs/BENCHMARKS.md, "Automatic parameter choice".
 #
 #   scripts/tune_bench.sh            # BIN=target/release/acotc TRIALS=40 QUERIES=30 JOBS=2
 #   ROOMS=96 MAZE=81 scripts/tune_bench.sh   # bigger maps of the same families (default 48 and 41)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The defaults on generated maps they were not tuned on (issue 9): the generators of
+# The defaults on generated maps they were not tuned on: the generators of
 # scripts/make_trap_maps.py with other seeds, 30 queries each, seed 99.
 # Usage: scripts/unseen_bench.sh [BIN] [OUT_DIR]
 set -euo pipefail

@@ -203,6 +203,49 @@ impl Comparison {
     pub fn pairs(&self, alpha: f64) -> Vec<PairTest> {
         pair_tests(&self.algorithms, alpha)
     }
+
+    /// Every run as CSV ([`CSV_COLUMNS`], `row` empty): the one export of `compare --csv` and of
+    /// the window's Experiments tab.
+    pub fn to_csv(&self) -> String {
+        let mut s = format!("{CSV_COLUMNS}\n");
+        for a in &self.algorithms {
+            csv_rows(&mut s, a, "", self.moves);
+        }
+        s
+    }
+}
+
+/// The columns of [`Comparison::to_csv`] and [`Ablation::to_csv`]: one line per run.
+pub const CSV_COLUMNS: &str = "algorithm,label,row,run,seed,length,cost,ratio,cost_ratio,elapsed_ms,epochs_run,\
+                               epochs_to_best,improvement,epochs_to_within_1pct,error,moves";
+
+/// Appends one CSV line per run of `a` ([`CSV_COLUMNS`]).
+fn csv_rows(s: &mut String, a: &AlgorithmResult, row: &str, moves: crate::map::Moves) {
+    use std::fmt::Write as _;
+    let f = |v: Option<f64>| v.map_or_else(String::new, |x| x.to_string());
+    let quoted = |t: &str| format!("\"{}\"", t.replace('"', "'"));
+    for r in &a.run_rows {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            a.algorithm,
+            quoted(&a.label),
+            if row.is_empty() { String::new() } else { quoted(row) },
+            r.index,
+            r.seed,
+            f(r.length),
+            f(r.cost),
+            f(r.ratio),
+            f(r.cost_ratio),
+            r.elapsed_ms,
+            r.epochs_run,
+            r.epochs_to_best,
+            f(r.learning.improvement),
+            r.learning.epochs_to_within_1pct.map_or_else(String::new, |e| e.to_string()),
+            r.error.as_deref().map_or_else(String::new, quoted),
+            moves.name()
+        );
+    }
 }
 
 /// Every pair of colonies (in the order given, `a` before `b`) tested on the length ratio and on
@@ -427,6 +470,17 @@ pub struct Ablation {
     /// The map's movement rule the runs followed.
     #[serde(default)]
     pub moves: crate::map::Moves,
+}
+
+impl Ablation {
+    /// Every run of every row as CSV ([`CSV_COLUMNS`], `row` the helper the row adds).
+    pub fn to_csv(&self) -> String {
+        let mut s = format!("{CSV_COLUMNS}\n");
+        for row in &self.ablation {
+            csv_rows(&mut s, &row.result, &row.row, self.moves);
+        }
+        s
+    }
 }
 
 /// Runs the ablation ladder ([`Params::ablation`]) of each of `options.algorithms`, its base

@@ -1,7 +1,7 @@
 //! acotc: the ACO Test Center core library.
 //!
 //! - [`map`]: grid maps, the robot's configuration space, map file formats.
-//! - [`aco`]: the SACO / SACOdm ant colony planner.
+//! - [`aco`]: the ant colony planner: SACO, SACOdm, MMAS and ACS, their helpers and pure settings.
 //! - [`fuzzy`]: Mamdani fuzzy inference, the Simple Tuning Algorithm, the paper's route-cost FIS.
 //! - [`baseline`]: the exact optimal route under the same rules, for comparison.
 //! - [`pareto`]: the exact Pareto front of (length, effort), the best fuzzy cost and a bound below every route.
@@ -14,13 +14,18 @@
 //! - [`plot`]: PNG figures (maps with routes, line charts, heat maps) for the CLI.
 //! - [`stats`]: Mann–Whitney U, Vargha–Delaney A₁₂, Holm's correction, bootstrap intervals (no I/O).
 //! - [`robot`]: Mode II: robot link protocol, transports, simulated Boe-Bot, navigator with replanning.
+//! - [`experiment`]: seeded batches of runs, their statistics and the references beside them.
+//! - [`paper_timing`]: the paper's experiments timed beside the optimal planner (`acotc bench`).
+//!
+//! The front ends are modules too, public for the binary and the tests but not an API for crate
+//! users (they change with the window and the command line): [`app`] (the egui window, Mode I and
+//! Mode II) and [`cli`] (the `acotc` subcommands). Both are thin shells over the modules above.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod aco;
 pub mod app;
 pub mod baseline;
-pub mod bench;
 pub mod cli;
 pub mod compare;
 pub mod error;
@@ -28,6 +33,7 @@ pub mod experiment;
 pub mod fuzzy;
 pub mod map;
 pub mod ompl;
+pub mod paper_timing;
 pub mod params_file;
 pub mod pareto;
 pub mod plot;

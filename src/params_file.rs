@@ -1,4 +1,4 @@
-//! The parameter file (issue 11): a colony's [`Params`] as JSON, with a format version and where
+//! The parameter file: a colony's [`Params`] as JSON, with a format version and where
 //! the values came from. `acotc tune --out FILE` writes one; `run`, `experiment`, `scen`,
 //! `compare`, `navigate` (`--params FILE`) and the window (File → Load parameters) read it.
 //!

@@ -1,8 +1,8 @@
-//! Parallel batches (issue 9): the same results for any number of jobs, shards that merge to the
+//! Parallel batches: the same results for any number of jobs, shards that merge to the
 //! whole, runs in index order and a cancel that keeps the finished runs.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use acotc::aco::{Params, Preset};
@@ -10,9 +10,8 @@ use acotc::experiment::{self, RunSummary};
 use acotc::map::GridMap;
 use serde_json::Value;
 
-fn acotc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_acotc")).args(args).output().expect("the binary runs")
-}
+mod common;
+use common::acotc;
 
 fn data(rel: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(rel).to_string_lossy().into_owned()

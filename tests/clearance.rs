@@ -1,4 +1,4 @@
-//! The clearance layer (issue 10): a cost that decays with the distance to the nearest obstacle,
+//! The clearance layer: a cost that decays with the distance to the nearest obstacle,
 //! and its weight `clearance` in the colony parameters (0 = as before).
 
 use acotc::aco::{self, Params};

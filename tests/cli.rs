@@ -1,13 +1,12 @@
 //! The real binary on every shipped map: exit codes, JSON fields, error messages.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::Value;
 
-fn acotc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_acotc")).args(args).output().expect("the binary runs")
-}
+mod common;
+use common::acotc;
 
 fn root(rel: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel).to_string_lossy().into_owned()
@@ -177,6 +176,54 @@ fn start_on_an_obstacle_means_no_route() {
     let out = acotc(&["run", &root("maps/cluttered50.json"), "--start", "9,10"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(stderr(&out).contains("start (9,10) is blocked: it is an obstacle"), "{}", stderr(&out));
+}
+
+#[test]
+fn a_blocked_default_end_is_named_as_a_default_with_the_option_that_moves_it() {
+    // A Moving AI map holds no start or target; (30,30) is the default target of a 32 × 32 map
+    // and a wall cell of this one.
+    let maze = root("tests/data/maze-32-32-2.map");
+    let out = acotc(&["run", &maze]);
+    assert_eq!(out.status.code(), Some(1));
+    let e = stderr(&out);
+    assert!(e.contains("target (30,30) is blocked"), "{e}");
+    assert!(e.contains("holds no target") && e.contains("default target") && e.contains("--target X,Y"), "{e}");
+    // A target the user gave is not a default, whatever the cell.
+    let out = acotc(&["run", &maze, "--start", "15,2", "--target", "0,0"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(!stderr(&out).contains("default"), "{}", stderr(&out));
+    // The native JSON holds its ends: its start on an obstacle is the file's, not a default.
+    let out = acotc(&["run", &root("maps/cluttered50.json"), "--start", "9,10"]);
+    assert!(!stderr(&out).contains("default"), "{}", stderr(&out));
+    let help = String::from_utf8_lossy(&acotc(&["run", "--help"]).stdout).into_owned();
+    assert!(help.contains("starts at (2,2)"), "{help}");
+}
+
+#[test]
+fn epochs_are_numbered_from_one_in_the_text_and_the_json() {
+    let map = root("maps/cluttered50.json");
+    let text = String::from_utf8_lossy(&acotc(&["run", &map, "--seed", "4"]).stdout).into_owned();
+    let v = json(&acotc(&["run", &map, "--seed", "4", "--json"]));
+    let best = v["best_epoch"].as_u64().expect("best_epoch");
+    assert!(best >= 1 && best <= v["epochs_run"].as_u64().expect("epochs_run"), "{v}");
+    assert!(text.contains(&format!("best in epoch {best},")), "{text}");
+}
+
+#[test]
+fn the_stop_text_names_the_convergence_rule_that_ended_the_run() {
+    let map = root("maps/free50.json");
+    let stop = |rule: &str| {
+        let out = acotc(&["run", &map, "--preset", "exp2", "--epochs", "60", "--convergence", rule, "--json"]);
+        json(&out)["stop"].as_str().expect("stop").to_string()
+    };
+    assert_eq!(stop("same-route"), "same_route");
+    let text = |rule: &str| {
+        let out = acotc(&["run", &map, "--preset", "exp2", "--epochs", "60", "--convergence", rule]);
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    assert!(text("same-route").contains("stopped: all ants of the epoch followed the same route"));
+    let p = text("pheromone");
+    assert!(!p.contains("same route)") && !p.contains("followed the same route"), "{p}");
 }
 
 #[test]

@@ -1,16 +1,14 @@
 //! `acotc compare` and the core `compare` API: algorithms side by side on one map.
 
 use std::path::Path;
-use std::process::{Command, Output};
 
 use acotc::aco::{Algorithm, Params, Preset};
 use acotc::compare::{self, CompareOptions, CompareRun};
 use acotc::map::GridMap;
 use serde_json::Value;
 
-fn acotc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_acotc")).args(args).output().expect("the binary runs")
-}
+mod common;
+use common::acotc;
 
 fn maze() -> String {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/maze-32-32-2.map").to_string_lossy().into_owned()

@@ -1,18 +1,14 @@
 //! `acotc cost MAP ROUTE`: any route checked against the map and scored as `run` scores its own,
 //! through the real binary.
 
-#[allow(dead_code, reason = "only the binary's path is used here")]
 mod common;
+use common::acotc;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 use serde_json::Value;
-
-fn acotc(args: &[&str]) -> Output {
-    Command::new(common::EXE).current_dir(env!("CARGO_MANIFEST_DIR")).args(args).output().expect("the binary runs")
-}
 
 fn json(out: &Output) -> Value {
     assert!(out.status.success(), "exit {:?}: {}", out.status.code(), String::from_utf8_lossy(&out.stderr));

@@ -1,4 +1,4 @@
-//! The drivable path (issue 10): grid routes on the shipped maps shortened to line-of-sight
+//! The drivable path: grid routes on the shipped maps shortened to line-of-sight
 //! segments, every segment clear of the C-space border, the ends kept, never longer.
 
 use acotc::map::drive::{self, GRID_MARGIN};

@@ -1,4 +1,4 @@
-//! Experiment 4 (issue 10): an obstacle appears on the route while the simulated Boe-Bot follows
+//! Experiment 4: an obstacle appears on the route while the simulated Boe-Bot follows
 //! it; the robot reports it, the colony replans from the robot's position, the robot arrives
 //! without touching anything. Once through the library, once through the binary with its figure.
 

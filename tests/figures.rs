@@ -1,14 +1,10 @@
 //! `acotc figures DIR` and the `acotc::plot` drawing API.
 
-use std::path::Path;
-use std::process::{Command, Output};
-
 use acotc::map::GridMap;
 use acotc::plot::{self, LegendAt, LineChart, MapView, Marker, Polyline, Series};
 
-fn acotc(args: &[&std::ffi::OsStr]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_acotc")).args(args).output().expect("the binary runs")
-}
+mod common;
+use common::acotc;
 
 /// Width and height from a PNG's IHDR chunk, after checking the signature.
 fn png_size(bytes: &[u8]) -> (u32, u32) {
@@ -147,5 +143,4 @@ fn a_chart_without_points_is_an_error_not_a_panic() {
     let tiny = GridMap::new(50, 50).unwrap();
     let view = MapView::new("too small", &tiny);
     assert!(plot::render_png((60, 40), |a| plot::draw_map(a, &view)).is_err());
-    assert!(Path::new(env!("CARGO_BIN_EXE_acotc")).exists());
 }

@@ -1,8 +1,8 @@
 //! Public-API tests of `acotc::fuzzy`: invariants checked with proptest.
 
 use acotc::fuzzy::{
-    Fis, FuzzyError, Mf, PathCost, Rule, Term, Variable, effort, paper_fis, r, route_length, sample_variable,
-    straight_line, surface, tune,
+    Fis, FuzzyError, Mf, PathCost, Rule, Term, Variable, effort, paper_fis, r, reshape, route_length, sample_variable,
+    straight_line, surface,
 };
 use proptest::prelude::*;
 
@@ -65,7 +65,7 @@ proptest! {
     #[test]
     fn fis_output_in_universe(e in any_x(), d in any_x(), k in 0.0..=1.0_f64) {
         let base = paper_fis();
-        let tuned = tune(&base, k);
+        let tuned = reshape(&base, k);
         for f in [&base, &tuned] {
             let (lo, hi) = f.output().range;
             let y = f.evaluate(&[e, d]);
@@ -76,7 +76,7 @@ proptest! {
     #[test]
     fn tuned_mfs_stay_valid_and_in_order(k in -1.0..2.0_f64) {
         let base = paper_fis();
-        let tuned = tune(&base, k);
+        let tuned = reshape(&base, k);
         prop_assert_eq!(tuned.output(), base.output());
         for (a, b) in base.inputs().iter().zip(tuned.inputs()) {
             prop_assert_eq!(a.range, b.range);
@@ -121,7 +121,7 @@ proptest! {
 #[test]
 fn k_half_is_identity_through_public_api() {
     let base = paper_fis();
-    assert_eq!(tune(&base, 0.5), base);
+    assert_eq!(reshape(&base, 0.5), base);
     assert_eq!(r(0.5), 1.0);
     assert!((r(0.75) - 1.836_718_75).abs() < 1e-12);
     assert_eq!(r(1.0), 3.0);

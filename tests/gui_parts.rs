@@ -4,7 +4,7 @@
 use std::time::Duration;
 
 use acotc::aco::{Algorithm, Preset};
-use acotc::app::{App, BatchCommand, EditCommand, FileCommand, Layer, PlanCommand, Tab, ViewCommand};
+use acotc::app::{App, BatchCommand, Command, EditCommand, FileCommand, Layer, PlanCommand, Tab, ViewCommand};
 use egui::{Key, Modifiers};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -173,4 +173,60 @@ fn a_fresh_window_runs_the_recommended_colony_and_the_button_restores_it() {
     h.run_ok();
     // Exp. 1 chose SACO: its recommended settings now.
     assert_eq!(h.state().state().params, acotc::aco::Params::recommended(Algorithm::Saco));
+}
+
+#[test]
+fn the_pure_toggle_switches_to_the_ants_alone_and_back_and_the_label_follows() {
+    use acotc::aco::Params;
+    let mut h = harness(Vec::new());
+    h.run_ok();
+    let hybrid = "MMAS + corridor search + relinking + backward ants";
+    assert!(h.query_by_label(hybrid).is_some(), "the recommended colony is named as a hybrid");
+    h.get_by_label("Pure colony (ants alone)").click();
+    h.run_ok();
+    assert_eq!(h.state().state().params, Params::pure(Algorithm::Mmas));
+    assert!(h.query_by_label("MMAS (pure)").is_some() && h.query_by_label(hybrid).is_none());
+    // A run names its colony in the Result panel.
+    h.get_by_label("Run").click();
+    h.step();
+    wait_until(&mut h, Duration::from_secs(60), |a| {
+        a.planning().outcome().is_some() || a.planning().run().error.is_some()
+    });
+    assert!(h.query_by_label("Colony: MMAS (pure)").is_some());
+    assert!(h.query_by_label("Helper calls: 0 region searches, 0 route rewrites").is_some());
+    // Back to the recommended settings; a helper switched on by hand also ends "pure".
+    h.get_by_label("Pure colony (ants alone)").click();
+    h.run_ok();
+    assert_eq!(h.state().state().params, Params::recommended(Algorithm::Mmas));
+    h.get_by_label("Pure colony (ants alone)").click();
+    h.run_ok();
+    h.state_mut().state_mut().params.bidirectional = true;
+    h.run_ok();
+    assert!(!h.state().state().params.is_pure());
+    assert!(h.query_by_label("MMAS + backward ants").is_some());
+}
+
+#[test]
+fn file_export_animation_writes_the_last_run_as_a_gif() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let gif_path = dir.path().join("run.gif");
+    let mut h = harness(vec![PlanCommand::Preset(Preset::Exp3c).into()]);
+    h.run_ok();
+    assert!(h.state().planning().animation().is_none(), "no run yet: nothing to export");
+    h.state_mut().apply(Command::File(FileCommand::ExportAnimation(gif_path.clone())));
+    assert!(h.state().status().is_error(), "{:?}", h.state().status().message());
+    h.state_mut().apply(PlanCommand::Run.into());
+    h.step();
+    wait_until(&mut h, Duration::from_secs(120), |a| !a.planning().is_running());
+    let epochs = h.state().planning().outcome().expect("a route").result.epochs_run;
+    assert_eq!(h.state().planning().animation().expect("frames").frame_count(), epochs.min(120));
+    h.state_mut().apply(Command::File(FileCommand::ExportAnimation(gif_path.clone())));
+    wait_until(&mut h, Duration::from_secs(120), |a| a.status().message().is_some_and(|m| m.starts_with("exported")));
+    let bytes = std::fs::read(&gif_path).expect("gif written");
+    let mut decoder = gif::DecodeOptions::new().read_info(bytes.as_slice()).expect("a GIF");
+    let mut frames = 0;
+    while decoder.read_next_frame().expect("decodes").is_some() {
+        frames += 1;
+    }
+    assert_eq!(frames, epochs.min(120));
 }

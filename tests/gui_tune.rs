@@ -1,4 +1,4 @@
-//! The Tune window and File → Load / Save parameters (issue 11), driven through egui_kittest.
+//! The Tune window and File → Load / Save parameters, driven through egui_kittest.
 
 use std::time::Duration;
 

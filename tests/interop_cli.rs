@@ -1,14 +1,13 @@
 //! `acotc convert` and `acotc scen`, run as the real binary in a temporary folder.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+
+mod common;
+use common::acotc_in;
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name)
-}
-
-fn acotc(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_acotc")).args(args).current_dir(dir).output().expect("the binary runs")
 }
 
 fn json(o: &Output) -> serde_json::Value {
@@ -24,7 +23,7 @@ fn s(p: &Path) -> &str {
 #[test]
 fn convert_ros_test_map_to_moving_ai() {
     let dir = tempfile::tempdir().expect("tmp");
-    let o = acotc(&["convert", s(&data("ros/testmap.yaml")), "out.map"], dir.path());
+    let o = acotc_in(&["convert", s(&data("ros/testmap.yaml")), "out.map"], dir.path());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(dir.path().join("out.map")).expect("written");
     let rows: Vec<&str> = text.lines().skip(4).collect();
@@ -43,17 +42,17 @@ fn convert_ros_test_map_to_moving_ai() {
 fn convert_radius_cm_and_formats() {
     let dir = tempfile::tempdir().expect("tmp");
     // 10 cm cells: a 25 cm robot is 2.5 cells.
-    let o = acotc(&["convert", s(&data("ros/testmap.yaml")), "t.json", "--radius-cm", "25"], dir.path());
+    let o = acotc_in(&["convert", s(&data("ros/testmap.yaml")), "t.json", "--radius-cm", "25"], dir.path());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("t.json")).expect("written")).expect("json");
     assert_eq!(v["robot_radius"], 2.5);
     assert_eq!(v["cell_size_cm"], 10.0);
     // native → ROS → native keeps everything but the name.
-    let o = acotc(&["convert", "t.json", "t.yaml"], dir.path());
+    let o = acotc_in(&["convert", "t.json", "t.yaml"], dir.path());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(dir.path().join("t.pgm").is_file());
-    let o = acotc(&["convert", "t.yaml", "u.json"], dir.path());
+    let o = acotc_in(&["convert", "t.yaml", "u.json"], dir.path());
     assert!(o.status.success());
     let u: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("u.json")).expect("written")).expect("json");
@@ -61,12 +60,12 @@ fn convert_radius_cm_and_formats() {
         assert_eq!(u[k], v[k], "{k}");
     }
     // ROS → ROS keeps the origin.
-    let o = acotc(&["convert", s(&data("ros/testmap.yaml")), "copy.yaml"], dir.path());
+    let o = acotc_in(&["convert", s(&data("ros/testmap.yaml")), "copy.yaml"], dir.path());
     assert!(o.status.success());
     let y = std::fs::read_to_string(dir.path().join("copy.yaml")).expect("written");
     assert!(y.contains("origin: [2.0, 3.0, 1.0]"), "{y}");
     // Downscaling the Willow map to 20 cm cells; unknown free.
-    let o = acotc(
+    let o = acotc_in(
         &["convert", s(&data("ros/willow-2010-02-18-0.10.yaml")), "w.map", "--cell-cm", "20", "--unknown", "free"],
         dir.path(),
     );
@@ -79,13 +78,13 @@ fn convert_radius_cm_and_formats() {
 fn convert_errors_exit_2() {
     let dir = tempfile::tempdir().expect("tmp");
     std::fs::write(dir.path().join("bad.yaml"), "image: missing.pgm\nresolution: 0.05\n").expect("write");
-    let o = acotc(&["convert", "bad.yaml", "x.map"], dir.path());
+    let o = acotc_in(&["convert", "bad.yaml", "x.map"], dir.path());
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("bad.yaml, line 1: image") && err.contains("missing.pgm"), "{err}");
     assert!(!err.contains("panicked"));
     assert!(!dir.path().join("x.map").exists(), "no half-written output");
-    let o = acotc(&["convert", "bad.yaml", "x.bmp"], dir.path());
+    let o = acotc_in(&["convert", "bad.yaml", "x.bmp"], dir.path());
     assert_eq!(o.status.code(), Some(2));
 }
 
@@ -93,7 +92,7 @@ fn convert_errors_exit_2() {
 fn scen_optimal_reproduces_the_file() {
     let dir = tempfile::tempdir().expect("tmp");
     // The map is found from the scenario's folder by the name it gives.
-    let o = acotc(&["scen", s(&data("maze-32-32-2-random-1.scen")), "--json", "--quiet"], dir.path());
+    let o = acotc_in(&["scen", s(&data("maze-32-32-2-random-1.scen")), "--json", "--quiet"], dir.path());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v = json(&o);
     assert_eq!(v["scenarios"], 333);
@@ -111,7 +110,7 @@ fn scen_optimal_reproduces_the_file() {
     std::fs::create_dir_all(root.join("scenarios/dao")).expect("mkdir");
     std::fs::copy(data("arena.map"), root.join("maps/dao/arena.map")).expect("copy");
     std::fs::copy(data("arena.map.scen"), root.join("scenarios/dao/arena.map.scen")).expect("copy");
-    let o = acotc(&["scen", "bench/scenarios/dao/arena.map.scen", "--json", "--limit", "40"], dir.path());
+    let o = acotc_in(&["scen", "bench/scenarios/dao/arena.map.scen", "--json", "--limit", "40"], dir.path());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!((json(&o)["scenarios"].clone(), json(&o)["mismatches"].clone()), (40.into(), 0.into()));
 }
@@ -120,7 +119,8 @@ fn scen_optimal_reproduces_the_file() {
 fn scen_aco_reports_ratios() {
     let dir = tempfile::tempdir().expect("tmp");
     let scen = data("empty-8-8-random-1.scen");
-    let o = acotc(&["scen", s(&scen), "--algo", "sacodm", "--preset", "exp2", "--limit", "10", "--json"], dir.path());
+    let o =
+        acotc_in(&["scen", s(&scen), "--algo", "sacodm", "--preset", "exp2", "--limit", "10", "--json"], dir.path());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v = json(&o);
     assert_eq!(v["algorithm"], "sacodm");
@@ -144,16 +144,16 @@ fn scen_aco_reports_ratios() {
 fn scen_errors() {
     let dir = tempfile::tempdir().expect("tmp");
     std::fs::copy(data("empty-8-8-random-1.scen"), dir.path().join("lonely.scen")).expect("copy");
-    let o = acotc(&["scen", "lonely.scen"], dir.path());
+    let o = acotc_in(&["scen", "lonely.scen"], dir.path());
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("cannot find the map 'empty-8-8.map'") && err.contains("--map"), "{err}");
     // The wrong map for the scenarios.
-    let o = acotc(&["scen", "lonely.scen", "--map", s(&data("maze-32-32-2.map"))], dir.path());
+    let o = acotc_in(&["scen", "lonely.scen", "--map", s(&data("maze-32-32-2.map"))], dir.path());
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("is for a 8 × 8 map"));
     std::fs::write(dir.path().join("bad.scen"), "version 1\n0\tm.map\t8\t8\t1\n").expect("write");
-    let o = acotc(&["scen", "bad.scen", "--map", s(&data("empty-8-8.map"))], dir.path());
+    let o = acotc_in(&["scen", "bad.scen", "--map", s(&data("empty-8-8.map"))], dir.path());
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("bad.scen, line 2: expected 9 fields"));
 }

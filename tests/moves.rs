@@ -5,7 +5,7 @@
 
 use std::collections::BinaryHeap;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 use acotc::aco::{self, Params, PlanError};
 use acotc::baseline;
@@ -13,6 +13,9 @@ use acotc::experiment::rng;
 use acotc::map::{CSpace, Cell, GridMap, Moves, formats};
 use proptest::prelude::*;
 use serde_json::Value;
+
+mod common;
+use common::acotc;
 
 const SQRT2: f64 = std::f64::consts::SQRT_2;
 
@@ -273,14 +276,6 @@ fn the_map_file_stores_the_rule() {
     let free = formats::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/free50.json")).expect("map");
     assert_eq!(free.moves(), Moves::Eight);
     let _ = std::fs::remove_dir_all(&dir);
-}
-
-fn acotc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_acotc"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
 }
 
 fn json(out: &Output) -> Value {

@@ -3,14 +3,12 @@
 
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::process::{Command, Output};
 
 use acotc::ompl::{self, Kind, Log, Planner, Property};
 use rusqlite::Connection;
 
-fn acotc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_acotc")).args(args).output().expect("the binary runs")
-}
+mod common;
+use common::acotc;
 
 fn root(rel: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel).display().to_string()

@@ -1,15 +1,13 @@
-//! The parameter file (issue 11): round trip, strict reading (unknown fields and bad values name
+//! The parameter file: round trip, strict reading (unknown fields and bad values name
 //! the file and the field), and `--params FILE` on the commands that plan.
 
 use std::path::Path;
-use std::process::{Command, Output};
 
 use acotc::aco::{Algorithm, Params};
 use acotc::params_file::{ParamsFile, Provenance, SplitFigures};
 
-fn acotc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_acotc")).args(args).output().expect("the binary runs")
-}
+mod common;
+use common::acotc;
 
 fn tuned() -> Params {
     Params {

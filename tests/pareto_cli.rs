@@ -1,11 +1,11 @@
 //! `acotc pareto`, `optimal --objective fuzzy` and the best cost beside the colony's routes in
 //! `run`, `experiment`, `compare` and `scen`, through the real binary.
 
-#[allow(dead_code, reason = "only the binary's path is used here")]
 mod common;
+use common::acotc;
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 use acotc::fuzzy::{self, PathCost};
 use acotc::map::{self, GridMap};
@@ -13,10 +13,6 @@ use serde_json::Value;
 
 const MAZE: &str = "tests/data/maze-32-32-2.map";
 const ENDS: [&str; 4] = ["--start", "15,2", "--target", "1,27"];
-
-fn acotc(args: &[&str]) -> Output {
-    Command::new(common::EXE).current_dir(env!("CARGO_MANIFEST_DIR")).args(args).output().expect("the binary runs")
-}
 
 /// `acotc SUB MAZE --start 15,2 --target 1,27 ARGS…`.
 fn on_maze(sub: &str, args: &[&str]) -> Output {
@@ -269,7 +265,11 @@ fn experiment_and_compare_carry_cost_ratios() {
         assert!(f(&a["mean_cost_ratio"]) >= floor - 1e-9 && f(&a["worst_cost_ratio"]) >= f(&a["mean_cost_ratio"]));
         assert!(a["run_rows"].as_array().expect("rows").iter().all(|r| r["cost_ratio"].is_number()));
     }
-    assert!(std::fs::read_to_string(&csv).expect("csv").starts_with("algorithm,seed,length,cost,ratio,cost_ratio,"));
+    assert!(
+        std::fs::read_to_string(&csv)
+            .expect("csv")
+            .starts_with("algorithm,label,row,run,seed,length,cost,ratio,cost_ratio,")
+    );
     let out = on_maze("compare", &["--algos", "saco", "--runs", "1", "--quiet"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("mean cost"));
     // Without the reference, the ratios are left out.

@@ -164,7 +164,8 @@ fn stop_criteria() {
     let mut p = Preset::Exp2.params();
     p.epochs = 50;
     let r = aco::run(&map, &p, &mut rng(3), &mut ()).expect("route");
-    assert_eq!(r.stop, aco::StopReason::Converged);
+    // The paper's presets stop on criterion c: all ants on one route.
+    assert_eq!(r.stop, aco::StopReason::SameRoute);
     p.stop_when_converged = false;
     p.acceptable_cost = Some(1e9);
     let r = aco::run(&map, &p, &mut rng(3), &mut ()).expect("route");

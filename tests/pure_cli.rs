@@ -8,7 +8,6 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
-#[allow(dead_code, reason = "only the binary's path is used here")]
 mod common;
 use common::EXE;
 

@@ -1,4 +1,4 @@
-//! Mode II on an imperfect robot (issue 10), end to end over a pseudo-terminal with the real
+//! Mode II on an imperfect robot, end to end over a pseudo-terminal with the real
 //! binaries: a drifting simulated Boe-Bot (`sim-robot --noise`) that reaches the target without
 //! touching anything, and Ctrl-C during `acotc navigate` that sends `STOP` before exiting 130.
 
@@ -84,7 +84,7 @@ fn a_drifting_robot_reaches_the_target() {
     assert!(log.iter().any(|l| l.contains("-> $") && l.contains(",OBST,")), "no obstacle reported");
 }
 
-/// Issue 10's target: no contact in any run (docs/BENCHMARKS.md, "Mode II under drift").
+/// The target: no contact in any run (docs/BENCHMARKS.md, "Mode II under drift").
 #[test]
 fn a_drifting_robot_never_touches_an_obstacle() {
     let (code, _, stderr, log) = drifting_run("1");

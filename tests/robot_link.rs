@@ -234,7 +234,8 @@ fn navigate_exit_codes_for_bad_input_and_a_missing_port() {
 #[test]
 fn ble_without_an_adapter_fails_fast_and_clearly() {
     let t0 = Instant::now();
-    let r = acotc::robot::ble::BleTransport::connect("BOEBOT");
+    // A name no robot in range has: the connection fails on every machine, with an adapter or not.
+    let r = acotc::robot::ble::BleTransport::connect("acotc-test-no-such-robot-7f3a");
     let took = t0.elapsed();
     match r {
         Err(LinkError::BleUnavailable(why)) => {
@@ -242,8 +243,11 @@ fn ble_without_an_adapter_fails_fast_and_clearly() {
             let msg = LinkError::BleUnavailable(why).to_string();
             assert!(msg.starts_with("Bluetooth LE unavailable: "), "{msg}");
         }
-        Err(e) => assert!(took < Duration::from_secs(25), "{e} after {took:?}"),
-        Ok(_) => {} // a machine with a BOEBOT in range
+        Err(e) => {
+            assert!(took < Duration::from_secs(25), "{e} after {took:?}");
+            assert!(e.to_string().contains("acotc-test-no-such-robot-7f3a"), "the message names the robot: {e}");
+        }
+        Ok(_) => panic!("connected to a robot that does not exist"),
     }
     let t0 = Instant::now();
     let _ = acotc::robot::ble::scan(Duration::from_millis(200));

@@ -4,29 +4,12 @@
 
 use std::path::Path;
 use std::process::{Command, Output};
-use std::time::{Duration, Instant};
+
+mod common;
+use common::acotc;
 
 fn root(rel: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel).to_string_lossy().into_owned()
-}
-
-/// Runs the binary; a generous hang guard (not a timing assertion) kills it after 60 s.
-fn acotc(args: &[&str]) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_acotc"))
-        .args(args)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .expect("the binary starts");
-    let t0 = Instant::now();
-    while child.try_wait().expect("wait").is_none() {
-        if t0.elapsed() > Duration::from_secs(60) {
-            let _ = child.kill();
-            panic!("acotc {args:?} hangs");
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    child.wait_with_output().expect("output")
 }
 
 fn stderr(o: &Output) -> String {
@@ -223,4 +206,13 @@ fn a_missing_map_file_is_named_once_with_its_reason_once() {
     assert_eq!(o.status.code(), Some(2), "{e}");
     assert!(e.contains("maps/free5O.json"), "names the file: {e}");
     assert_eq!(e.matches("os error").count(), 1, "the OS reason once: {e}");
+}
+
+#[test]
+fn compare_runs_are_bounded_like_experiment_runs() {
+    let args = ["compare", &root("maps/free50.json"), "--runs", "100000000"];
+    let o = acotc(&args);
+    no_panic(&args, &o);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--runs") && stderr(&o).contains("[1, 100000]"), "{}", stderr(&o));
 }

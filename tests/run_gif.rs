@@ -1,16 +1,11 @@
 //! `acotc run --gif`: the run as an animated GIF, decoded again with the `gif` crate.
 
-#[allow(dead_code, reason = "only the binary's path is used here")]
 mod common;
+use common::acotc;
 
 use std::path::Path;
-use std::process::{Command, Output};
 
 use serde_json::Value;
-
-fn acotc(args: &[&str]) -> Output {
-    Command::new(common::EXE).current_dir(env!("CARGO_MANIFEST_DIR")).args(args).output().expect("the binary runs")
-}
 
 fn run_json(args: &[&str]) -> Value {
     let out = acotc(args);

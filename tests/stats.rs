@@ -1,7 +1,6 @@
 //! The statistics behind `compare`'s pairs: Mann–Whitney U against SciPy, A₁₂ and Holm by hand,
 //! the bootstrap interval's properties, and `compare --json`'s fields.
 
-#[allow(dead_code, reason = "only the binary's path is used here")]
 mod common;
 
 use std::process::Command;

@@ -1,9 +1,8 @@
-//! `acotc tune` (issue 11): the held-out split, the search never choosing worse than the
+//! `acotc tune`: the held-out split, the search never choosing worse than the
 //! defaults on its training queries, repeatability, cancelling, and `scen --params` reporting
 //! the held-out figures `tune` printed.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use acotc::aco::Params;
@@ -12,12 +11,11 @@ use acotc::map::formats;
 use acotc::tune::space::{Dim, Kind};
 use acotc::tune::{self, Event, Query, QuerySet, TuneConfig};
 
+mod common;
+use common::acotc;
+
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name)
-}
-
-fn acotc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_acotc")).args(args).output().expect("the binary runs")
 }
 
 /// The first `n` queries of the maze scenario file.

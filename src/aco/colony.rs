@@ -54,6 +54,8 @@ pub struct Colony {
     /// `Params::clearance` × [`crate::map::ClearanceLayer::penalty`] per cell, row-major; empty
     /// when the weight is 0 (the paper), so nothing changes then.
     pub(super) clear: Vec<f64>,
+    /// What the helpers did in the current run (see [`super::HelperCalls`]).
+    pub(super) helper_calls: super::HelperCalls,
 }
 
 impl Colony {
@@ -88,6 +90,7 @@ impl Colony {
             scratch: super::local::Scratch::default(),
             components: None,
             clear: Vec::new(),
+            helper_calls: super::HelperCalls::default(),
         };
         colony.refresh_clearance();
         colony.refresh_tau_alpha();
@@ -299,6 +302,7 @@ impl Colony {
         let mut mmas = super::update::MmasState::default();
         // The ants' routes as walked (before any local search), for relinking.
         let mut walked: Vec<Vec<u32>> = vec![Vec::new(); p.ants];
+        self.helper_calls = super::HelperCalls::default();
         if p.relink {
             self.forget_routes();
         }
@@ -421,14 +425,14 @@ impl Colony {
                 // MMAS: re-initialise instead of stopping, unless the last restart found nothing better.
                 let improved = best.as_ref().is_some_and(|(_, _, e)| *e > mmas.restarted_at || restarts == 0);
                 if converged && !improved {
-                    stop = StopReason::Converged;
+                    stop = converged_stop(p.convergence);
                     break;
                 }
                 self.restart_mmas(&mmas);
                 mmas.restarted_at = epoch;
                 restarts += 1;
             } else if converged {
-                stop = StopReason::Converged;
+                stop = converged_stop(p.convergence);
                 break;
             }
         }
@@ -445,6 +449,7 @@ impl Colony {
                 total_steps,
                 escapes,
                 restarts,
+                helper_calls: self.helper_calls,
                 history,
             }),
             None if cancelled => Err(PlanError::Cancelled),
@@ -533,6 +538,14 @@ pub(super) fn weighted_step(clear: &[f64], a: usize, b: usize, len: f64) -> f64 
 /// The clearance term of one step, `len` × the mean clearance cost of its two cells (`clear`
 /// must not be empty).
 #[inline]
+/// The stop reason of a run that converged under `rule`.
+fn converged_stop(rule: Convergence) -> StopReason {
+    match rule {
+        Convergence::Pheromone => StopReason::Converged,
+        Convergence::SameRoute => StopReason::SameRoute,
+    }
+}
+
 fn clearance_part(clear: &[f64], a: usize, b: usize, len: f64) -> f64 {
     len * 0.5 * (clear[a] + clear[b])
 }

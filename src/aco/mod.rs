@@ -27,8 +27,10 @@ mod walk;
 
 pub use colony::{Colony, TAU_FLOOR};
 pub use params::{
-    Algorithm, CONVERGED_SHARE, Convergence, DETOUR_SIGMA, DistanceForm, MAX_ESCAPE_SCALE, MAX_LOCAL_SEARCH,
-    MIN_PATIENCE, Objective, Params, Preset,
+    ABLATION_SMOOTH_WINDOW, Algorithm, CONVERGED_SHARE, Convergence, DETOUR_SIGMA, DistanceForm, HELPER_NAMES,
+    MAX_ESCAPE_SCALE, MAX_LOCAL_SEARCH, MAX_PERSISTENCE, MAX_SMOOTH_WINDOW, MIN_PATIENCE, Objective, PURE_ACS_Q0,
+    PURE_ACS_TAU0, PURE_ANTS, PURE_BETA, PURE_EPOCHS, PURE_ESCAPE_SCALE, PURE_MMAS_RESTART, PURE_PERSISTENCE, Params,
+    Preset, RECOMMENDED_CORRIDOR, RECOMMENDED_PERSISTENCE,
 };
 
 use rand::Rng;
@@ -118,8 +120,13 @@ pub enum StopReason {
     MaxEpochs,
     /// A route cost less than the acceptable cost ε (criterion b).
     Acceptable,
-    /// All ants followed the same route (criterion c).
+    /// The pheromone converged ([`Convergence::Pheromone`]): every ant of the epoch followed the
+    /// best route so far and a fresh ant would repeat it with probability ≥ [`CONVERGED_SHARE`];
+    /// for MMAS, after a restart that found nothing better.
     Converged,
+    /// All ants of one epoch followed the same route ([`Convergence::SameRoute`], the paper's
+    /// criterion c); for MMAS, after a restart that found nothing better.
+    SameRoute,
     /// The best route did not improve for the patience ([`Params::patience`]; not in the paper).
     Stalled,
     /// The observer asked to stop.
@@ -134,7 +141,8 @@ impl StopReason {
         match self {
             StopReason::MaxEpochs => "the last epoch ran",
             StopReason::Acceptable => "a route cost less than ε",
-            StopReason::Converged => "the pheromone converged (all ants followed the same route)",
+            StopReason::Converged => "the pheromone converged (all ants on the best route, a new ant would repeat it)",
+            StopReason::SameRoute => "all ants of the epoch followed the same route",
             StopReason::Stalled => "the best route stopped improving (patience)",
             StopReason::Observer => "stopped by the caller",
             StopReason::Cancelled => "cancelled",
@@ -202,8 +210,22 @@ pub struct RunResult {
     /// MMAS pheromone re-initialisations (0 for the other algorithms).
     #[serde(default)]
     pub restarts: usize,
+    /// What the helpers (route rewrites and region searches, not the ants) did in this run; all
+    /// zero for a pure colony ([`Params::is_pure`]).
+    #[serde(default)]
+    pub helper_calls: HelperCalls,
     /// Every epoch.
     pub history: Vec<EpochRecord>,
+}
+
+/// How often a run called each kind of helper: the work done on routes after the ants walked them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct HelperCalls {
+    /// Exact searches over a region of the map: the corridor search's and the relinking's
+    /// shortest-route and best-cost searches.
+    pub region_searches: u64,
+    /// Passes of the octile shortcut or the equal-length straightening over a route.
+    pub route_rewrites: u64,
 }
 
 /// Plans on `map` from its start to its target with a fresh colony.

@@ -248,6 +248,7 @@ mod tests {
             algorithms: vec![Algorithm::Mmas, Algorithm::Acs],
             recommended: true,
             hybrid: true,
+            alpha: crate::compare::DEFAULT_ALPHA,
         };
         let mut s = BatchSession::default();
         s.start_compare(&ctx, &map, &Params::default(), &settings);
@@ -266,7 +267,7 @@ mod tests {
         s.export(&dir.join("c.csv")).expect("CSV export");
         let csv = std::fs::read_to_string(dir.join("c.csv")).expect("read back");
         assert_eq!(csv.lines().count(), 1 + 4, "a header and one line per run");
-        assert!(csv.lines().nth(1).is_some_and(|l| l.starts_with("mmas,0,3,")));
+        assert!(csv.lines().nth(1).is_some_and(|l| l.starts_with("mmas,") && l.contains(",,0,3,")), "{csv}");
         s.export(&dir.join("c.json")).expect("JSON export");
         let back: Comparison =
             serde_json::from_str(&std::fs::read_to_string(dir.join("c.json")).expect("read back")).expect("valid JSON");

@@ -3,10 +3,12 @@
 use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, Vec2, pos2, vec2};
 use serde::{Deserialize, Serialize};
 
-use super::commands::{Command, EditCommand};
-use super::editor::{Tool, brush_cells, line_cells};
+use super::commands::Tool;
+use super::commands::{Command, EditCommand, Layer};
+use super::editor::{brush_cells, line_cells};
 use super::navigate::NavCommand;
 use super::navigate::NavOverlay;
+use super::palette::*;
 use crate::aco::EpochRecord;
 use crate::map::{CSpace, Cell, GridMap};
 
@@ -47,27 +49,6 @@ impl Default for Layers {
             clearance: false,
         }
     }
-}
-
-/// One canvas layer, to name in a command.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Layer {
-    /// [`Layers::cspace`].
-    CSpace,
-    /// [`Layers::pheromone`].
-    Pheromone,
-    /// [`Layers::optimal`].
-    Optimal,
-    /// [`Layers::best_cost`].
-    BestCost,
-    /// [`Layers::ants`].
-    Ants,
-    /// [`Layers::best`].
-    Best,
-    /// [`Layers::grid`].
-    Grid,
-    /// [`Layers::clearance`].
-    Clearance,
 }
 
 impl Layers {
@@ -121,60 +102,6 @@ pub struct Scene<'a> {
     pub nav: Option<NavOverlay<'a>>,
     /// A click belongs to the navigation (drops an obstacle), not to the editor's tool.
     pub nav_clicks: bool,
-}
-
-/// Colours of the map texture.
-pub const FREE: Color32 = Color32::from_rgb(246, 245, 240);
-/// Obstacle colour.
-pub const OBSTACLE: Color32 = Color32::from_rgb(48, 52, 64);
-/// Inflated (not in C-space) colour.
-/// A free cell at the C-space border on the clearance layer (penalty 1; further out it fades
-/// to [`FREE`]).
-pub const CLEARANCE: Color32 = Color32::from_rgb(120, 160, 220);
-pub const INFLATED: Color32 = Color32::from_rgb(200, 186, 168);
-/// Best route colour.
-pub const BEST: Color32 = Color32::from_rgb(20, 70, 200);
-/// Mode II route colour.
-pub const ROUTE: Color32 = Color32::from_rgb(0, 150, 170);
-/// Reported obstacle colour.
-pub const REPORTED: Color32 = Color32::from_rgb(220, 30, 30);
-/// Hidden (world-only) obstacle outline colour.
-pub const HIDDEN: Color32 = Color32::from_rgb(150, 60, 200);
-/// The robot's trail colour.
-pub const TRAIL: Color32 = Color32::from_rgb(240, 120, 0);
-/// Mode II drivable path colour.
-pub const DRIVEN: Color32 = Color32::from_rgb(230, 60, 150);
-/// Shortest (optimal length) route colour.
-pub const OPTIMAL: Color32 = Color32::from_rgb(0, 150, 60);
-/// Best-cost route colour (the cheapest route by the fuzzy cost).
-pub const BEST_COST: Color32 = Color32::from_rgb(140, 40, 190);
-
-/// A distinct colour for ant `i`.
-pub fn ant_color(i: usize) -> Color32 {
-    const P: [Color32; 10] = [
-        Color32::from_rgb(230, 97, 0),
-        Color32::from_rgb(200, 30, 140),
-        Color32::from_rgb(0, 160, 190),
-        Color32::from_rgb(150, 90, 20),
-        Color32::from_rgb(120, 60, 200),
-        Color32::from_rgb(210, 170, 0),
-        Color32::from_rgb(220, 40, 40),
-        Color32::from_rgb(90, 150, 30),
-        Color32::from_rgb(240, 120, 170),
-        Color32::from_rgb(60, 120, 150),
-    ];
-    P[i % P.len()]
-}
-
-/// The heat colour for a normalised pheromone `v` in [0, 1].
-fn heat(v: f32) -> Color32 {
-    const STOPS: [(f32, [f32; 3]); 4] = [
-        (0.0, [255.0, 250.0, 205.0]),
-        (0.35, [255.0, 205.0, 60.0]),
-        (0.7, [240.0, 100.0, 20.0]),
-        (1.0, [170.0, 0.0, 30.0]),
-    ];
-    super::plots::ramp(&STOPS, v)
 }
 
 fn lerp(a: Color32, b: Color32, t: f32) -> Color32 {
@@ -490,20 +417,7 @@ impl Canvas {
 
         // Grid lines over the visible part only, when cells are big enough.
         if scene.layers.grid && z >= 7.0 {
-            let vis = map_rect.intersect(rect);
-            let stroke = Stroke::new(1.0, Color32::from_black_alpha(22));
-            let x0 = ((vis.min.x - origin.x) / z).floor().max(0.0) as i32;
-            let x1 = ((vis.max.x - origin.x) / z).ceil().min(w) as i32;
-            let y0 = ((vis.min.y - origin.y) / z).floor().max(0.0) as i32;
-            let y1 = ((vis.max.y - origin.y) / z).ceil().min(h) as i32;
-            for x in x0..=x1 {
-                let sx = origin.x + x as f32 * z;
-                painter.line_segment([pos2(sx, vis.min.y), pos2(sx, vis.max.y)], stroke);
-            }
-            for y in y0..=y1 {
-                let sy = origin.y + y as f32 * z;
-                painter.line_segment([pos2(vis.min.x, sy), pos2(vis.max.x, sy)], stroke);
-            }
+            paint_grid(&painter, map_rect.intersect(rect), origin, z, (w, h));
         }
         painter.rect_stroke(map_rect, 0.0, Stroke::new(1.0, Color32::from_gray(30)), egui::StrokeKind::Outside);
 
@@ -542,28 +456,7 @@ impl Canvas {
         if scene.layers.ants
             && let Some(ep) = scene.epoch
         {
-            let width = (z * 0.14).clamp(1.0, 3.0);
-            for (i, ant) in ep.ants.iter().enumerate() {
-                let Some(path) = &ant.path else { continue };
-                let n = match scene.anim_steps {
-                    Some(t) => ((t.max(0.0) as usize) + 1).min(path.len()),
-                    None => path.len(),
-                };
-                if n == 0 {
-                    continue;
-                }
-                // Offset each ant slightly so overlapping routes stay visible.
-                let k = ep.ants.len().max(1) as f32;
-                let shift = (i as f32 - (k - 1.0) / 2.0) * (z * 0.12).min(2.5);
-                let pts = route_points(&path[..n], |c| at(c) + vec2(shift, shift), MIN_SEGMENT_PX);
-                let color = ant_color(i);
-                painter.add(Shape::line(pts.clone(), Stroke::new(width, color.gamma_multiply(0.85))));
-                if scene.anim_steps.is_some()
-                    && let Some(&head) = pts.last()
-                {
-                    painter.circle(head, (z * 0.45).clamp(3.0, 9.0), color, Stroke::new(1.0, Color32::BLACK));
-                }
-            }
+            paint_ants(&painter, ep, scene.anim_steps, &at, z);
         }
 
         // Start and target markers.
@@ -581,7 +474,12 @@ impl Canvas {
         if let Some(nav) = &scene.nav {
             paint_nav(&painter, nav, origin, z);
         }
-        super::legend::paint_legend(ui, &painter, rect, scene);
+        let shown = super::legend::LegendRows {
+            best: scene.layers.best && scene.best.is_some(),
+            optimal: scene.layers.optimal && scene.optimal.is_some(),
+            best_cost: scene.layers.best_cost.then_some(scene.best_cost),
+        };
+        super::legend::paint_legend(ui, &painter, rect, shown);
 
         // Tool previews.
         if let Some((a, b)) = self.rect {
@@ -599,6 +497,50 @@ impl Canvas {
             let min = origin + vec2((c.0 + lo) as f32, (c.1 + lo) as f32) * z;
             let r = Rect::from_min_size(min, Vec2::splat(b as f32 * z));
             painter.rect_stroke(r, 0.0, Stroke::new(1.5, Color32::from_rgb(230, 97, 0)), egui::StrokeKind::Outside);
+        }
+    }
+}
+
+/// Grid lines over `vis`, the visible part of the map (`w` × `h` cells from `origin`, `z` pixels
+/// per cell).
+fn paint_grid(painter: &egui::Painter, vis: Rect, origin: Pos2, z: f32, (w, h): (f32, f32)) {
+    let stroke = Stroke::new(1.0, Color32::from_black_alpha(22));
+    let x0 = ((vis.min.x - origin.x) / z).floor().max(0.0) as i32;
+    let x1 = ((vis.max.x - origin.x) / z).ceil().min(w) as i32;
+    let y0 = ((vis.min.y - origin.y) / z).floor().max(0.0) as i32;
+    let y1 = ((vis.max.y - origin.y) / z).ceil().min(h) as i32;
+    for x in x0..=x1 {
+        let sx = origin.x + x as f32 * z;
+        painter.line_segment([pos2(sx, vis.min.y), pos2(sx, vis.max.y)], stroke);
+    }
+    for y in y0..=y1 {
+        let sy = origin.y + y as f32 * z;
+        painter.line_segment([pos2(vis.min.x, sy), pos2(vis.max.x, sy)], stroke);
+    }
+}
+
+/// The ants of epoch `ep`, each slightly offset so overlapping routes stay visible; during the
+/// animation each up to `anim_steps` steps, with its head drawn.
+fn paint_ants(painter: &egui::Painter, ep: &EpochRecord, anim_steps: Option<f32>, at: &dyn Fn(Cell) -> Pos2, z: f32) {
+    let width = (z * 0.14).clamp(1.0, 3.0);
+    for (i, ant) in ep.ants.iter().enumerate() {
+        let Some(path) = &ant.path else { continue };
+        let n = match anim_steps {
+            Some(t) => ((t.max(0.0) as usize) + 1).min(path.len()),
+            None => path.len(),
+        };
+        if n == 0 {
+            continue;
+        }
+        let k = ep.ants.len().max(1) as f32;
+        let shift = (i as f32 - (k - 1.0) / 2.0) * (z * 0.12).min(2.5);
+        let pts = route_points(&path[..n], |c| at(c) + vec2(shift, shift), MIN_SEGMENT_PX);
+        let color = ant_color(i);
+        painter.add(Shape::line(pts.clone(), Stroke::new(width, color.gamma_multiply(0.85))));
+        if anim_steps.is_some()
+            && let Some(&head) = pts.last()
+        {
+            painter.circle(head, (z * 0.45).clamp(3.0, 9.0), color, Stroke::new(1.0, Color32::BLACK));
         }
     }
 }

@@ -3,12 +3,11 @@
 
 use std::path::PathBuf;
 
-use super::Tab;
-use super::canvas::Layer;
-use super::editor::Tool;
 use super::navigate::NavCommand;
+use super::persisted::Tab;
 use crate::aco::{Algorithm, Preset};
 use crate::map::Cell;
+use serde::{Deserialize, Serialize};
 
 /// Something the user asked for; applied by the app after layout.
 #[must_use]
@@ -77,6 +76,8 @@ pub enum EditCommand {
     },
     /// Set the robot radius (cells).
     SetRadius(f64),
+    /// Set the map's movement rule.
+    SetMoves(crate::map::Moves),
     /// Undo the last edit.
     Undo,
     /// Redo.
@@ -107,6 +108,10 @@ pub enum FileCommand {
     ExportPngDialog,
     /// Export the canvas to this PNG file.
     ExportPng(PathBuf),
+    /// Export the last run as an animated GIF with the file dialog.
+    ExportAnimationDialog,
+    /// Export the last run as an animated GIF to this file (encoded and written on a worker thread).
+    ExportAnimation(PathBuf),
     /// Close the window (asks before discarding changes).
     Quit,
     /// Load the Run panel's parameters from a parameter file (`acotc tune --out`).
@@ -129,6 +134,9 @@ pub enum PlanCommand {
     Preset(Preset),
     /// Load the recommended settings of the chosen algorithm (`Params::recommended`).
     Recommended,
+    /// Switch to the chosen algorithm's pure settings (`Params::pure`, the ants alone: `true`) or
+    /// back to its recommended ones (`false`), keeping the task's k and clearance weight.
+    Pure(bool),
     /// Start a run.
     Run,
     /// Stop the run.
@@ -158,6 +166,9 @@ pub enum BatchCommand {
     Algorithms(Vec<Algorithm>),
     /// Compare the ticked algorithms with the Experiments tab's settings.
     Compare,
+    /// Run the ablation ladder (`Params::ablation`) of each ticked algorithm: the ants alone,
+    /// then one helper added per row, up to its recommended hybrid.
+    Ablation,
     /// Cancel the batch.
     Cancel,
     /// Export the batch results with the file dialog.
@@ -238,6 +249,86 @@ impl From<ViewCommand> for Command {
     fn from(c: ViewCommand) -> Self {
         Command::View(c)
     }
+}
+
+/// What a primary-button press on the canvas does.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Tool {
+    /// Paint obstacles with the brush.
+    #[default]
+    Paint,
+    /// Erase obstacles with the brush.
+    Erase,
+    /// Drag a rectangle of obstacles (Shift: erase it).
+    Rect,
+    /// Place the start.
+    Start,
+    /// Place the target.
+    Target,
+    /// Pan the view.
+    Pan,
+}
+
+impl Tool {
+    /// Every tool, toolbar order.
+    pub const ALL: [Tool; 6] = [Tool::Paint, Tool::Erase, Tool::Rect, Tool::Start, Tool::Target, Tool::Pan];
+
+    /// Button text.
+    pub fn label(self) -> &'static str {
+        match self {
+            Tool::Paint => "Paint",
+            Tool::Erase => "Erase",
+            Tool::Rect => "Rectangle",
+            Tool::Start => "Set start",
+            Tool::Target => "Set target",
+            Tool::Pan => "Pan",
+        }
+    }
+
+    /// Tooltip with the shortcut.
+    pub fn tooltip(self) -> &'static str {
+        match self {
+            Tool::Paint => "Paint obstacles by click and drag (P)",
+            Tool::Erase => "Erase obstacles by click and drag (E)",
+            Tool::Rect => "Drag a rectangle of obstacles; hold Shift to erase one (R)",
+            Tool::Start => "Click a cell to put the start there (S)",
+            Tool::Target => "Click a cell to put the target there (T)",
+            Tool::Pan => "Drag to pan (H); middle/right drag or Space+drag pans with any tool",
+        }
+    }
+
+    /// The single-key shortcut.
+    pub fn key(self) -> egui::Key {
+        match self {
+            Tool::Paint => egui::Key::P,
+            Tool::Erase => egui::Key::E,
+            Tool::Rect => egui::Key::R,
+            Tool::Start => egui::Key::S,
+            Tool::Target => egui::Key::T,
+            Tool::Pan => egui::Key::H,
+        }
+    }
+}
+
+/// One canvas layer, to name in a command.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layer {
+    /// [`Layers::cspace`].
+    CSpace,
+    /// [`Layers::pheromone`].
+    Pheromone,
+    /// [`Layers::optimal`].
+    Optimal,
+    /// [`Layers::best_cost`].
+    BestCost,
+    /// [`Layers::ants`].
+    Ants,
+    /// [`Layers::best`].
+    Best,
+    /// [`Layers::grid`].
+    Grid,
+    /// [`Layers::clearance`].
+    Clearance,
 }
 
 #[cfg(test)]

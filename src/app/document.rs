@@ -12,7 +12,7 @@ use crate::map::{CSpace, Cell, GridMap, fix_endpoints};
 
 /// What an edit or file action reports: a note for the status bar (`None`: nothing to say), or an
 /// error message.
-pub type Outcome = Result<Option<String>, String>;
+pub type EditOutcome = Result<Option<String>, String>;
 
 /// The map being edited and everything that follows from it.
 pub struct Document {
@@ -146,7 +146,7 @@ impl Document {
     ///
     /// # Errors
     /// A message when the edit is not allowed (a bad robot radius).
-    pub fn edit(&mut self, cmd: EditCommand) -> Outcome {
+    pub fn edit(&mut self, cmd: EditCommand) -> EditOutcome {
         match cmd {
             EditCommand::Paint { cells, obstacle, begin } => self.paint(cells, obstacle, begin),
             EditCommand::Rect { a, b, obstacle } => {

@@ -2,67 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::commands::{Command, EditCommand, FileCommand};
+use super::commands::{Command, EditCommand, FileCommand, Tool};
 use crate::map::{Cell, GridMap, Moves};
-
-/// What a primary-button press on the canvas does.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Tool {
-    /// Paint obstacles with the brush.
-    #[default]
-    Paint,
-    /// Erase obstacles with the brush.
-    Erase,
-    /// Drag a rectangle of obstacles (Shift: erase it).
-    Rect,
-    /// Place the start.
-    Start,
-    /// Place the target.
-    Target,
-    /// Pan the view.
-    Pan,
-}
-
-impl Tool {
-    /// Every tool, toolbar order.
-    pub const ALL: [Tool; 6] = [Tool::Paint, Tool::Erase, Tool::Rect, Tool::Start, Tool::Target, Tool::Pan];
-
-    /// Button text.
-    pub fn label(self) -> &'static str {
-        match self {
-            Tool::Paint => "Paint",
-            Tool::Erase => "Erase",
-            Tool::Rect => "Rectangle",
-            Tool::Start => "Set start",
-            Tool::Target => "Set target",
-            Tool::Pan => "Pan",
-        }
-    }
-
-    /// Tooltip with the shortcut.
-    pub fn tooltip(self) -> &'static str {
-        match self {
-            Tool::Paint => "Paint obstacles by click and drag (P)",
-            Tool::Erase => "Erase obstacles by click and drag (E)",
-            Tool::Rect => "Drag a rectangle of obstacles; hold Shift to erase one (R)",
-            Tool::Start => "Click a cell to put the start there (S)",
-            Tool::Target => "Click a cell to put the target there (T)",
-            Tool::Pan => "Drag to pan (H); middle/right drag or Space+drag pans with any tool",
-        }
-    }
-
-    /// The single-key shortcut.
-    pub fn key(self) -> egui::Key {
-        match self {
-            Tool::Paint => egui::Key::P,
-            Tool::Erase => egui::Key::E,
-            Tool::Rect => egui::Key::R,
-            Tool::Start => egui::Key::S,
-            Tool::Target => egui::Key::T,
-            Tool::Pan => egui::Key::H,
-        }
-    }
-}
 
 /// The editor settings that persist.
 #[derive(Clone, Debug, Serialize, Deserialize)]

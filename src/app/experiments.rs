@@ -2,7 +2,6 @@
 //! time, epochs to best, and the mean convergence curve of each in one plot), the paper's
 //! statistics table for seeded batches, a cost histogram, export to CSV and JSON.
 
-use std::fmt::Write as _;
 use std::path::Path;
 
 use egui_plot::{Bar, BarChart, GridInput, Legend, Line, Plot, PlotPoints};
@@ -10,8 +9,8 @@ use serde::{Deserialize, Serialize};
 
 use super::commands::{BatchCommand, Command};
 use super::plots;
-use crate::aco::Algorithm;
-use crate::compare::Comparison;
+use crate::aco::{Algorithm, Params};
+use crate::compare::{Ablation, Comparison};
 use crate::experiment::{self, Experiment};
 
 /// One colour per algorithm, in the order of [`Algorithm::ALL`] (distinct also for colour-blind
@@ -39,11 +38,27 @@ pub struct BatchSettings {
     pub algorithms: Vec<Algorithm>,
     /// Compare each algorithm at its recommended settings (else at the Run panel's parameters).
     pub recommended: bool,
+    /// Compare hybrid colonies (with their helpers); else pure ones (the ants alone, the default):
+    /// each algorithm's [`Params::pure`] settings, or the Run panel's without helpers.
+    pub hybrid: bool,
+    /// The significance level of the pairs table (Holm-corrected p at most this).
+    pub alpha: f64,
 }
+
+/// The significance levels the pairs table offers.
+pub const ALPHAS: [f64; 3] = [0.01, 0.05, 0.10];
 
 impl Default for BatchSettings {
     fn default() -> Self {
-        Self { runs: 20, seed: 1, jobs: 0, algorithms: Algorithm::ALL.to_vec(), recommended: true }
+        Self {
+            runs: 20,
+            seed: 1,
+            jobs: 0,
+            algorithms: Algorithm::ALL.to_vec(),
+            recommended: true,
+            hybrid: false,
+            alpha: crate::compare::DEFAULT_ALPHA,
+        }
     }
 }
 
@@ -51,6 +66,23 @@ impl BatchSettings {
     /// The threads to use: `jobs`, or every core when it is 0.
     pub fn threads(&self) -> usize {
         if self.jobs == 0 { experiment::all_cores() } else { self.jobs }
+    }
+
+    /// The parameters a comparison runs `algorithm` with: its recommended settings (hybrid) or
+    /// its pure ones, or `run_panel`'s with the algorithm replaced (without helpers unless hybrid).
+    pub fn compare_params(&self, algorithm: Algorithm, run_panel: &Params) -> Params {
+        match (self.recommended, self.hybrid) {
+            (true, true) => Params::recommended(algorithm),
+            (true, false) => Params::pure(algorithm),
+            (false, true) => Params { algorithm, ..run_panel.clone() },
+            (false, false) => Params { algorithm, ..run_panel.clone() }.without_helpers(),
+        }
+    }
+
+    /// The base of an ablation ladder of `algorithm` ([`Params::ablation`]): its recommended
+    /// settings, or the Run panel's parameters with the algorithm replaced.
+    pub fn ablation_base(&self, algorithm: Algorithm, run_panel: &Params) -> Params {
+        if self.recommended { Params::recommended(algorithm) } else { Params { algorithm, ..run_panel.clone() } }
     }
 }
 
@@ -67,48 +99,30 @@ pub struct BatchState {
     pub results: Vec<(Algorithm, Experiment)>,
     /// The comparison of colonies (the last job was a comparison).
     pub comparison: Option<Comparison>,
+    /// The ablation ladders (the last job was an ablation).
+    pub ablation: Option<Ablation>,
+    /// The colony of each experiment of `results`, with its helpers ([`Params::label`]).
+    pub labels: Vec<String>,
     /// The batch was cancelled.
     pub cancelled: bool,
     /// The error that ended the batch.
     pub error: Option<String>,
 }
 
-/// A comparison as CSV: one line per run of every algorithm.
-pub fn comparison_csv(c: &Comparison) -> String {
-    let mut s = String::from("algorithm,run,seed,length,cost,ratio,elapsed_ms,epochs_run,epochs_to_best,error\n");
-    let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
-    for a in &c.algorithms {
-        for r in &a.run_rows {
-            let error = r.error.as_ref().map(|e| format!("\"{}\"", e.replace('"', "'"))).unwrap_or_default();
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{},{},{},{error}",
-                a.algorithm,
-                r.index,
-                r.seed,
-                opt(r.length),
-                opt(r.cost),
-                opt(r.ratio),
-                r.elapsed_ms,
-                r.epochs_run,
-                r.epochs_to_best
-            );
-        }
-    }
-    s
-}
-
-/// Writes the CSV or JSON export of the comparison, else of the batch, by extension.
+/// Writes the CSV or JSON export of the comparison, else of the ablation, else of the batch, by
+/// extension.
 ///
 /// # Errors
 /// The I/O error, naming the file.
 pub fn export(state: &BatchState, path: &Path) -> Result<(), String> {
     let json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
-    let text = match (&state.comparison, json) {
-        (Some(c), true) => serde_json::to_string_pretty(c).map_err(|e| e.to_string())?,
-        (Some(c), false) => comparison_csv(c),
-        (None, true) => experiment::to_json(&state.results),
-        (None, false) => experiment::to_csv(&state.results),
+    let text = match (&state.comparison, &state.ablation, json) {
+        (Some(c), _, true) => serde_json::to_string_pretty(c).map_err(|e| e.to_string())?,
+        (Some(c), _, false) => c.to_csv(),
+        (None, Some(a), true) => serde_json::to_string_pretty(a).map_err(|e| e.to_string())?,
+        (None, Some(a), false) => a.to_csv(),
+        (None, None, true) => experiment::to_json(&state.results),
+        (None, None, false) => experiment::to_csv(&state.results),
     };
     crate::map::formats::write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())
 }
@@ -136,6 +150,11 @@ impl ExperimentsPanel {
     pub fn ui(&mut self, ui: &mut egui::Ui, settings: &mut BatchSettings, state: &BatchState) -> Option<Command> {
         let mut cmd = None;
         ui.label("Seeded runs of the current map: the ticked colonies side by side, beside the shortest route and the best cost.");
+        ui.strong(if settings.hybrid {
+            "Compare: hybrid colonies (with helpers)"
+        } else {
+            "Compare: pure colonies (ants alone)"
+        });
         let idle = !state.running;
         ui.add_enabled_ui(idle, |ui| Self::settings(ui, settings));
         let any = !settings.algorithms.is_empty();
@@ -147,6 +166,13 @@ impl ExperimentsPanel {
                 .clicked()
             {
                 cmd = Some(Command::Batch(BatchCommand::Compare));
+            }
+            if ui
+                .add_enabled(idle && any, egui::Button::new("Ablation"))
+                .on_hover_text("For each ticked algorithm: the ants alone, then + straightening, + corridor search, + relinking, + backward ants (its recommended hybrid), each with the same seeds")
+                .clicked()
+            {
+                cmd = Some(Command::Batch(BatchCommand::Ablation));
             }
             if ui
                 .add_enabled(idle && any, egui::Button::new("Paper statistics"))
@@ -177,7 +203,7 @@ impl ExperimentsPanel {
         if let Some(e) = &state.error {
             ui.colored_label(ui.visuals().error_fg_color, format!("Error: {e}"));
         }
-        if state.results.is_empty() && state.comparison.is_none() {
+        if state.results.is_empty() && state.comparison.is_none() && state.ablation.is_none() {
             return cmd;
         }
         ui.horizontal(|ui| {
@@ -192,10 +218,15 @@ impl ExperimentsPanel {
         if let Some(c) = &state.comparison {
             Self::comparison_table(ui, c);
             ui.separator();
+            Self::pairs_table(ui, c, &mut settings.alpha);
+            ui.separator();
             Self::convergence(ui, c);
         }
+        if let Some(a) = &state.ablation {
+            Self::ablation_table(ui, a);
+        }
         if !state.results.is_empty() {
-            Self::table(ui, &state.results);
+            Self::table(ui, &state.results, &state.labels);
             ui.separator();
             Self::histogram(ui, &state.results);
         }
@@ -234,23 +265,28 @@ impl ExperimentsPanel {
         ui.horizontal(|ui| {
             ui.label("Compare with");
             ui.vertical(|ui| {
-                ui.radio_value(&mut settings.recommended, true, "each one's recommended settings")
-                    .on_hover_text("Every algorithm with its own recommended parameters (as `acotc compare`)");
+                ui.radio_value(&mut settings.recommended, true, "each one's own settings").on_hover_text(
+                    "Every algorithm with its own pure or recommended parameters (as `acotc compare [--pure]`)",
+                );
                 ui.radio_value(&mut settings.recommended, false, "the Run panel's parameters")
                     .on_hover_text("One parameter set for all, the algorithm replaced by each");
             });
         });
+        ui.checkbox(&mut settings.hybrid, "hybrid (with helpers)").on_hover_text(
+            "Off (the default): pure colonies, the ants alone. On: each colony with its helpers (straightening, corridor search, relinking, backward ants) as its settings have them",
+        );
     }
 
     fn comparison_table(ui: &mut egui::Ui, c: &Comparison) {
+        let pure = c.algorithms.iter().all(|a| a.pure);
+        ui.strong(if pure { "Pure colonies (ants alone)" } else { "Hybrid colonies (with helpers)" });
         ui.label(format!(
             "{}: {} runs per algorithm from seed {}; shortest route {:.2} cells",
             c.map, c.runs_per_algorithm, c.seed, c.optimal_length
         ));
         best_cost_line(ui, c.cost_reference.as_ref(), c.cost_reference_error.as_deref());
-        let ratio = ratio_text;
-        egui::Grid::new("comparison").striped(true).num_columns(8).show(ui, |ui| {
-            ui.strong("Algorithm");
+        egui::Grid::new("comparison").striped(true).num_columns(10).show(ui, |ui| {
+            ui.strong("Colony");
             ui.strong("Success").on_hover_text("Runs that found a route");
             ui.strong("Mean ratio").on_hover_text("Mean route length over the shortest route's length (1 = shortest)");
             ui.strong("Worst ratio").on_hover_text("The longest route over the shortest route's length");
@@ -259,19 +295,98 @@ impl ExperimentsPanel {
             ui.strong("Worst cost ratio").on_hover_text("The costliest route over the best cost Y");
             ui.strong("Mean ms").on_hover_text("Planning time per run");
             ui.strong("Epochs to best").on_hover_text("Mean epoch in which the best route was found");
+            learning_headers(ui);
             ui.end_row();
             for a in &c.algorithms {
                 let alg: Option<Algorithm> = a.algorithm.parse().ok();
-                let name = alg.map_or(a.algorithm.as_str(), |a| a.label());
+                let name = if a.label.is_empty() { alg.map_or(a.algorithm.as_str(), |a| a.label()) } else { &a.label };
                 let text = egui::RichText::new(name).strong();
                 ui.label(alg.map_or(text.clone(), |a| text.color(colour(a))));
-                ui.label(format!("{} / {}", a.success, a.runs));
-                ui.label(ratio(a.mean_ratio));
-                ui.label(ratio(a.worst_ratio));
-                ui.label(ratio(a.mean_cost_ratio));
-                ui.label(ratio(a.worst_cost_ratio));
-                ui.label(format!("{:.2}", a.mean_ms));
-                ui.label(a.epochs_to_best.map_or_else(|| "—".to_string(), |e| format!("{e:.1}")));
+                figures_cells(ui, a);
+                ui.end_row();
+            }
+        });
+    }
+
+    /// Which colony is better, pair by pair: the Mann–Whitney p, Holm's p and A₁₂ of each metric,
+    /// at the chosen significance level `alpha` (one of [`ALPHAS`]), with each colony's bootstrap
+    /// intervals above.
+    fn pairs_table(ui: &mut egui::Ui, c: &Comparison, alpha: &mut f64) {
+        let short = |alg: &str| alg.parse::<Algorithm>().map_or(alg.to_string(), |a| a.label().to_string());
+        ui.horizontal(|ui| {
+            ui.strong("Pairs: which colony is better").on_hover_text(
+                "Two-sided Mann–Whitney U test on the runs' ratios, Holm's correction over the pairs of each metric, and the Vargha–Delaney A₁₂ (below 0.5: the first colony's ratios tend to be lower, i.e. better)",
+            );
+            ui.label("significant at α =");
+            for a in ALPHAS {
+                ui.selectable_value(alpha, a, format!("{a}"))
+                    .on_hover_text(format!("A difference counts when Holm's p ≤ {a} (compare --significance {a})"));
+            }
+        });
+        let alpha = *alpha;
+        let ci = |v: Option<[f64; 2]>| v.map_or_else(|| "—".to_string(), |[lo, hi]| format!("[{lo:.4}, {hi:.4}]"));
+        for a in &c.algorithms {
+            ui.label(format!(
+                "{}: 95 % interval of the mean length ratio {}, of the mean cost ratio {} (bootstrap)",
+                short(&a.algorithm),
+                ci(a.mean_ratio_ci),
+                ci(a.mean_cost_ratio_ci)
+            ));
+        }
+        let pairs = c.pairs(alpha);
+        if pairs.is_empty() {
+            ui.weak("No pair to test: compare at least two colonies that found routes.");
+            return;
+        }
+        egui::Grid::new("pairs").striped(true).num_columns(8).show(ui, |ui| {
+            for h in ["Metric", "A", "B", "Better", "p", "Holm p", "A₁₂", "Magnitude"] {
+                ui.strong(h);
+            }
+            ui.end_row();
+            for t in &pairs {
+                ui.label(if t.metric == "ratio" { "length ratio" } else { "cost ratio" });
+                ui.label(short(&t.a));
+                ui.label(short(&t.b));
+                ui.label(t.better.as_deref().map_or_else(|| "neither".to_string(), short));
+                ui.label(format!("{:.4}", t.p_value));
+                let holm = egui::RichText::new(format!("{:.4}", t.p_holm));
+                ui.label(if t.significant { holm.strong() } else { holm }).on_hover_text(if t.significant {
+                    format!("significant at α = {alpha}")
+                } else {
+                    format!("not significant at α = {alpha}")
+                });
+                ui.label(format!("{:.3}", t.a12));
+                ui.label(t.magnitude.name());
+                ui.end_row();
+            }
+        });
+    }
+
+    fn ablation_table(ui: &mut egui::Ui, c: &Ablation) {
+        ui.strong("Ablation: the ants alone, then one helper added per row");
+        ui.label(format!(
+            "{}: {} runs per row from seed {}; shortest route {:.2} cells",
+            c.map, c.runs_per_row, c.seed, c.optimal_length
+        ));
+        best_cost_line(ui, c.cost_reference.as_ref(), c.cost_reference_error.as_deref());
+        egui::Grid::new("ablation").striped(true).num_columns(11).show(ui, |ui| {
+            ui.strong("Row");
+            ui.strong("Colony");
+            ui.strong("Success");
+            ui.strong("Mean ratio");
+            ui.strong("Worst ratio");
+            ui.strong("Mean cost ratio");
+            ui.strong("Worst cost ratio");
+            ui.strong("Mean ms");
+            ui.strong("Epochs to best");
+            learning_headers(ui);
+            ui.end_row();
+            for r in &c.ablation {
+                let alg: Option<Algorithm> = r.result.algorithm.parse().ok();
+                let text = egui::RichText::new(&r.row);
+                ui.label(alg.map_or(text.clone(), |a| text.color(colour(a))));
+                ui.label(&r.result.label);
+                figures_cells(ui, &r.result);
                 ui.end_row();
             }
         });
@@ -302,15 +417,15 @@ impl ExperimentsPanel {
             });
     }
 
-    fn table(ui: &mut egui::Ui, results: &[(Algorithm, Experiment)]) {
+    fn table(ui: &mut egui::Ui, results: &[(Algorithm, Experiment)], labels: &[String]) {
         egui::Grid::new("stats").striped(true).num_columns(results.len() + 1).show(ui, |ui| {
             ui.strong("Statistic");
-            for (a, _) in results {
-                ui.strong(a.label());
+            for (i, (a, _)) in results.iter().enumerate() {
+                ui.strong(labels.get(i).map_or(a.label(), String::as_str));
             }
             ui.end_row();
             type Row = (&'static str, fn(&Experiment) -> String);
-            let rows: [Row; 15] = [
+            let rows: [Row; 17] = [
                 ("Runs succeeded", |e| format!("{} / {}", e.summary.succeeded, e.summary.runs)),
                 ("Time mean ± std (ms)", |e| format!("{:.2} ± {:.2}", e.summary.time_ms.mean, e.summary.time_ms.std)),
                 ("Time min … max (ms)", |e| format!("{:.2} … {:.2}", e.summary.time_ms.min, e.summary.time_ms.max)),
@@ -333,6 +448,8 @@ impl ExperimentsPanel {
                 }),
                 ("Mean cost ratio", |e| ratio_text(e.summary.mean_cost_ratio)),
                 ("Worst cost ratio", |e| ratio_text(e.summary.worst_cost_ratio)),
+                ("Improvement", |e| improvement_text(e.summary.learning.improvement)),
+                ("Within 1 % after", |e| within_text(&e.summary.learning)),
             ];
             for (name, f) in rows {
                 ui.label(name);
@@ -383,6 +500,42 @@ impl ExperimentsPanel {
                     p.bar_chart(c);
                 }
             });
+    }
+}
+
+/// The learning columns' headers, with what they mean.
+fn learning_headers(ui: &mut egui::Ui) {
+    ui.strong("Improvement").on_hover_text(
+        "Mean of 1 − final length / the shortest route of the first epoch's ants: how much the colony learned beyond its first walks",
+    );
+    ui.strong("Within 1 % after").on_hover_text(
+        "Mean first epoch (counted from 1) whose shortest route so far is within 1 % of the shortest route, over the runs that got there (how many in brackets)",
+    );
+}
+
+/// A comparison row's figures after its name: success, ratios, time, epochs and learning.
+fn figures_cells(ui: &mut egui::Ui, a: &crate::compare::AlgorithmResult) {
+    ui.label(format!("{} / {}", a.success, a.runs));
+    ui.label(ratio_text(a.mean_ratio));
+    ui.label(ratio_text(a.worst_ratio));
+    ui.label(ratio_text(a.mean_cost_ratio));
+    ui.label(ratio_text(a.worst_cost_ratio));
+    ui.label(format!("{:.2}", a.mean_ms));
+    ui.label(a.epochs_to_best.map_or_else(|| "—".to_string(), |e| format!("{e:.1}")));
+    ui.label(improvement_text(a.learning.improvement));
+    ui.label(within_text(&a.learning));
+}
+
+/// An improvement in percent, or "—".
+fn improvement_text(v: Option<f64>) -> String {
+    v.map_or_else(|| "—".to_string(), |v| format!("{:.1} %", 100.0 * v))
+}
+
+/// The mean epoch of getting within 1 % of the shortest route, and how many runs did.
+fn within_text(l: &experiment::LearningSummary) -> String {
+    match l.epochs_to_within_1pct {
+        Some(e) => format!("{e:.1} epochs ({} runs)", l.reached_within_1pct),
+        None => "never".to_string(),
     }
 }
 

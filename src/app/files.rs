@@ -1,9 +1,12 @@
-//! Files: the menu bar, the location bar, file dialogs, recent files and the PNG export.
+//! Files: the menu bar, the location bar, file dialogs, recent files, the PNG export and the
+//! animation export.
 
 use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, channel};
 
-use super::canvas::{BEST, BEST_COST, Layers, OPTIMAL, ant_color, map_image};
+use super::canvas::{Layers, map_image};
 use super::commands::{Command, EditCommand, FileCommand, ViewCommand};
+use super::palette::{BEST, BEST_COST, OPTIMAL, ant_color};
 use crate::aco::EpochRecord;
 use crate::map::{CSpace, Cell, GridMap};
 
@@ -45,6 +48,58 @@ pub fn pick_save(title: &str, name: &str, filter: &str, exts: &[&str]) -> Option
     rfd::FileDialog::new().set_title(title).set_file_name(name).add_filter(filter, exts).save_file()
 }
 
+/// What the menu bar's entries can do now.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct MenuState {
+    /// Undo edit.
+    pub undo: bool,
+    /// Redo edit.
+    pub redo: bool,
+    /// Export animation (a run has finished and no export is under way).
+    pub export_animation: bool,
+}
+
+/// An animated GIF of a run, encoded and written on a worker thread.
+#[derive(Default)]
+pub struct AnimationExport {
+    job: Option<(PathBuf, Receiver<Result<usize, String>>)>,
+}
+
+impl AnimationExport {
+    /// Encodes `rec` and writes it to `path` (atomically) on a worker thread.
+    pub fn start(&mut self, ctx: &egui::Context, rec: crate::plot::anim::Recorder, path: PathBuf) {
+        let (tx, rx) = channel();
+        let (ctx, file) = (ctx.clone(), path.clone());
+        std::thread::spawn(move || {
+            let out = rec
+                .gif()
+                .and_then(|bytes| crate::plot::write_atomic(&file, &bytes).map(|()| bytes.len()))
+                .map_err(|e| format!("{}: {e}", file.display()));
+            let _ = tx.send(out);
+            ctx.request_repaint();
+        });
+        self.job = Some((path, rx));
+    }
+
+    /// An export is under way.
+    pub fn busy(&self) -> bool {
+        self.job.is_some()
+    }
+
+    /// The status line of a finished export: `Ok` with what was written, `Err` with why not.
+    pub fn poll(&mut self) -> Option<Result<String, String>> {
+        let (path, rx) = self.job.as_ref()?;
+        let out = match rx.try_recv() {
+            Ok(Ok(bytes)) => Ok(format!("exported {} ({} kB)", path.display(), bytes.div_ceil(1024))),
+            Ok(Err(e)) => Err(format!("cannot export the animation: {e}")),
+            Err(std::sync::mpsc::TryRecvError::Empty) => return None,
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => Err("the animation export stopped".to_owned()),
+        };
+        self.job = None;
+        Some(out)
+    }
+}
+
 /// The menu bar.
 #[derive(Default)]
 pub struct FilesPanel;
@@ -57,8 +112,7 @@ impl FilesPanel {
         recent: &[PathBuf],
         layers: &mut Layers,
         panels: (&mut bool, &mut bool),
-        can_undo: bool,
-        can_redo: bool,
+        can: MenuState,
     ) -> Option<Command> {
         let mut cmd = None;
         egui::MenuBar::new().ui(ui, |ui| {
@@ -92,6 +146,15 @@ impl FilesPanel {
                 if ui.button("Export PNG…").on_hover_text("The map with its routes as an image").clicked() {
                     cmd = Some(Command::File(FileCommand::ExportPngDialog));
                 }
+                let anim = ui
+                    .add_enabled(can.export_animation, egui::Button::new("Export animation…"))
+                    .on_hover_text(
+                        "The last run as an animated GIF: the pheromone, each epoch's ants and the best route so far",
+                    )
+                    .on_disabled_hover_text("Run the colony first (or wait for the export under way)");
+                if anim.clicked() {
+                    cmd = Some(Command::File(FileCommand::ExportAnimationDialog));
+                }
                 ui.separator();
                 if ui
                     .button("Load parameters…")
@@ -120,10 +183,10 @@ impl FilesPanel {
                 }
             });
             ui.menu_button("Edit", |ui| {
-                if ui.add_enabled(can_undo, egui::Button::new("Undo edit")).on_hover_text("Ctrl+Z").clicked() {
+                if ui.add_enabled(can.undo, egui::Button::new("Undo edit")).on_hover_text("Ctrl+Z").clicked() {
                     cmd = Some(Command::Edit(EditCommand::Undo));
                 }
-                if ui.add_enabled(can_redo, egui::Button::new("Redo edit")).on_hover_text("Ctrl+Shift+Z").clicked() {
+                if ui.add_enabled(can.redo, egui::Button::new("Redo edit")).on_hover_text("Ctrl+Shift+Z").clicked() {
                     cmd = Some(Command::Edit(EditCommand::Redo));
                 }
             });

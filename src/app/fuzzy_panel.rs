@@ -6,7 +6,7 @@
 use egui::Color32;
 use egui_plot::{Line, LineStyle, MarkerShape, Plot, PlotImage, PlotPoint, Points};
 
-use super::canvas::{BEST, BEST_COST};
+use super::palette::{BEST, BEST_COST};
 use super::reference::Status;
 use crate::aco::EpochRecord;
 use crate::fuzzy::{self, PathCost, Variable};

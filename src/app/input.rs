@@ -4,9 +4,9 @@ use std::path::PathBuf;
 
 use egui::{Key, KeyboardShortcut, Modifiers};
 
-use super::canvas::Layer;
+use super::commands::Layer;
+use super::commands::Tool;
 use super::commands::{Command, EditCommand, FileCommand, PlanCommand, ViewCommand};
-use super::editor::Tool;
 use super::files;
 
 /// Shortcuts with a modifier, in the order they are tried (Ctrl+Shift+Z before Ctrl+Z).

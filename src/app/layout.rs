@@ -7,11 +7,11 @@ use super::canvas::{BestCostView, Scene};
 use super::commands::{Command, FileCommand, ViewCommand};
 use super::editor::EditorPanel;
 use super::experiments::ExperimentsPanel;
-use super::files::FilesPanel;
+use super::files::{self, FilesPanel};
 use super::fuzzy_panel::{FrontView, FuzzyPanel};
 use super::navigate::{NavCommand, NavOverlay};
 use super::plots::ConvergencePanel;
-use super::run_panel::RunPanel;
+use super::run_panel::{RunPanel, RunPanelState};
 use super::status::{Confirm, StatusView, confirm_dialog};
 use super::{App, Tab, input};
 use crate::map::formats::native;
@@ -51,7 +51,8 @@ impl App {
         let r = &mut self.runtime;
         ui.add_space(2.0);
         cmds.extend(r.panels.files.location(ui, &mut r.path_text, r.doc.is_dirty()));
-        cmds.extend(r.panels.editor.ui(ui, &mut s.editor, r.doc.history(), r.doc.map().robot_radius()));
+        let (radius, moves) = (r.doc.map().robot_radius(), r.doc.map().moves());
+        cmds.extend(r.panels.editor.ui(ui, &mut s.editor, r.doc.history(), radius, moves));
         ui.horizontal_wrapped(|ui| {
             ui.label("Show:");
             FilesPanel::layer_toggles(ui, &mut s.layers);
@@ -159,6 +160,11 @@ impl eframe::App for App {
         r.reference.poll();
         r.batch.poll();
         r.tune.poll();
+        match r.export.poll() {
+            Some(Ok(note)) => r.status.info(note),
+            Some(Err(e)) => r.status.error(e),
+            None => {}
+        }
         let mut cmds: Vec<Command> = std::mem::take(&mut r.startup);
         if ctx.input(|i| i.viewport().close_requested()) && r.doc.is_dirty() && !r.allow_close {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
@@ -176,7 +182,12 @@ impl eframe::App for App {
             let (s, r) = (&mut self.state, &mut self.runtime);
             let h = r.doc.history();
             let panels = (&mut s.show_run_panel, &mut s.show_analysis);
-            cmds.extend(r.panels.files.menu(ui, &s.recent, &mut s.layers, panels, h.can_undo(), h.can_redo()));
+            let can = files::MenuState {
+                undo: h.can_undo(),
+                redo: h.can_redo(),
+                export_animation: r.planning.animation().is_some() && !r.export.busy(),
+            };
+            cmds.extend(r.panels.files.menu(ui, &s.recent, &mut s.layers, panels, can));
         });
         egui::Panel::top("toolbar").show(ui, |ui| self.toolbar(ui, &mut cmds));
         egui::Panel::bottom("status").show(ui, |ui| {
@@ -195,7 +206,8 @@ impl eframe::App for App {
                     };
                     let (run, replay) = r.planning.panel_parts();
                     let speed = &mut s.anim_speed;
-                    cmds.extend(r.panels.run.ui(ui, &mut s.params, &mut s.seed, (run, best), replay, speed));
+                    let st = RunPanelState { params: &mut s.params, seed: &mut s.seed, run, best, replay, speed };
+                    cmds.extend(r.panels.run.ui(ui, st));
                 });
             });
         }

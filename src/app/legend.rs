@@ -3,7 +3,7 @@
 
 use egui::{Color32, Rect, Shape, Stroke, Vec2, pos2, vec2};
 
-use super::canvas::*;
+use super::palette::*;
 use crate::map::Cell;
 
 impl<'a> From<super::reference::Status<'a>> for BestCostView<'a> {
@@ -33,26 +33,37 @@ pub enum BestCostView<'a> {
     Failed(&'a str),
 }
 
+/// What the legend lists: the route layers that are on and have a route, and the best-cost
+/// layer's state when that layer is on.
+#[derive(Clone, Copy, Default)]
+pub struct LegendRows<'a> {
+    /// The colony's best route is shown.
+    pub best: bool,
+    /// The shortest route is shown.
+    pub optimal: bool,
+    /// The best-cost layer is on: its route, progress or failure.
+    pub best_cost: Option<BestCostView<'a>>,
+}
+
 /// The legend of the route layers shown, in the canvas' bottom-left corner: a swatch and a name
 /// for each, and the best-cost search's progress or failure. Painted only (no widgets), so it
 /// never takes a click or a stroke from the canvas.
-pub(super) fn paint_legend(ui: &egui::Ui, painter: &egui::Painter, rect: Rect, scene: &Scene<'_>) {
+pub(super) fn paint_legend(ui: &egui::Ui, painter: &egui::Painter, rect: Rect, shown: LegendRows<'_>) {
     enum Swatch {
         Solid(Color32, f32),
         Dashed(Color32),
         Spinner,
         Error,
     }
-    let l = scene.layers;
     let mut rows: Vec<(Swatch, String)> = Vec::new();
-    if l.best && scene.best.is_some() {
+    if shown.best {
         rows.push((Swatch::Solid(BEST, 4.0), "best route (colony)".into()));
     }
-    if l.optimal && scene.optimal.is_some() {
+    if shown.optimal {
         rows.push((Swatch::Dashed(OPTIMAL), "shortest route".into()));
     }
-    if l.best_cost {
-        match scene.best_cost {
+    if let Some(view) = shown.best_cost {
+        match view {
             BestCostView::None => {}
             BestCostView::Route(_) => rows.push((Swatch::Solid(BEST_COST, 2.5), "best cost route".into())),
             BestCostView::Computing(n) => {

@@ -22,6 +22,7 @@ pub mod input;
 mod layout;
 mod legend;
 mod navigate;
+mod palette;
 mod persisted;
 mod planning;
 mod plots;
@@ -35,16 +36,16 @@ mod worker;
 use std::path::Path;
 
 pub use batch::BatchSession;
-pub use canvas::{Canvas, Layer, Layers};
-pub use commands::{BatchCommand, Command, EditCommand, FileCommand, PlanCommand, ViewCommand};
+pub use canvas::{Canvas, Layers};
+pub use commands::{BatchCommand, Command, EditCommand, FileCommand, Layer, PlanCommand, Tool, ViewCommand};
 pub use document::Document;
-pub use editor::{EditorSettings, History, Tool};
+pub use editor::{EditorSettings, History};
 pub use experiments::{BatchSettings, BatchState};
 pub use navigate::{LinkKind, NavCommand, NavPanel, NavRun, NavSettings};
 pub use persisted::{Persisted, Tab};
 pub use planning::PlanningSession;
 pub use reference::{Reference, ReferenceSession, Status as ReferenceStatus, TaskKey};
-pub use run_panel::{Outcome as RunOutcome, Replay, RunState};
+pub use run_panel::{Replay, RunOutcome, RunState};
 pub use status::StatusBar;
 
 use crate::map::GridMap;
@@ -76,6 +77,8 @@ pub struct Runtime {
     canvas: Canvas,
     panels: Panels,
     status: StatusBar,
+    /// File → Export animation, while it encodes.
+    export: files::AnimationExport,
     /// The location bar's text.
     path_text: String,
     /// A command waiting for the unsaved-changes dialog.
@@ -145,6 +148,7 @@ impl App {
             canvas: Canvas::default(),
             panels: Panels::default(),
             status,
+            export: files::AnimationExport::default(),
             path_text,
             confirm: None,
             allow_close: false,
@@ -342,6 +346,20 @@ impl App {
                     Err(e) => status.error(format!("cannot export: {e}")),
                 }
             }
+            FileCommand::ExportAnimationDialog => {
+                let name = format!("{}.gif", r.doc.map().name());
+                if let Some(p) = files::pick_save("Export animation", &name, "Animated GIF", &["gif"]) {
+                    self.file(FileCommand::ExportAnimation(p));
+                }
+            }
+            FileCommand::ExportAnimation(path) => match r.planning.animation() {
+                _ if r.export.busy() => r.status.error("an animation is being exported; wait for it"),
+                Some(rec) => {
+                    r.status.info(format!("exporting {} ({} frames)…", path.display(), rec.frame_count()));
+                    r.export.start(&r.ctx, rec.clone(), path);
+                }
+                None => r.status.error("nothing to export: run the colony first"),
+            },
             FileCommand::LoadParams(path) => match crate::params_file::ParamsFile::load(&path) {
                 Ok(f) => {
                     self.state.params = f.params;
@@ -391,6 +409,18 @@ impl App {
                 r.planning.forget_steps();
                 r.status.info(format!("recommended settings of {} loaded", algorithm.label()));
             }
+            PlanCommand::Pure(pure) => {
+                let p = &s.params;
+                let base = if pure {
+                    crate::aco::Params::pure(p.algorithm)
+                } else {
+                    crate::aco::Params::recommended(p.algorithm)
+                };
+                // The task's figures stay: the fuzzy cost's k and the clearance weight.
+                s.params = crate::aco::Params { k: p.k, clearance: p.clearance, ..base };
+                r.planning.forget_steps();
+                r.status.info(format!("{} loaded", s.params.label()));
+            }
             PlanCommand::Run | PlanCommand::Step => {
                 if !r.planning.is_running() {
                     r.status.clear();
@@ -424,6 +454,7 @@ impl App {
                 s.batch.algorithms = algorithms;
             }
             BatchCommand::Compare => r.batch.start_compare(&r.ctx, r.doc.map(), &s.params, &s.batch),
+            BatchCommand::Ablation => r.batch.start_ablation(&r.ctx, r.doc.map(), &s.params, &s.batch),
             BatchCommand::Cancel => r.batch.cancel(),
             BatchCommand::ExportDialog { json } => {
                 let (name, filter, ext) =

@@ -6,10 +6,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
 
 use super::reference::TaskKey;
-use super::run_panel::{Outcome, Replay, RunState};
+use super::run_panel::{Replay, RunOutcome, RunState};
 use super::worker::{self, Msg, RunJob, StepSession};
-use crate::aco::Params;
-use crate::map::GridMap;
+use crate::aco::{Observer, Params};
+use crate::map::{CSpace, GridMap};
+use crate::plot::anim::{AnimOptions, Recorder};
 
 /// A colony run or stepping session and what it reported.
 pub struct PlanningSession {
@@ -26,6 +27,8 @@ pub struct PlanningSession {
     task: Option<TaskKey>,
     pheromone: Option<Vec<f64>>,
     pheromone_version: u64,
+    /// The recorded epochs as animation frames (File → Export animation).
+    recorder: Option<Recorder>,
     tx: Sender<Msg>,
     rx: Receiver<Msg>,
 }
@@ -44,6 +47,7 @@ impl Default for PlanningSession {
             task: None,
             pheromone: None,
             pheromone_version: 0,
+            recorder: None,
             tx,
             rx,
         }
@@ -72,13 +76,18 @@ impl PlanningSession {
     }
 
     /// The last finished run.
-    pub fn outcome(&self) -> Option<&Outcome> {
+    pub fn outcome(&self) -> Option<&RunOutcome> {
         self.run.outcome.as_ref()
     }
 
     /// The epoch the replay shows.
     pub fn shown_epoch(&self) -> Option<&crate::aco::EpochRecord> {
         self.run.epochs.get(self.replay.epoch)
+    }
+
+    /// The recorded epochs as an animation, once a run or step has finished (none while one runs).
+    pub fn animation(&self) -> Option<&Recorder> {
+        self.recorder.as_ref().filter(|r| !self.run.running && r.frame_count() > 0)
     }
 
     /// The latest pheromone per cell.
@@ -123,10 +132,12 @@ impl PlanningSession {
             self.run.epochs.clear();
             self.run.outcome = None;
             self.replay = Replay::default();
+            self.recorder = Some(Recorder::new(map, &CSpace::new(map), params.epochs, &AnimOptions::default()));
         }
         self.step_offset = session.as_ref().map_or(0, |s| s.epochs_done);
         self.run.epochs_asked = if step { self.step_offset + 1 } else { params.epochs };
         self.run.error = None;
+        self.run.colony = params.label();
         self.run.running = true;
         self.replay.follow = true;
         self.replay.playing = false;
@@ -159,6 +170,7 @@ impl PlanningSession {
         self.pheromone = None;
         self.replay = Replay::default();
         self.task = None;
+        self.recorder = None;
     }
 
     /// Animates the ants from the first recorded epoch, now or, while a run is on the worker, when
@@ -218,6 +230,12 @@ impl PlanningSession {
             any = true;
             match msg {
                 Msg::Epoch(g, mut rec, snapshot) if g == self.generation => {
+                    if let Some(r) = &mut self.recorder {
+                        if let Some(p) = &snapshot {
+                            r.pheromone(rec.epoch, p);
+                        }
+                        r.epoch(&rec);
+                    }
                     if let Some(p) = snapshot {
                         self.pheromone = Some(p);
                         self.pheromone_version += 1;
@@ -254,7 +272,7 @@ impl PlanningSession {
                     }
                     (prev, _) => {
                         let elapsed = if stepped { prev.as_ref().map_or(0.0, |p| p.elapsed_ms) } else { 0.0 };
-                        *prev = Some(Outcome {
+                        *prev = Some(RunOutcome {
                             result: res,
                             elapsed_ms: elapsed + done.elapsed_ms,
                             optimal: done.optimal,
@@ -320,6 +338,39 @@ mod tests {
         s.start(&ctx, (&map, 1), &params, 7, true);
         wait(&mut s);
         assert_eq!(s.run().epochs.len(), 1, "a forgotten colony starts again");
+    }
+
+    #[test]
+    fn a_run_and_its_steps_are_recorded_as_animation_frames() {
+        let ctx = egui::Context::default();
+        let map = small_map();
+        let mut params = Preset::Exp3c.params();
+        params.epochs = 6;
+        params.stop_when_converged = false;
+        let mut s = PlanningSession::default();
+        assert!(s.animation().is_none(), "nothing recorded yet");
+        s.start(&ctx, (&map, 1), &params, 3, false);
+        assert!(s.animation().is_none(), "not while the run is on the worker");
+        wait(&mut s);
+        let epochs = s.outcome().expect("a route on an open map").result.epochs_run;
+        let anim = s.animation().expect("the run's frames");
+        assert_eq!(anim.frame_count(), epochs, "a frame per epoch");
+        let gif = anim.gif().expect("encodes");
+        let mut decoder = gif::DecodeOptions::new().read_info(gif.as_slice()).expect("a GIF");
+        let mut frames = 0;
+        while decoder.read_next_frame().expect("decodes").is_some() {
+            frames += 1;
+        }
+        assert_eq!(frames, epochs);
+        // Steps go on the same recording; a new map forgets it.
+        s.start(&ctx, (&map, 1), &params, 3, true);
+        wait(&mut s);
+        s.start(&ctx, (&map, 1), &params, 3, true);
+        wait(&mut s);
+        let stepped = s.animation().expect("frames").frame_count();
+        assert!(stepped >= 2, "{stepped}");
+        s.clear();
+        assert!(s.animation().is_none());
     }
 
     #[test]

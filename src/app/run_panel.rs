@@ -3,13 +3,14 @@
 use super::commands::{Command, PlanCommand};
 use super::reference::Status;
 use crate::aco::{
-    Algorithm, DistanceForm, EpochRecord, MAX_LOCAL_SEARCH, Objective, Params, Preset, RunResult, StopReason,
+    Algorithm, DistanceForm, EpochRecord, MAX_LOCAL_SEARCH, MAX_PERSISTENCE, MAX_SMOOTH_WINDOW, Objective, Params,
+    Preset, RunResult,
 };
 use crate::baseline::Optimal;
 use crate::fuzzy::CostParts;
 
 /// A finished run as the window shows it.
-pub struct Outcome {
+pub struct RunOutcome {
     /// The run's result (for stepping: the best route over all steps).
     pub result: RunResult,
     /// Wall time of the colony run(s).
@@ -30,11 +31,14 @@ pub struct RunState {
     /// Epochs received so far (live during a run).
     pub epochs: Vec<EpochRecord>,
     /// The last finished run.
-    pub outcome: Option<Outcome>,
+    pub outcome: Option<RunOutcome>,
     /// The error of the last run.
     pub error: Option<String>,
     /// Epochs asked for by the run on the worker.
     pub epochs_asked: usize,
+    /// The colony of the run on the worker or the last one, with its helpers
+    /// ([`Params::label`]).
+    pub colony: String,
 }
 
 /// Replay and animation of the recorded epochs.
@@ -55,17 +59,6 @@ impl Default for Replay {
     }
 }
 
-fn stop_text(s: StopReason) -> &'static str {
-    match s {
-        StopReason::MaxEpochs => "all epochs run",
-        StopReason::Acceptable => "acceptable cost reached",
-        StopReason::Converged => "all ants on one route",
-        StopReason::Stalled => "no better route for a while",
-        StopReason::Observer => "stopped",
-        StopReason::Cancelled => "stopped mid-epoch",
-    }
-}
-
 /// The button text of a preset.
 pub fn preset_label(p: Preset) -> &'static str {
     match p {
@@ -81,17 +74,55 @@ pub fn preset_label(p: Preset) -> &'static str {
 #[derive(Default)]
 pub struct RunPanel;
 
+/// What the run panel shows and edits.
+pub struct RunPanelState<'a> {
+    /// The colony's parameters (edited).
+    pub params: &'a mut Params,
+    /// The seed (edited).
+    pub seed: &'a mut u64,
+    /// The run on the worker or the last one.
+    pub run: &'a RunState,
+    /// The best-cost reference of the current task.
+    pub best: Status<'a>,
+    /// The replay position (moved).
+    pub replay: &'a mut Replay,
+    /// The animation speed, cells per second (edited).
+    pub speed: &'a mut f32,
+}
+
 impl RunPanel {
     /// Draws the panel; returns the command the user asked for.
-    pub fn ui(
-        &mut self,
-        ui: &mut egui::Ui,
-        params: &mut Params,
-        seed: &mut u64,
-        (run, best): (&RunState, Status<'_>),
-        replay: &mut Replay,
-        speed: &mut f32,
-    ) -> Option<Command> {
+    pub fn ui(&mut self, ui: &mut egui::Ui, st: RunPanelState<'_>) -> Option<Command> {
+        let RunPanelState { params, seed, run, best, replay, speed } = st;
+        let cmd = Self::controls(ui, params, run);
+        ui.separator();
+        ui.heading("Result");
+        Self::results(ui, run, best);
+        ui.separator();
+        ui.heading("Replay");
+        Self::replay(ui, run, replay, speed);
+        ui.separator();
+        egui::CollapsingHeader::new("Parameters").default_open(true).show(ui, |ui| {
+            ui.add_space(4.0);
+            ui.add_enabled_ui(!run.running, |ui| {
+                ui.horizontal(|ui| {
+                    ui.label("Algorithm");
+                    for a in Algorithm::ALL {
+                        ui.radio_value(&mut params.algorithm, a, a.label()).on_hover_text(a.describe());
+                    }
+                });
+                egui::Grid::new("params").num_columns(2).spacing([8.0, 4.0]).show(ui, |ui| {
+                    Self::colony_grid(ui, params);
+                    Self::more_grid(ui, params, seed);
+                });
+                Self::switches(ui, params);
+            });
+        });
+        cmd
+    }
+
+    /// The presets, the pure toggle, Run / Stop / Step / Reset, the progress and the error.
+    fn controls(ui: &mut egui::Ui, params: &Params, run: &RunState) -> Option<Command> {
         let mut cmd = None;
         ui.heading("Planner");
         ui.horizontal_wrapped(|ui| {
@@ -108,6 +139,7 @@ impl RunPanel {
                 cmd = Some(Command::Plan(PlanCommand::Recommended));
             }
         });
+        cmd = Self::ui_pure(ui, params).or(cmd);
         ui.add_space(6.0);
         ui.horizontal(|ui| {
             let run_btn =
@@ -150,13 +182,11 @@ impl RunPanel {
         if let Some(e) = &run.error {
             ui.colored_label(ui.visuals().error_fg_color, format!("Error: {e}"));
         }
+        cmd
+    }
 
-        ui.separator();
-        ui.heading("Result");
-        Self::results(ui, run, best);
-
-        ui.separator();
-        ui.heading("Replay");
+    /// The epoch slider, Play / Pause, the speed and the shown epoch's figures.
+    fn replay(ui: &mut egui::Ui, run: &RunState, replay: &mut Replay, speed: &mut f32) {
         let n = run.epochs.len();
         if n == 0 {
             ui.weak("Run to record the ants of every epoch.");
@@ -195,149 +225,179 @@ impl RunPanel {
                 ));
             }
         }
-        ui.separator();
-        egui::CollapsingHeader::new("Parameters").default_open(true).show(ui, |ui| {
-            ui.add_space(4.0);
-            let editable = !run.running;
-            ui.add_enabled_ui(editable, |ui| {
-                ui.horizontal(|ui| {
-                    ui.label("Algorithm");
-                    for a in Algorithm::ALL {
-                        ui.radio_value(&mut params.algorithm, a, a.label()).on_hover_text(a.describe());
-                    }
-                });
-                let sacodm = params.algorithm != Algorithm::Saco;
-                let (mmas, acs) = (params.algorithm == Algorithm::Mmas, params.algorithm == Algorithm::Acs);
-                egui::Grid::new("params").num_columns(2).spacing([8.0, 4.0]).show(ui, |ui| {
-                    ui.label("Ants").on_hover_text("Ants per epoch");
-                    ui.add(egui::DragValue::new(&mut params.ants).range(1..=10_000));
-                    ui.end_row();
-                    ui.label("Epochs").on_hover_text("Maximum number of epochs (stop criterion a)");
-                    ui.add(egui::DragValue::new(&mut params.epochs).range(1..=1_000_000));
-                    ui.end_row();
-                    ui.label("τ0").on_hover_text("Initial pheromone on every node");
-                    ui.add(egui::DragValue::new(&mut params.tau0).range(1e-6..=100.0).speed(0.01));
-                    ui.end_row();
-                    ui.label("ρ").on_hover_text("Evaporation rate (eq. 8)");
-                    ui.add(egui::Slider::new(&mut params.rho, 0.0..=1.0));
-                    ui.end_row();
-                    ui.label("α").on_hover_text("Pheromone gain (eq. 7)");
-                    ui.add(egui::DragValue::new(&mut params.alpha).range(0.0..=20.0).speed(0.05));
-                    ui.end_row();
-                    ui.label("β").on_hover_text("Distance influence (eq. 10); not in SACO");
-                    ui.add_enabled(sacodm, egui::DragValue::new(&mut params.beta).range(0.0..=20.0).speed(0.05));
-                    ui.end_row();
-                    if sacodm {
-                        ui.label("β decay").on_hover_text(
-                            "The paper's proposal (§6): β shrinks by this share every epoch, β·(1 − decay)^epoch; 0 keeps β",
-                        );
-                        ui.add(egui::DragValue::new(&mut params.beta_decay).range(0.0..=0.99).speed(0.005));
-                        ui.end_row();
-                    }
-                    ui.label("γ").on_hover_text("Memory: visited nodes kept as obstacles; not in SACO");
-                    ui.add_enabled(sacodm, egui::DragValue::new(&mut params.gamma).range(0..=1000));
-                    ui.end_row();
-                    if mmas {
-                        ui.label("p_best").on_hover_text(
-                            "MMAS: chance that an ant rebuilds the best route when its pheromone is at τmax; sets τmin",
-                        );
-                        ui.add(egui::DragValue::new(&mut params.p_best).range(0.001..=0.999).speed(0.005));
-                        ui.end_row();
-                        ui.label("Restart after").on_hover_text(
+    }
+
+    /// The colony's own parameters (a grid's rows): ants, epochs, pheromone, distance and memory,
+    /// and the variant's.
+    fn colony_grid(ui: &mut egui::Ui, params: &mut Params) {
+        let sacodm = params.algorithm != Algorithm::Saco;
+        let (mmas, acs) = (params.algorithm == Algorithm::Mmas, params.algorithm == Algorithm::Acs);
+        ui.label("Ants").on_hover_text("Ants per epoch");
+        ui.add(egui::DragValue::new(&mut params.ants).range(1..=10_000));
+        ui.end_row();
+        ui.label("Epochs").on_hover_text("Maximum number of epochs (stop criterion a)");
+        ui.add(egui::DragValue::new(&mut params.epochs).range(1..=1_000_000));
+        ui.end_row();
+        ui.label("τ0").on_hover_text("Initial pheromone on every node");
+        ui.add(egui::DragValue::new(&mut params.tau0).range(1e-6..=100.0).speed(0.01));
+        ui.end_row();
+        ui.label("ρ").on_hover_text("Evaporation rate (eq. 8)");
+        ui.add(egui::Slider::new(&mut params.rho, 0.0..=1.0));
+        ui.end_row();
+        ui.label("α").on_hover_text("Pheromone gain (eq. 7)");
+        ui.add(egui::DragValue::new(&mut params.alpha).range(0.0..=20.0).speed(0.05));
+        ui.end_row();
+        ui.label("β").on_hover_text("Distance influence (eq. 10); not in SACO");
+        ui.add_enabled(sacodm, egui::DragValue::new(&mut params.beta).range(0.0..=20.0).speed(0.05));
+        ui.end_row();
+        if sacodm {
+            ui.label("β decay").on_hover_text(
+                "The paper's proposal (§6): β shrinks by this share every epoch, β·(1 − decay)^epoch; 0 keeps β",
+            );
+            ui.add(egui::DragValue::new(&mut params.beta_decay).range(0.0..=0.99).speed(0.005));
+            ui.end_row();
+        }
+        ui.label("γ").on_hover_text("Memory: visited nodes kept as obstacles; not in SACO");
+        ui.add_enabled(sacodm, egui::DragValue::new(&mut params.gamma).range(0..=1000));
+        ui.end_row();
+        ui.label("Persistence").on_hover_text(
+                        "Heading persistence (not in the paper; 0 = off): a move that turns t eighths of a circle from the ant's last move weighs exp(−persistence·t) less",
+                    );
+        ui.add(egui::DragValue::new(&mut params.persistence).range(0.0..=MAX_PERSISTENCE).speed(0.05));
+        ui.end_row();
+        if mmas {
+            ui.label("p_best").on_hover_text(
+                "MMAS: chance that an ant rebuilds the best route when its pheromone is at τmax; sets τmin",
+            );
+            ui.add(egui::DragValue::new(&mut params.p_best).range(0.001..=0.999).speed(0.005));
+            ui.end_row();
+            ui.label("Restart after").on_hover_text(
                             "MMAS: reset the pheromone to τmax after this many epochs without a better route (0 = only when converged)",
                         );
-                        ui.add(egui::DragValue::new(&mut params.restart_after).range(0..=1_000_000).suffix(" epochs"));
-                        ui.end_row();
-                    }
-                    if acs {
-                        ui.label("q0").on_hover_text("ACS: probability of the greedy choice (the best τ^α·η move) at each step");
-                        ui.add(egui::Slider::new(&mut params.q0, 0.0..=1.0));
-                        ui.end_row();
-                        ui.label("Local ξ").on_hover_text("ACS: local evaporation while walking, τ ← (1 − ξ)·τ + ξ·τ0");
-                        ui.add(egui::Slider::new(&mut params.local_rho, 0.0..=1.0));
-                        ui.end_row();
-                    }
-                    ui.label("STA k").on_hover_text("Tuning factor of the fuzzy cost's input MFs");
-                    ui.add(egui::Slider::new(&mut params.k, 0.0..=1.0));
-                    ui.end_row();
-                    ui.label("Q").on_hover_text("Deposit constant (eq. 9)");
-                    ui.add(egui::DragValue::new(&mut params.deposit).range(0.0..=1000.0).speed(0.05));
-                    ui.end_row();
-                    ui.label("Distance form")
-                        .on_hover_text("How ξ weighs a candidate: ξ^−β (Inverse) or exp(−β·detour/σ) (Detour)");
-                    egui::ComboBox::from_id_salt("distance_form")
-                        .selected_text(match params.distance {
-                            DistanceForm::Inverse => "Inverse",
-                            DistanceForm::Detour => "Detour",
-                        })
-                        .show_ui(ui, |ui| {
-                            ui.selectable_value(&mut params.distance, DistanceForm::Inverse, "Inverse");
-                            ui.selectable_value(&mut params.distance, DistanceForm::Detour, "Detour");
-                        });
-                    ui.end_row();
-                    ui.label("Seed").on_hover_text("The same seed gives the same run");
-                    ui.add(egui::DragValue::new(seed));
-                    ui.end_row();
-                    ui.label("Local search").on_hover_text(
+            ui.add(egui::DragValue::new(&mut params.restart_after).range(0..=1_000_000).suffix(" epochs"));
+            ui.end_row();
+        }
+        if acs {
+            ui.label("q0").on_hover_text("ACS: probability of the greedy choice (the best τ^α·η move) at each step");
+            ui.add(egui::Slider::new(&mut params.q0, 0.0..=1.0));
+            ui.end_row();
+            ui.label("Local ξ").on_hover_text("ACS: local evaporation while walking, τ ← (1 − ξ)·τ + ξ·τ0");
+            ui.add(egui::Slider::new(&mut params.local_rho, 0.0..=1.0));
+            ui.end_row();
+        }
+    }
+
+    /// The rest of the grid: the fuzzy cost, the deposit, the seed, the helpers' numbers and the
+    /// stop rules' numbers.
+    fn more_grid(ui: &mut egui::Ui, params: &mut Params, seed: &mut u64) {
+        ui.label("STA k").on_hover_text("Tuning factor of the fuzzy cost's input MFs");
+        ui.add(egui::Slider::new(&mut params.k, 0.0..=1.0));
+        ui.end_row();
+        ui.label("Q").on_hover_text("Deposit constant (eq. 9)");
+        ui.add(egui::DragValue::new(&mut params.deposit).range(0.0..=1000.0).speed(0.05));
+        ui.end_row();
+        ui.label("Distance form")
+            .on_hover_text("How ξ weighs a candidate: ξ^−β (Inverse) or exp(−β·detour/σ) (Detour)");
+        egui::ComboBox::from_id_salt("distance_form")
+            .selected_text(match params.distance {
+                DistanceForm::Inverse => "Inverse",
+                DistanceForm::Detour => "Detour",
+            })
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut params.distance, DistanceForm::Inverse, "Inverse");
+                ui.selectable_value(&mut params.distance, DistanceForm::Detour, "Detour");
+            });
+        ui.end_row();
+        ui.label("Seed").on_hover_text("The same seed gives the same run");
+        ui.add(egui::DragValue::new(seed));
+        ui.end_row();
+        ui.label("Local search").on_hover_text(
                         "Straighten every route that arrived: the shortest route in a corridor of this radius around it (0 = off, as in the paper)",
                     );
-                    ui.add(
-                        egui::DragValue::new(&mut params.local_search)
-                            .range(0..=MAX_LOCAL_SEARCH)
-                            .custom_formatter(|n, _| if n == 0.0 { "off".into() } else { format!("{n} cells") })
-                            .custom_parser(|t| if t.trim() == "off" { Some(0.0) } else { t.trim().trim_end_matches("cells").trim().parse().ok() }),
-                    );
-                    ui.end_row();
-                    ui.label("Patience").on_hover_text(
+        ui.add(
+            egui::DragValue::new(&mut params.local_search)
+                .range(0..=MAX_LOCAL_SEARCH)
+                .custom_formatter(|n, _| if n == 0.0 { "off".into() } else { format!("{n} cells") })
+                .custom_parser(|t| {
+                    if t.trim() == "off" { Some(0.0) } else { t.trim().trim_end_matches("cells").trim().parse().ok() }
+                }),
+        );
+        ui.end_row();
+        ui.label("Patience").on_hover_text(
                         "Stop when the best route has not improved for this share of the epochs (at least 3; 0 = off, as in the paper)",
                     );
-                    ui.add(egui::Slider::new(&mut params.patience, 0.0..=1.0));
-                    ui.end_row();
-                    ui.label("Better route").on_hover_text(
+        ui.add(egui::Slider::new(&mut params.patience, 0.0..=1.0));
+        ui.end_row();
+        ui.label("Better route").on_hover_text(
                         "Fuzzy: the lower fuzzy cost (the paper). Length: the shorter route; the fuzzy cost decides between equal lengths",
                     );
-                    egui::ComboBox::from_id_salt("objective")
-                        .selected_text(match params.objective {
-                            Objective::Fuzzy => "Fuzzy cost",
-                            Objective::Length => "Length first",
-                        })
-                        .show_ui(ui, |ui| {
-                            ui.selectable_value(&mut params.objective, Objective::Fuzzy, "Fuzzy cost");
-                            ui.selectable_value(&mut params.objective, Objective::Length, "Length first");
-                        });
-                    ui.end_row();
-                    ui.label("Clearance").on_hover_text(
+        egui::ComboBox::from_id_salt("objective")
+            .selected_text(match params.objective {
+                Objective::Fuzzy => "Fuzzy cost",
+                Objective::Length => "Length first",
+            })
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut params.objective, Objective::Fuzzy, "Fuzzy cost");
+                ui.selectable_value(&mut params.objective, Objective::Length, "Length first");
+            });
+        ui.end_row();
+        ui.label("Clearance").on_hover_text(
                         "Weight of the clearance term (not in the paper; 0 = off): a step near an obstacle costs this × the penalty of the Clearance layer more, so routes keep off the walls where that costs little",
                     );
-                    ui.add(egui::DragValue::new(&mut params.clearance).range(0.0..=100.0).speed(0.05));
-                    ui.end_row();
-                    ui.label("Max steps").on_hover_text("Step budget per ant; 0 = automatic");
-                    ui.add(egui::DragValue::new(&mut params.max_steps).range(0..=100_000_000));
-                    ui.end_row();
-                });
-                ui.checkbox(&mut params.smooth, "Smooth routes")
-                    .on_hover_text("Shorten every ant's route before it is judged (not in the paper)");
-                ui.checkbox(&mut params.relink, "Relink routes").on_hover_text(
-                    "After each epoch, the shortest route near the routes the colony walked in this run (not in the paper)",
-                );
-                ui.checkbox(&mut params.bidirectional, "Backward ants")
-                    .on_hover_text("Every second ant walks from the target to the start (not in the paper)");
-                ui.checkbox(&mut params.stop_when_converged, "Stop when converged")
-                    .on_hover_text("Stop criterion c: all ants followed the same route");
-                ui.horizontal(|ui| {
-                    let mut on = params.acceptable_cost.is_some();
-                    if ui
-                        .checkbox(&mut on, "Acceptable cost ε")
-                        .on_hover_text("Stop criterion b: stop when a route costs less than ε")
-                        .changed()
-                    {
-                        params.acceptable_cost = on.then_some(70.0);
-                    }
-                    if let Some(e) = &mut params.acceptable_cost {
-                        ui.add(egui::DragValue::new(e).range(0.0..=1e9).speed(0.1));
-                    }
-                });
-            });
+        ui.add(egui::DragValue::new(&mut params.clearance).range(0.0..=100.0).speed(0.05));
+        ui.end_row();
+        ui.label("Max steps").on_hover_text("Step budget per ant; 0 = automatic");
+        ui.add(egui::DragValue::new(&mut params.max_steps).range(0..=100_000_000));
+        ui.end_row();
+    }
+
+    /// The helpers' and the stop rules' switches.
+    fn switches(ui: &mut egui::Ui, params: &mut Params) {
+        ui.horizontal(|ui| {
+            ui.checkbox(&mut params.smooth, "Smooth routes")
+                .on_hover_text("Shorten every ant's route before it is judged (not in the paper)");
+            ui.add_enabled(
+                params.smooth,
+                egui::DragValue::new(&mut params.smooth_window).range(2..=MAX_SMOOTH_WINDOW).suffix(" steps ahead"),
+            )
+            .on_hover_text("How far ahead the shortcut looks (48 by default; the ablation's straightening uses 12)");
+        });
+        ui.checkbox(&mut params.relink, "Relink routes").on_hover_text(
+            "After each epoch, the shortest route near the routes the colony walked in this run (not in the paper)",
+        );
+        ui.checkbox(&mut params.bidirectional, "Backward ants")
+            .on_hover_text("Every second ant walks from the target to the start (not in the paper)");
+        ui.checkbox(&mut params.stop_when_converged, "Stop when converged")
+            .on_hover_text("Stop criterion c: all ants followed the same route");
+        ui.horizontal(|ui| {
+            let mut on = params.acceptable_cost.is_some();
+            if ui
+                .checkbox(&mut on, "Acceptable cost ε")
+                .on_hover_text("Stop criterion b: stop when a route costs less than ε")
+                .changed()
+            {
+                params.acceptable_cost = on.then_some(70.0);
+            }
+            if let Some(e) = &mut params.acceptable_cost {
+                ui.add(egui::DragValue::new(e).range(0.0..=1e9).speed(0.1));
+            }
+        });
+    }
+
+    /// The "Pure colony" toggle (the ants alone, or the recommended hybrid) and the colony's
+    /// label for the parameters as they stand.
+    fn ui_pure(ui: &mut egui::Ui, params: &Params) -> Option<Command> {
+        let mut cmd = None;
+        ui.horizontal_wrapped(|ui| {
+            let mut pure = params.is_pure();
+            if ui
+                .checkbox(&mut pure, "Pure colony (ants alone)")
+                .on_hover_text("On: the algorithm's pure settings, no helper (no straightening, corridor search, relinking or backward ants). Off: its recommended settings, with the helpers")
+                .changed()
+            {
+                cmd = Some(Command::Plan(PlanCommand::Pure(pure)));
+            }
+            ui.weak(params.label()).on_hover_text("The colony these parameters run, with every helper that is on");
         });
         cmd
     }
@@ -349,6 +409,21 @@ impl RunPanel {
         let line = |ui: &mut egui::Ui, name: &str, value: String, tip: &str| {
             ui.label(format!("{name}: {value}")).on_hover_text(tip);
         };
+        line(
+            ui,
+            "Colony",
+            if o.is_some() || run.running { run.colony.clone() } else { dash.clone() },
+            "The algorithm and the helpers that worked on its routes",
+        );
+        line(
+            ui,
+            "Helper calls",
+            r.map_or(dash.clone(), |r| {
+                let h = r.helper_calls;
+                format!("{} region searches, {} route rewrites", h.region_searches, h.route_rewrites)
+            }),
+            "What the helpers did to the ants' routes in this run (none in a pure colony)",
+        );
         line(ui, "Time", o.map_or(dash.clone(), |o| format!("{:.1} ms", o.elapsed_ms)), "Wall time of the colony run");
         line(
             ui,
@@ -368,7 +443,7 @@ impl RunPanel {
             ui,
             "Epochs run",
             r.map_or(dash.clone(), |r| {
-                format!("{} (best in {}, {})", r.epochs_run, r.best_epoch + 1, stop_text(r.stop))
+                format!("{} (best in {}, {})", r.epochs_run, r.best_epoch + 1, r.stop.describe())
             }),
             "Epochs run, the epoch of the best route, why the run ended",
         );

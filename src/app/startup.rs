@@ -16,7 +16,7 @@
 //! | `ACOTC_FRAME_LOG=1` | redraw continuously, frame statistics on stderr (`=count`: without redrawing, to count the frames drawn) |
 
 use super::Tab;
-use super::canvas::Layer;
+use super::commands::Layer;
 use super::commands::{BatchCommand, Command, FileCommand, PlanCommand, ViewCommand};
 use super::navigate::NavCommand;
 use crate::aco::{Algorithm, Preset};

@@ -1,4 +1,4 @@
-//! The Tune window (issue 11): `acotc tune` on a worker thread, on a scenario file's queries or
+//! The Tune window: `acotc tune` on a worker thread, on a scenario file's queries or
 //! on random queries of the current map, with a budget and a number of trials; per-trial
 //! progress, cancel, and the best parameters so far applied to the Run panel with one click.
 

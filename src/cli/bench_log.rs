@@ -71,8 +71,8 @@ impl OmplArgs {
 /// progress (a query keeps no epochs).
 #[must_use]
 pub fn scen_log(
-    meta: &super::merge::ScenMeta,
-    rows: &[super::merge::QueryRow],
+    meta: &super::scen_report::ScenMeta,
+    rows: &[super::scen_report::QueryRow],
     params: Option<&crate::aco::Params>,
     query_ms: Option<f64>,
     ctx: &Context,

@@ -1,4 +1,4 @@
-//! `acotc exp4`: the paper's Experiment 4 on the simulated Boe-Bot (issue 10).
+//! `acotc exp4`: the paper's Experiment 4 on the simulated Boe-Bot.
 
 use std::io::Write;
 use std::path::PathBuf;

@@ -1,4 +1,4 @@
-//! `acotc figures DIR`: the paper's Figs. 5–12 as PNG files (issue 11), drawn by
+//! `acotc figures DIR`: the paper's Figs. 5–12 as PNG files, drawn by
 //! [`crate::plot::paper`].
 
 use std::io::Write;

@@ -1,4 +1,4 @@
-//! `acotc convert` and `acotc scen`: map formats and Moving AI scenario runs (issue 5).
+//! `acotc convert` and `acotc scen`: map formats and Moving AI scenario runs.
 //!
 //! - `acotc convert IN OUT`: any supported map format to any other, chosen by the file extensions
 //!   (see [`crate::map::formats`] and `docs/FORMATS.md`).
@@ -11,13 +11,14 @@
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 use anyhow::anyhow;
 use clap::{Args, ValueEnum};
 use serde_json::json;
 
-use super::merge::{QueryRow, ScenMeta, scen_summary, scen_text};
+use super::scen_report::{QueryRow, ScenMeta, scen_summary, scen_text};
 use super::{AcoArgs, Failure, bad, io, limits};
 use crate::aco::{self, Algorithm};
 use crate::baseline;
@@ -107,7 +108,7 @@ pub struct ScenArgs {
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
     pub jobs: Option<u16>,
     /// Run only share K of N (queries K, K+N, …; K from 0); `acotc merge` joins the JSON outputs.
-    #[arg(long, value_parser = super::compare::parse_shard)]
+    #[arg(long, value_parser = super::batch::parse_shard)]
     pub shard: Option<(usize, usize)>,
     /// ACO: the best cost of each query, beside which its route's cost is measured.
     #[command(flatten)]
@@ -294,7 +295,7 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
         crate::tune::eval::check_scenario_size(s, &a.file, map, &path.display().to_string())
             .map_err(|e| bad(anyhow!(e)))?;
     }
-    let bar = super::compare::progress_bar(chosen.len(), a.quiet || chosen.len() < 2, "scen");
+    let bar = super::batch::progress_bar(chosen.len(), a.quiet || chosen.len() < 2, "scen");
     let reference = a.reference.front_options();
     let path_cost = crate::fuzzy::PathCost::paper(params.k);
     let t_all = Instant::now();
@@ -339,12 +340,15 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
             reference_error,
         }
     };
+    let cancel = super::interrupt::on_ctrl_c("scen: Ctrl-C: stopping; the finished queries are reported");
+    let jobs = super::batch::jobs(a.jobs);
     let rows: Vec<QueryRow> =
-        crate::experiment::batch(chosen.len(), super::compare::jobs(a.jobs), work, |_, _| bar.inc(1), || false)
+        crate::experiment::batch(chosen.len(), jobs, work, |_, _| bar.inc(1), || cancel.load(Ordering::Relaxed))
             .into_iter()
             .flatten()
             .collect();
     bar.finish_and_clear();
+    let cancelled = super::batch::cancelled_after(&cancel, rows.len(), chosen.len(), "queries");
     let meta = ScenMeta {
         file: a.file.display().to_string(),
         maps: maps.values().map(|(p, _, _)| p.display().to_string()).collect(),
@@ -371,7 +375,7 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
         let n = rows.len();
         return Err(super::no_route(anyhow!("{mismatches} of {n} optimal lengths do not match the file")));
     }
-    Ok(())
+    cancelled.map_or(Ok(()), Err)
 }
 
 /// The optimal length of query `s` under the rule of `cs`: the file's for Moving AI's rule

@@ -232,4 +232,42 @@ mod tests {
         assert_eq!(seed("18446744073709551615"), Ok(u64::MAX));
         assert!(seed("-1").expect_err("negative").contains(SEED_RANGE));
     }
+
+    /// Every numeric option of every subcommand shows its accepted range in `--help` (and so is
+    /// parsed through this table or a ranged clap parser): a new unbounded number fails here.
+    #[test]
+    fn every_numeric_option_is_bounded() {
+        use std::any::TypeId;
+        let numeric = [
+            TypeId::of::<usize>(),
+            TypeId::of::<u64>(),
+            TypeId::of::<u32>(),
+            TypeId::of::<u16>(),
+            TypeId::of::<u8>(),
+            TypeId::of::<i64>(),
+            TypeId::of::<i32>(),
+            TypeId::of::<f64>(),
+            TypeId::of::<f32>(),
+        ];
+        fn walk(cmd: &clap::Command, path: &str, numeric: &[TypeId], seen: &mut usize, unbounded: &mut Vec<String>) {
+            for arg in cmd.get_arguments() {
+                let t = arg.get_value_parser().type_id();
+                if !arg.get_action().takes_values() || !numeric.iter().any(|n| t == *n) {
+                    continue;
+                }
+                *seen += 1;
+                let help = arg.get_help().map(ToString::to_string).unwrap_or_default();
+                if !help.contains("Accepted: ") && !help.contains(SEED_RANGE) {
+                    unbounded.push(format!("{path} --{}", arg.get_long().unwrap_or("?")));
+                }
+            }
+            for sub in cmd.get_subcommands() {
+                walk(sub, &format!("{path} {}", sub.get_name()), numeric, seen, unbounded);
+            }
+        }
+        let (mut seen, mut unbounded) = (0, Vec::new());
+        walk(&<crate::cli::Cli as clap::CommandFactory>::command(), "acotc", &numeric, &mut seen, &mut unbounded);
+        assert!(seen > 50, "the walk found only {seen} numeric options");
+        assert!(unbounded.is_empty(), "numeric options without an accepted range: {unbounded:?}");
+    }
 }

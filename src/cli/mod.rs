@@ -4,15 +4,20 @@
 //! 2 bad input (the message names the file, the line, the option and its accepted range), 3 a
 //! robot link failure, 4 the window cannot open, 130 cancelled.
 
+pub mod batch;
+pub mod bench_log;
 pub mod compare;
+pub mod cost;
 pub mod exp4;
 pub mod figures;
 pub mod interop;
+pub mod interrupt;
 pub mod limits;
 pub mod merge;
 pub mod navigate;
 pub mod pareto;
 mod run;
+pub mod scen_report;
 pub mod tune;
 
 use std::io::Write;
@@ -28,7 +33,7 @@ use crate::error::{ErrorKind, Kind};
 use crate::experiment::{self, Progress, RunSummary};
 use crate::map::{self, CSpace, Cell, GridMap};
 
-/// ACO Test Center: mobile-robot path planning with SACO / SACOdm and a fuzzy route cost.
+/// ACO Test Center: mobile-robot path planning with ant colonies (SACO, SACOdm, MMAS, ACS) and the paper's fuzzy route cost.
 #[derive(Debug, Parser)]
 #[command(name = "acotc", version, about, long_about = None)]
 pub struct Cli {
@@ -40,7 +45,7 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Plan one route with SACO or SACOdm, beside the optimal route.
+    /// Plan one route with an ant colony (SACO, SACOdm, MMAS or ACS; MMAS by default), beside the optimal route.
     Run(RunArgs),
     /// N seeded runs and the statistics the paper reports.
     Experiment(ExperimentArgs),
@@ -49,6 +54,8 @@ pub enum Command {
     Optimal(OptimalArgs),
     /// The exact Pareto front of (length, effort), the best fuzzy cost and a bound below every route.
     Pareto(pareto::ParetoArgs),
+    /// Check any route (JSON, CSV or standard input) against the map and score it as `run` does.
+    Cost(cost::CostArgs),
     /// Time the paper's experiments against the optimal planner on the shipped maps.
     Bench(BenchArgs),
     /// Convert a map between formats, chosen by the file extensions.
@@ -71,20 +78,26 @@ pub enum Command {
     Figures(figures::FiguresArgs),
 }
 
-/// The map and what overrides its start, target and robot size.
+/// The map and what overrides its start, target, robot size and movement rule.
 #[derive(Debug, Args)]
 pub struct MapArgs {
     /// Map file: any supported format (.json, .map, .yaml, .pgm, .png, .jpg); see docs/FORMATS.md.
     pub map: PathBuf,
-    /// Start cell `X,Y` (x = column, y = row, 0-based from the top-left).
+    /// Start cell `X,Y` (x = column, y = row, 0-based from the top-left). Default: the map file's
+    /// start; a file without one (.map, .pgm, images) starts at (2,2).
     #[arg(long, value_parser = parse_cell, allow_hyphen_values = true)]
     pub start: Option<Cell>,
-    /// Target cell `X,Y`.
+    /// Target cell `X,Y`. Default: the map file's target; a file without one (.map, .pgm, images)
+    /// ends at (width − 2, height − 2).
     #[arg(long, value_parser = parse_cell, allow_hyphen_values = true)]
     pub target: Option<Cell>,
     /// Robot radius in cells (0 = point robot); at most half the map's diagonal.
     #[arg(long, value_parser = limits::radius, help = limits::RADIUS.help("Robot radius in cells (0 = point robot); at most half the map's diagonal."))]
     pub radius: Option<f64>,
+    /// Movement rule: 8 (no corner cutting, the default of a map without one), 8-corner (a diagonal
+    /// step needs only its target cell free) or 4 (4-connected); the map file's rule otherwise.
+    #[arg(long, value_parser = described::<map::Moves>(map::Moves::ALL.map(|m| (m.name(), m.describe()))))]
+    pub moves: Option<map::Moves>,
 }
 
 /// A clap parser for a core enum named by its lowercase names (the core stays free of clap):
@@ -199,6 +212,12 @@ pub struct AcoArgs {
     /// Backward ants.
     #[arg(long, value_name = "true|false", action = clap::ArgAction::Set, help = "Every second ant walks from the target to the start (not in the paper; on in the recommended settings).")]
     pub bidirectional: Option<bool>,
+    /// Shortcut look-ahead.
+    #[arg(long, value_parser = limits::smooth_window, help = limits::SMOOTH_WINDOW.help("How far ahead (route nodes) the shortcut of --smooth looks (48 by default; the ablation's straightening row uses 12)."))]
+    pub smooth_window: Option<usize>,
+    /// Heading persistence.
+    #[arg(long, value_parser = limits::persistence, help = limits::PERSISTENCE.help("Heading persistence (a pure walk mechanism, not in the paper; 0 = off): a move that turns t eighths of a circle from the ant's last move weighs exp(−persistence·t) less."))]
+    pub persistence: Option<f64>,
     /// Clearance weight.
     #[arg(long, value_parser = limits::clearance, help = limits::CLEARANCE.help("Weight of the clearance term (not in the paper; 0 = off): each step near an obstacle costs this × a penalty that is 1 at the C-space border and decays by e⁻¹ per cell further out, so routes keep away from walls where that costs little (docs/ENGINE.md)."))]
     pub clearance: Option<f64>,
@@ -209,6 +228,11 @@ pub struct AcoArgs {
     /// preset or recommended settings; the options given still override them.
     #[arg(long, value_name = "FILE", conflicts_with = "preset", value_parser = params_file_arg)]
     pub params: Option<Params>,
+    /// A pure colony: the ants alone, no helper (no straightening, corridor search, relinking or
+    /// backward ants): each algorithm's pure settings (`Params::pure`), or the preset's or the
+    /// parameter file's without helpers; the options given still override them.
+    #[arg(long)]
+    pub pure: bool,
     /// Random seed.
     #[arg(long, default_value_t = 1, value_parser = limits::seed, help = format!("Random seed. Accepted: {}.", limits::SEED_RANGE))]
     pub seed: u64,
@@ -229,6 +253,8 @@ pub struct RunArgs {
     progress: bool,
     #[command(flatten)]
     reference: pareto::ReferenceArgs,
+    #[command(flatten)]
+    gif: run::GifArgs,
 }
 
 /// `acotc experiment`.
@@ -245,12 +271,14 @@ pub struct ExperimentArgs {
     #[arg(long)]
     json: bool,
     #[command(flatten)]
-    batch: compare::BatchArgs,
+    batch: batch::BatchArgs,
     /// Also write every run as CSV to this file.
     #[arg(long)]
     csv: Option<PathBuf>,
     #[command(flatten)]
     reference: pareto::ReferenceArgs,
+    #[command(flatten)]
+    ompl: bench_log::OmplArgs,
 }
 
 /// `acotc optimal`.
@@ -288,6 +316,9 @@ pub struct BenchArgs {
     /// No progress lines on stderr.
     #[arg(long)]
     quiet: bool,
+    /// Movement rule instead of the maps' own (8, no corner cutting): 8, 8-corner or 4.
+    #[arg(long, value_parser = described::<map::Moves>(map::Moves::ALL.map(|m| (m.name(), m.describe()))))]
+    moves: Option<map::Moves>,
 }
 
 /// Exit code of a run that found a route (or a robot that arrived).
@@ -388,7 +419,53 @@ impl MapArgs {
         if let Some(r) = self.radius {
             m.set_robot_radius(r).map_err(|e| bad(anyhow!("--radius {r}: {e} ({file})")))?;
         }
+        if let Some(rule) = self.moves {
+            m.set_moves(rule);
+        }
+        self.check_default_ends(&m)?;
         Ok(m)
+    }
+
+    /// The ends the user never chose: not given on the command line and, in a format that holds
+    /// none (everything but the native JSON and our own YAML export), the paper's defaults.
+    fn default_ends(&self, m: &GridMap) -> Vec<(&'static str, Cell)> {
+        let native = matches!(map::formats::Format::from_path(&self.map), Ok(map::formats::Format::Native));
+        let (ds, dt) = map::default_endpoints(m.width(), m.height());
+        let mut ends = Vec::new();
+        if !native && self.start.is_none() && m.start() == ds {
+            ends.push(("start", ds));
+        }
+        if !native && self.target.is_none() && m.target() == dt {
+            ends.push(("target", dt));
+        }
+        ends
+    }
+
+    /// A default end the robot cannot stand on is named as a default, with the option that
+    /// chooses another: "target (30,30) is blocked" alone speaks of a cell the user never gave.
+    fn check_default_ends(&self, m: &GridMap) -> Result<(), Failure> {
+        let ends = self.default_ends(m);
+        if ends.is_empty() {
+            return Ok(());
+        }
+        let cs = CSpace::new(m);
+        for (what, c) in ends {
+            if let Some(why) = cs.why_blocked(m, c) {
+                let e = anyhow!(
+                    "{what} ({},{}) is blocked: {why}. {} holds no {what}, so ({},{}) is the default {what} of a \
+                     {}×{} map: choose a free cell with --{what} X,Y",
+                    c.0,
+                    c.1,
+                    self.map.display(),
+                    c.0,
+                    c.1,
+                    m.width(),
+                    m.height()
+                );
+                return Err(no_route(e.context("no route")));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -415,13 +492,16 @@ impl AcoArgs {
 
     /// The parameters for `algo` (or the preset's / the default algorithm): a preset is the
     /// paper's setting (and the algorithm only swaps in it); without one, each algorithm starts
-    /// from its own recommended settings ([`Params::recommended`]); then every option given.
+    /// from its own recommended settings ([`Params::recommended`]), or with `--pure` from its
+    /// pure settings ([`Params::pure`]); then every option given.
     pub fn params_for(&self, algo: Option<Algorithm>) -> Params {
-        self.params_with(algo, Params::recommended)
+        self.params_with(algo, if self.pure { Params::pure } else { Params::recommended })
     }
 
     /// As [`AcoArgs::params_for`], with `recommended(algo)` as the base when no preset is given
-    /// (`navigate` plans with [`Params::recommended_for_robot`]).
+    /// (`navigate` plans with [`Params::recommended_for_robot`]). With `--pure` the base (preset,
+    /// parameter file or `recommended(algo)`) loses its helpers ([`Params::without_helpers`])
+    /// before the options given override it.
     pub fn params_with(&self, algo: Option<Algorithm>, recommended: fn(Algorithm) -> Params) -> Params {
         let mut p = match (self.preset, algo) {
             (_, algo) if let Some(file) = &self.params => {
@@ -430,6 +510,9 @@ impl AcoArgs {
             (Some(preset), algo) => Params { algorithm: algo.unwrap_or(preset.params().algorithm), ..preset.params() },
             (None, algo) => recommended(algo.unwrap_or_default()),
         };
+        if self.pure {
+            p = p.without_helpers();
+        }
         macro_rules! set {
             ($($f:ident => $g:ident),*) => { $(if let Some(v) = self.$f { p.$g = v; })* };
         }
@@ -438,7 +521,7 @@ impl AcoArgs {
              escape_after => escape_after, escape_scale => escape_scale, beta_decay => beta_decay, q0 => q0, local_rho => local_rho,
              p_best => p_best, restart_after => restart_after, local_search => local_search,
              relink => relink, bidirectional => bidirectional, patience => patience, objective => objective, convergence => convergence,
-             clearance => clearance);
+             clearance => clearance, persistence => persistence, smooth_window => smooth_window);
         if self.epsilon.is_some() {
             p.acceptable_cost = self.epsilon;
         }
@@ -471,6 +554,7 @@ pub fn execute(command: Command, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Experiment(a) => cmd_experiment(a, out),
         Command::Optimal(a) => run::cmd_optimal(a, out),
         Command::Pareto(a) => pareto::pareto(a, out),
+        Command::Cost(a) => cost::cost(a, out),
         Command::Bench(a) => cmd_bench(a, out),
         Command::Convert(a) => interop::convert(a, out),
         Command::Scen(a) => interop::scen(a, out),
@@ -489,7 +573,8 @@ pub fn io(e: std::io::Error) -> Failure {
     bad(anyhow::Error::from(e).context("writing the output"))
 }
 
-struct BarProgress(indicatif::ProgressBar);
+/// `experiment`'s progress bar, and the flag Ctrl-C sets.
+struct BarProgress(indicatif::ProgressBar, std::sync::Arc<std::sync::atomic::AtomicBool>);
 impl Progress for BarProgress {
     fn run_done(&mut self, _done: usize, _total: usize, run: Option<&RunSummary>) {
         match run {
@@ -497,6 +582,10 @@ impl Progress for BarProgress {
             None => self.0.set_message("no route"),
         }
         self.0.inc(1);
+    }
+
+    fn cancelled(&self) -> bool {
+        self.1.load(std::sync::atomic::Ordering::Relaxed)
     }
 }
 
@@ -506,7 +595,9 @@ fn cmd_experiment(a: ExperimentArgs, out: &mut dyn Write) -> Result<(), Failure>
     if a.aco.seed.checked_add(a.runs as u64 - 1).is_none() {
         return Err(bad(anyhow!("--seed {} with --runs {}: the seeds would pass {}", a.aco.seed, a.runs, u64::MAX)));
     }
-    let mut bar = BarProgress(compare::progress_bar(a.runs, a.batch.quiet, "experiment"));
+    let started = bench_log::Started::now();
+    let cancel = interrupt::on_ctrl_c("experiment: Ctrl-C: stopping; the finished runs are reported");
+    let mut bar = BarProgress(batch::progress_bar(a.runs, a.batch.quiet, "experiment"), cancel.clone());
     let e = experiment::run_experiment_beside(
         &map,
         &params,
@@ -520,13 +611,17 @@ fn cmd_experiment(a: ExperimentArgs, out: &mut dyn Write) -> Result<(), Failure>
     if let Some(p) = &a.csv {
         experiment::export(&[(params.algorithm, e.clone())], p).map_err(|e| bad(anyhow!(e)))?;
     }
+    a.ompl.write(|| crate::ompl::from_experiment(&map, &params, &e, a.aco.seed, a.runs, &started.context()))?;
+    let finished = e.runs.len() + e.failures.len();
+    let cancelled = batch::cancelled_after(&cancel, finished, a.runs, "runs");
     if e.runs.is_empty() {
         let why = e.failures.first().map_or("no run finished", |f| f.1.as_str());
-        return Err(no_route(anyhow!("no route in any of {} runs: {why}", a.runs)));
+        return Err(cancelled.unwrap_or_else(|| no_route(anyhow!("no route in any of {} runs: {why}", a.runs))));
     }
     if a.json {
         let v = json!({
-            "map": map.name(), "algorithm": params.algorithm.name(), "seed": a.aco.seed,
+            "map": map.name(), "algorithm": params.algorithm.name(), "label": params.label(),
+            "pure": params.is_pure(), "seed": a.aco.seed, "moves": map.moves(),
             "params": params, "runs": e.runs, "failures": e.failures, "summary": e.summary,
         });
         writeln!(out, "{v}").map_err(io)?;
@@ -534,9 +629,10 @@ fn cmd_experiment(a: ExperimentArgs, out: &mut dyn Write) -> Result<(), Failure>
         let s = &e.summary;
         writeln!(
             out,
-            "{} on {}: {} runs (seeds {}..{}), {} found a route",
-            params.algorithm.name(),
+            "{} on {}, {}: {} runs (seeds {}..{}), {} found a route",
+            params.label(),
             map.name(),
+            map.moves().label(),
             s.runs,
             a.aco.seed,
             a.aco.seed + a.runs as u64 - 1,
@@ -572,12 +668,26 @@ fn cmd_experiment(a: ExperimentArgs, out: &mut dyn Write) -> Result<(), Failure>
             (None, Some(e)) => writeln!(out, "  best cost: not computed: {e}").map_err(io)?,
             (None, None) => {}
         }
+        writeln!(out, "  {}", learning_text(&s.learning, s.succeeded)).map_err(io)?;
     }
-    Ok(())
+    cancelled.map_or(Ok(()), Err)
+}
+
+/// The learning figures of `n` runs in one line: the mean improvement over the first epoch and
+/// the epoch the routes got within 1 % of the shortest length.
+pub fn learning_text(l: &experiment::LearningSummary, n: usize) -> String {
+    let improvement = l.improvement.map_or_else(|| "-".to_string(), |i| format!("{:.1}%", 100.0 * i));
+    let within = match l.epochs_to_within_1pct {
+        Some(e) => {
+            format!("within 1% of the optimum in {}/{n} runs, after {e:.1} epochs on average", l.reached_within_1pct)
+        }
+        None => format!("within 1% of the optimum in none of {n} runs"),
+    };
+    format!("learning: the route {improvement} shorter than the first epoch's shortest; {within}")
 }
 
 fn cmd_bench(a: BenchArgs, out: &mut dyn Write) -> Result<(), Failure> {
-    let rows = crate::bench::paper_benchmarks(&a.maps, a.runs, &mut |msg: &str| {
+    let rows = crate::paper_timing::paper_benchmarks(&a.maps, a.runs, a.moves, &mut |msg: &str| {
         if !a.quiet {
             eprintln!("{msg}");
         }
@@ -586,7 +696,7 @@ fn cmd_bench(a: BenchArgs, out: &mut dyn Write) -> Result<(), Failure> {
     if a.json {
         writeln!(out, "{}", serde_json::to_string(&rows).map_err(|e| bad(anyhow!(e)))?).map_err(io)?;
     } else {
-        write!(out, "{}", crate::bench::markdown_table(&rows)).map_err(io)?;
+        write!(out, "{}", crate::paper_timing::markdown_table(&rows)).map_err(io)?;
     }
     Ok(())
 }

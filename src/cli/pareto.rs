@@ -133,16 +133,9 @@ pub fn pareto(a: ParetoArgs, out: &mut dyn Write) -> Result<(), Failure> {
         .collect();
     let colony = if a.colony_runs > 0 {
         let params = colony_params(k);
-        let e = experiment::run_experiment_beside(
-            &map,
-            &params,
-            1,
-            a.colony_runs,
-            super::compare::jobs(None),
-            None,
-            &mut (),
-        )
-        .map_err(Failure::from)?;
+        let e =
+            experiment::run_experiment_beside(&map, &params, 1, a.colony_runs, super::batch::jobs(None), None, &mut ())
+                .map_err(Failure::from)?;
         let best = BestCost::from_reference(r, x.front.labels, x.elapsed_ms);
         e.runs
             .iter()

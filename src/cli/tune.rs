@@ -1,4 +1,4 @@
-//! `acotc tune SCEN… --out FILE` (issue 11): searches the colony's parameters for the lowest mean
+//! `acotc tune SCEN… --out FILE`: searches the colony's parameters for the lowest mean
 //! length ratio to the optimum on the scenario files' queries, within a mean planning time per
 //! query, and writes them as a parameter file ([`crate::params_file`]) that `--params FILE` reads.
 //!
@@ -9,8 +9,7 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::Ordering;
 
 use anyhow::anyhow;
 use clap::Args;
@@ -196,19 +195,6 @@ fn reproduce(a: &TuneArgs, set: &QuerySet, files: &[PathBuf]) -> Vec<String> {
         .collect()
 }
 
-fn on_ctrl_c(cancel: Arc<AtomicBool>) {
-    let presses = AtomicUsize::new(0);
-    // A second handler (another command in the same process, as in tests) is refused: no matter.
-    let _ = ctrlc::set_handler(move || {
-        if presses.fetch_add(1, Ordering::SeqCst) == 0 {
-            eprintln!("tune: Ctrl-C: dropping the running trial, keeping the best so far (again to quit at once)");
-            cancel.store(true, Ordering::SeqCst);
-        } else {
-            std::process::exit(i32::from(super::exit_code(ErrorKind::Cancelled)));
-        }
-    });
-}
-
 /// Runs `acotc tune`.
 ///
 /// # Errors
@@ -230,12 +216,11 @@ pub fn tune(a: TuneArgs, out: &mut dyn Write) -> Result<(), Failure> {
         budget_ms: a.budget_ms,
         budget_defaults: a.budget_defaults,
         seed: a.seed,
-        jobs: super::compare::jobs(a.jobs),
+        jobs: super::batch::jobs(a.jobs),
         confirm: a.confirm as usize,
         pure: a.pure,
     };
-    let cancel = Arc::new(AtomicBool::new(false));
-    on_ctrl_c(cancel.clone());
+    let cancel = super::interrupt::on_ctrl_c("tune: Ctrl-C: dropping the running trial, keeping the best so far");
     if !a.quiet {
         eprintln!(
             "tune{}: {} training and {} held-out queries from {} scenario file(s), {} trials, budget {}, seed {}",

@@ -18,7 +18,7 @@ use std::f64::consts::SQRT_2;
 
 use serde::{Deserialize, Serialize};
 
-use super::{Fis, FuzzyError, Mf, Rule, Term, Variable, tune};
+use super::{Fis, FuzzyError, Mf, Rule, Term, Variable, reshape};
 
 /// Tuning factor used by the paper's Fig. 10 and by [`PathCost::default`].
 pub const DEFAULT_K: f64 = 0.75;
@@ -219,7 +219,7 @@ impl PathCost {
 
     fn from_valid(base: Fis, k: f64) -> PathCost {
         let k = super::sta::clamp_k(k);
-        let tuned = tune(&base, k);
+        let tuned = reshape(&base, k);
         PathCost { base, tuned, k }
     }
 
@@ -441,7 +441,7 @@ mod tests {
         let es = |i: usize| 0.6 * i as f64 / n as f64;
         let ds = |j: usize| 1.0 + 2.0 * j as f64 / n as f64;
         for (k, max_len_dip) in [(0.5, 1e-3), (0.75, 0.01)] {
-            let f = tune(&paper_fis(), k);
+            let f = reshape(&paper_fis(), k);
             for i in 0..=n {
                 let dip = worst_dip((0..=n).map(|j| ds(j) + f.evaluate(&[es(i), ds(j)])));
                 assert!(dip <= max_len_dip, "k {k}: cost dip {dip} along length");

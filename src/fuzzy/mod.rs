@@ -30,4 +30,4 @@ pub use error::FuzzyError;
 pub use fis::{DEFAULT_RESOLUTION, Fis, MAX_INPUTS, MAX_TERMS, Rule, Term, Variable};
 pub use mf::Mf;
 pub use sample::{Surface, sample_variable, surface};
-pub use sta::{clamp_k, r, tune};
+pub use sta::{clamp_k, r, reshape};

@@ -18,7 +18,7 @@ use super::{Fis, Variable};
 /// The STA exponent `r(k) = (30k³ + 37k² + 52k + 1) / 40`.
 ///
 /// `r(0) = 0.025`, `r(0.5) = 1`, `r(0.75) ≈ 1.837`, `r(1) = 3`. `k` is used as given (no clamping);
-/// [`tune`] clamps before calling it.
+/// [`reshape`] clamps before calling it.
 #[must_use]
 pub fn r(k: f64) -> f64 {
     (((30.0 * k + 37.0) * k + 52.0) * k + 1.0) / 40.0
@@ -30,7 +30,8 @@ pub fn clamp_k(k: f64) -> f64 {
     if k.is_nan() { 0.5 } else { k.clamp(0.0, 1.0) }
 }
 
-/// A new FIS whose input MFs are tuned with factor `k`; `fis` itself is left untouched.
+/// The Simple Tuning Algorithm: a new FIS whose input MFs are reshaped by factor `k` (named
+/// `reshape`, not `tune`: [`crate::tune`] is the parameter search); `fis` itself is left untouched.
 ///
 /// `k` is clamped to `[0, 1]` and NaN is treated as 0.5 (see [`clamp_k`]). Output MFs, rules and
 /// the defuzzification resolution are copied unchanged. For `k = 0.5` (`r = 1`) the result equals
@@ -39,7 +40,7 @@ pub fn clamp_k(k: f64) -> f64 {
 /// # Panics
 /// Never: tuned points stay finite and ordered, so the rebuilt system is valid.
 #[must_use]
-pub fn tune(fis: &Fis, k: f64) -> Fis {
+pub fn reshape(fis: &Fis, k: f64) -> Fis {
     let r = r(clamp_k(k));
     if r == 1.0 {
         return fis.clone();
@@ -102,7 +103,7 @@ mod tests {
     #[test]
     fn half_is_identity() {
         let f = paper_fis();
-        let t = tune(&f, 0.5);
+        let t = reshape(&f, 0.5);
         for (a, b) in f.inputs().iter().zip(t.inputs()) {
             for (ta, tb) in a.terms.iter().zip(&b.terms) {
                 for (pa, pb) in ta.mf.points().iter().zip(tb.mf.points()) {
@@ -117,7 +118,7 @@ mod tests {
     fn tune_touches_only_inputs_and_not_the_original() {
         let f = paper_fis();
         let before = f.clone();
-        let t = tune(&f, 0.75);
+        let t = reshape(&f, 0.75);
         assert_eq!(f, before, "original untouched");
         assert_eq!(t.output(), f.output(), "output MFs untouched");
         assert_eq!(t.rules(), f.rules());
@@ -130,7 +131,7 @@ mod tests {
     #[test]
     fn power_moves_points_towards_centre() {
         let f = paper_fis();
-        let t = tune(&f, 0.75);
+        let t = reshape(&f, 0.75);
         // Distance [1, 3]: the SD peak at 1.5 is v = −0.5 → −0.5^r.
         let sd = t.inputs()[1].terms[1].mf.points();
         let expect = 2.0 - 0.5_f64.powf(r(0.75));
@@ -141,8 +142,8 @@ mod tests {
         assert_eq!(t.inputs()[1].terms[0].mf.points()[0], 1.0);
         assert_eq!(t.inputs()[1].terms[4].mf.points()[2], 3.0);
         // k outside [0, 1] is clamped.
-        assert_eq!(tune(&f, 7.0), tune(&f, 1.0));
-        assert_eq!(tune(&f, -1.0), tune(&f, 0.0));
-        assert_eq!(tune(&f, f64::NAN), f);
+        assert_eq!(reshape(&f, 7.0), reshape(&f, 1.0));
+        assert_eq!(reshape(&f, -1.0), reshape(&f, 0.0));
+        assert_eq!(reshape(&f, f64::NAN), f);
     }
 }

@@ -1,5 +1,6 @@
 //! A grid map with routes, a trajectory and markers: [`MapView`], drawn by [`draw_map`].
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::{Area, INFLATED, INK, Key, OBSTACLE, PlotError, RGBColor, draw_err, draw_legend, heat};
@@ -302,7 +303,34 @@ pub fn draw_map(area: &Area<'_>, view: &MapView<'_>) -> Result<(), PlotError> {
         .draw()
         .map_err(draw_err)?;
 
-    // Cells: free, obstacle, inflated, pheromone.
+    draw_cells(&mut chart, view, (free, tau), cell)?;
+    draw_overlays(&mut chart, view)?;
+
+    if let Some(la) = legend_area {
+        let at = match view.legend {
+            LegendAt::Below => (((la.dim_in_pixel().0 as i32 - lw) / 2).max(0), 2),
+            _ => (4, (pad_t as i32).max(4)),
+        };
+        draw_legend(&la, at, &keys, legend_px)?;
+    }
+    Ok(())
+}
+
+/// The chart a map is drawn in: x the column, y minus the row.
+type MapChart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The cells: free, obstacle, inflated, the pheromone's heat; a grid when cells are `cell` ≥ 7
+/// pixels.
+fn draw_cells(
+    chart: &mut MapChart<'_, '_>,
+    view: &MapView<'_>,
+    (free, tau): (Option<&[bool]>, Option<&[f64]>),
+    cell: f64,
+) -> Result<(), PlotError> {
+    let map = view.map;
+    let (mw, mh) = (map.width(), map.height());
+    let obstacles = map.obstacles();
+    let flip = |y: f64| -y;
     chart.plotting_area().fill(&super::FREE).map_err(draw_err)?;
     let norm = tau.map(|p| log_range(p, free.unwrap_or(&[]), obstacles));
     let cell_rect = |x: usize, y: usize, color: RGBColor| {
@@ -336,6 +364,12 @@ pub fn draw_map(area: &Area<'_>, view: &MapView<'_>) -> Result<(), PlotError> {
         chart.draw_series(v.chain(h)).map_err(draw_err)?;
     }
 
+    Ok(())
+}
+
+/// The routes (solid or dashed) and the markers.
+fn draw_overlays(chart: &mut MapChart<'_, '_>, view: &MapView<'_>) -> Result<(), PlotError> {
+    let flip = |y: f64| -y;
     for l in &view.lines {
         let pts: Vec<(f64, f64)> = l.points.iter().map(|&(x, y)| (x, flip(y))).collect();
         let style = l.color.stroke_width(l.width);
@@ -361,13 +395,6 @@ pub fn draw_map(area: &Area<'_>, view: &MapView<'_>) -> Result<(), PlotError> {
         }
     }
 
-    if let Some(la) = legend_area {
-        let at = match view.legend {
-            LegendAt::Below => (((la.dim_in_pixel().0 as i32 - lw) / 2).max(0), 2),
-            _ => (4, (pad_t as i32).max(4)),
-        };
-        draw_legend(&la, at, &keys, legend_px)?;
-    }
     Ok(())
 }
 

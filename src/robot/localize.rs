@@ -1,4 +1,4 @@
-//! Correcting the robot's pose estimate from what it senses against the known map (issue 10).
+//! Correcting the robot's pose estimate from what it senses against the known map.
 //!
 //! The robot reports the obstacle cells its IR fan and whiskers see as points in its *odometry*
 //! frame (`OBST x,y`: where the beam or whisker met the obstacle, as seen from the odometry pose). When the

@@ -82,7 +82,7 @@ impl QuerySet {
 
 /// What one query gave.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Outcome {
+pub struct QueryOutcome {
     /// The route's length (`None`: no route).
     pub length: Option<f64>,
     /// The route's paper cost, length + fuzzy weight ([`crate::experiment::paper_cost`]).
@@ -111,7 +111,14 @@ impl aco::Observer for Deadline {
 
 /// Runs the colony once on `map` from `start` to `goal` with `seed`; with `query_ms`, the colony
 /// stops after the first epoch that ends past that many ms.
-pub fn run_query(map: &GridMap, params: &Params, start: Cell, goal: Cell, seed: u64, query_ms: Option<f64>) -> Outcome {
+pub fn run_query(
+    map: &GridMap,
+    params: &Params,
+    start: Cell,
+    goal: Cell,
+    seed: u64,
+    query_ms: Option<f64>,
+) -> QueryOutcome {
     let t0 = Instant::now();
     let (length, cost, why, steps) = if start == goal {
         (Some(0.0), Some(0.0), None, 0)
@@ -129,7 +136,7 @@ pub fn run_query(map: &GridMap, params: &Params, start: Cell, goal: Cell, seed: 
             Err(e) => (None, None, Some(e.to_string()), 0),
         }
     };
-    Outcome { length, cost, ms: t0.elapsed().as_secs_f64() * 1e3, why, steps }
+    QueryOutcome { length, cost, ms: t0.elapsed().as_secs_f64() * 1e3, why, steps }
 }
 
 /// Checks a planner's route on `map` (its start and target, robot radius and movement rule): it
@@ -156,7 +163,7 @@ pub fn evaluate(
     jobs: usize,
     mut on_done: impl FnMut(usize),
     cancelled: impl FnMut() -> bool,
-) -> Vec<Option<Outcome>> {
+) -> Vec<Option<QueryOutcome>> {
     let mut params = params.clone();
     params.keep_routes = false;
     let work = |j: usize, _stop: &AtomicBool| {
@@ -190,7 +197,7 @@ pub struct Figures {
 
 impl Figures {
     /// The figures of `outcomes` of `queries` (same order); `None` when any is missing.
-    pub fn of(queries: &[Query], outcomes: &[Option<Outcome>]) -> Option<Figures> {
+    pub fn of(queries: &[Query], outcomes: &[Option<QueryOutcome>]) -> Option<Figures> {
         let n = queries.len();
         let (mut answered, mut sum, mut ms, mut steps, mut score) = (0, 0.0, 0.0, 0.0, 0.0);
         for (q, o) in queries.iter().zip(outcomes) {

@@ -1,4 +1,4 @@
-//! Automatic parameter choice (issue 11; the paper's §6: "a system that automatically infers
+//! Automatic parameter choice (the paper's §6: "a system that automatically infers
 //! these values could be for future work").
 //!
 //! - [`eval`]: the one evaluator of a colony on scenario queries (shared with `acotc scen`).
@@ -23,7 +23,7 @@ pub mod eval;
 pub mod search;
 pub mod space;
 
-pub use eval::{Figures, Outcome, Query, QuerySet};
+pub use eval::{Figures, Query, QueryOutcome, QuerySet};
 pub use search::{Event, Trial, TuneConfig, TuneReport, tune};
 
 /// Colony seeds beyond the first that `acotc tune` and the window's Tune panel confirm the best

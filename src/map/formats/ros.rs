@@ -173,7 +173,45 @@ fn describe(v: &Yaml) -> String {
 /// [`MapError::Parse`] naming the line: bad YAML, a missing key, a value of the wrong kind, a
 /// threshold outside 0..=1 or `free_thresh > occupied_thresh`, a resolution that is not positive.
 pub fn parse_yaml(text: &str, path: &Path) -> Result<RosMeta, MapError> {
-    let err = |key: &str, msg: String| MapError::parse(path, key_line(text, key), msg);
+    let docs = load_yaml(text, path)?;
+    let doc = match docs.first() {
+        Some(d @ Yaml::Hash(_)) => d,
+        Some(_) => return Err(MapError::parse(path, 1, "expected a mapping of keys (image, resolution, …)")),
+        None => return Err(MapError::parse(path, 0, "empty file: expected the keys image, resolution, …")),
+    };
+    let keys = Keys { doc, text, path };
+    let image = match keys.get("image") {
+        Some(Yaml::String(s)) if !s.trim().is_empty() => PathBuf::from(s.trim()),
+        Some(v) => return Err(keys.err("image", format!("image is {}, expected a file name", describe(v)))),
+        None => return Err(keys.err("image", "missing key 'image' (the map's picture)".into())),
+    };
+    let resolution = keys.num("resolution", None)?;
+    if resolution <= 0.0 {
+        return Err(keys.err("resolution", format!("resolution {resolution} must be positive (metres per cell)")));
+    }
+    let (occupied_thresh, free_thresh) = keys.thresholds()?;
+    let robot_radius = match keys.get("acotc_robot_radius") {
+        None => None,
+        Some(_) => Some(keys.num("acotc_robot_radius", None)?),
+    };
+    Ok(RosMeta {
+        image,
+        resolution,
+        origin: keys.origin()?,
+        negate: keys.negate()?,
+        occupied_thresh,
+        free_thresh,
+        mode: keys.mode()?,
+        start: keys.cell("acotc_start")?,
+        target: keys.cell("acotc_target")?,
+        robot_radius,
+        cell_size_cm: keys.cell_size_cm(resolution)?,
+    })
+}
+
+/// The YAML documents of `text`, after the limits a map file never needs to pass (64 KiB,
+/// 32 levels of nesting), so hostile input cannot make the parser work hard.
+fn load_yaml(text: &str, path: &Path) -> Result<Vec<Yaml>, MapError> {
     if text.len() > 1 << 16 {
         return Err(MapError::parse(path, 0, format!("{} bytes is too long for a map YAML", text.len())));
     }
@@ -188,128 +226,127 @@ pub fn parse_yaml(text: &str, path: &Path) -> Result<RosMeta, MapError> {
             return Err(MapError::parse(path, 0, "YAML nested too deeply for a map file"));
         }
     }
-    let docs = YamlLoader::load_from_str(text).map_err(|e| {
+    YamlLoader::load_from_str(text).map_err(|e| {
         MapError::parse(
             path,
             e.marker().line().max(1),
             format!("bad YAML: {} (column {})", e.info(), e.marker().col() + 1),
         )
-    })?;
-    let doc = match docs.first() {
-        Some(d @ Yaml::Hash(_)) => d,
-        Some(_) => return Err(MapError::parse(path, 1, "expected a mapping of keys (image, resolution, …)")),
-        None => return Err(MapError::parse(path, 0, "empty file: expected the keys image, resolution, …")),
-    };
-    let get = |key: &str| {
-        let v = &doc[key];
+    })
+}
+
+/// The keys of a map YAML, read with errors that name the key's line.
+struct Keys<'a> {
+    doc: &'a Yaml,
+    text: &'a str,
+    path: &'a Path,
+}
+
+impl Keys<'_> {
+    fn err(&self, key: &str, msg: String) -> MapError {
+        MapError::parse(self.path, key_line(self.text, key), msg)
+    }
+
+    /// The key's value; `None` when it is missing or null.
+    fn get(&self, key: &str) -> Option<&Yaml> {
+        let v = &self.doc[key];
         if v.is_badvalue() || v.is_null() { None } else { Some(v) }
-    };
-    let num = |key: &str, default: Option<f64>| -> Result<f64, MapError> {
-        match get(key) {
-            None => default.ok_or_else(|| err(key, format!("missing key '{key}'"))),
+    }
+
+    /// A finite number, or `default` when the key is missing (an error without one).
+    fn num(&self, key: &str, default: Option<f64>) -> Result<f64, MapError> {
+        match self.get(key) {
+            None => default.ok_or_else(|| self.err(key, format!("missing key '{key}'"))),
             Some(v) => number(v)
                 .filter(|x| x.is_finite())
-                .ok_or_else(|| err(key, format!("{key} is {}, expected a number", describe(v)))),
+                .ok_or_else(|| self.err(key, format!("{key} is {}, expected a number", describe(v)))),
         }
-    };
-    let image = match get("image") {
-        Some(Yaml::String(s)) if !s.trim().is_empty() => PathBuf::from(s.trim()),
-        Some(v) => return Err(err("image", format!("image is {}, expected a file name", describe(v)))),
-        None => return Err(err("image", "missing key 'image' (the map's picture)".into())),
-    };
-    let resolution = num("resolution", None)?;
-    if resolution <= 0.0 {
-        return Err(err("resolution", format!("resolution {resolution} must be positive (metres per cell)")));
     }
-    let origin = match get("origin") {
-        None => [0.0; 3],
-        Some(Yaml::Array(a)) if a.len() == 3 => {
-            let mut o = [0.0; 3];
-            for (slot, v) in o.iter_mut().zip(a) {
-                *slot = number(v)
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| err("origin", format!("origin holds {}, expected numbers", describe(v))))?;
+
+    fn origin(&self) -> Result<[f64; 3], MapError> {
+        match self.get("origin") {
+            None => Ok([0.0; 3]),
+            Some(Yaml::Array(a)) if a.len() == 3 => {
+                let mut o = [0.0; 3];
+                for (slot, v) in o.iter_mut().zip(a) {
+                    *slot = number(v)
+                        .filter(|x| x.is_finite())
+                        .ok_or_else(|| self.err("origin", format!("origin holds {}, expected numbers", describe(v))))?;
+                }
+                Ok(o)
             }
-            o
-        }
-        Some(Yaml::Array(a)) => {
-            return Err(err("origin", format!("origin has {} values, expected 3: [x, y, yaw]", a.len())));
-        }
-        Some(v) => return Err(err("origin", format!("origin is {}, expected [x, y, yaw]", describe(v)))),
-    };
-    let negate = match get("negate") {
-        None => false,
-        Some(Yaml::Integer(0)) | Some(Yaml::Boolean(false)) => false,
-        Some(Yaml::Integer(1)) | Some(Yaml::Boolean(true)) => true,
-        Some(v) => return Err(err("negate", format!("negate is {}, expected 0 or 1", describe(v)))),
-    };
-    let occupied_thresh = num("occupied_thresh", Some(0.65))?;
-    let free_thresh = num("free_thresh", Some(0.196))?;
-    for (key, v) in [("occupied_thresh", occupied_thresh), ("free_thresh", free_thresh)] {
-        if !(0.0..=1.0).contains(&v) {
-            return Err(err(key, format!("{key} {v} is outside 0..=1")));
+            Some(Yaml::Array(a)) => {
+                Err(self.err("origin", format!("origin has {} values, expected 3: [x, y, yaw]", a.len())))
+            }
+            Some(v) => Err(self.err("origin", format!("origin is {}, expected [x, y, yaw]", describe(v)))),
         }
     }
-    if free_thresh > occupied_thresh {
-        return Err(err(
-            "free_thresh",
-            format!("free_thresh {free_thresh} is above occupied_thresh {occupied_thresh}"),
-        ));
+
+    fn negate(&self) -> Result<bool, MapError> {
+        match self.get("negate") {
+            None | Some(Yaml::Integer(0) | Yaml::Boolean(false)) => Ok(false),
+            Some(Yaml::Integer(1) | Yaml::Boolean(true)) => Ok(true),
+            Some(v) => Err(self.err("negate", format!("negate is {}, expected 0 or 1", describe(v)))),
+        }
     }
-    let mode = match get("mode") {
-        None => Mode::Trinary,
-        Some(Yaml::String(s)) => match s.trim().to_ascii_lowercase().as_str() {
-            "trinary" => Mode::Trinary,
-            "scale" => Mode::Scale,
-            "raw" => Mode::Raw,
-            _ => return Err(err("mode", format!("mode '{s}' is not trinary, scale or raw"))),
-        },
-        Some(v) => return Err(err("mode", format!("mode is {}, expected trinary, scale or raw", describe(v)))),
-    };
-    let cell = |key: &str| -> Result<Option<Cell>, MapError> {
-        match get(key) {
+
+    /// `(occupied_thresh, free_thresh)`, each in 0..=1, free at most occupied.
+    fn thresholds(&self) -> Result<(f64, f64), MapError> {
+        let occupied_thresh = self.num("occupied_thresh", Some(0.65))?;
+        let free_thresh = self.num("free_thresh", Some(0.196))?;
+        for (key, v) in [("occupied_thresh", occupied_thresh), ("free_thresh", free_thresh)] {
+            if !(0.0..=1.0).contains(&v) {
+                return Err(self.err(key, format!("{key} {v} is outside 0..=1")));
+            }
+        }
+        if free_thresh > occupied_thresh {
+            return Err(self
+                .err("free_thresh", format!("free_thresh {free_thresh} is above occupied_thresh {occupied_thresh}")));
+        }
+        Ok((occupied_thresh, free_thresh))
+    }
+
+    fn mode(&self) -> Result<Mode, MapError> {
+        match self.get("mode") {
+            None => Ok(Mode::Trinary),
+            Some(Yaml::String(s)) => match s.trim().to_ascii_lowercase().as_str() {
+                "trinary" => Ok(Mode::Trinary),
+                "scale" => Ok(Mode::Scale),
+                "raw" => Ok(Mode::Raw),
+                _ => Err(self.err("mode", format!("mode '{s}' is not trinary, scale or raw"))),
+            },
+            Some(v) => Err(self.err("mode", format!("mode is {}, expected trinary, scale or raw", describe(v)))),
+        }
+    }
+
+    /// Our `[x, y]` cell keys (`acotc_start`, `acotc_target`).
+    fn cell(&self, key: &str) -> Result<Option<Cell>, MapError> {
+        match self.get(key) {
             None => Ok(None),
             Some(Yaml::Array(a)) if a.len() == 2 => match (&a[0], &a[1]) {
                 (Yaml::Integer(x), Yaml::Integer(y)) if i32::try_from(*x).is_ok() && i32::try_from(*y).is_ok() => {
                     Ok(Some((*x as i32, *y as i32)))
                 }
-                _ => Err(err(key, format!("{key} must be [x, y] with whole numbers"))),
+                _ => Err(self.err(key, format!("{key} must be [x, y] with whole numbers"))),
             },
-            Some(v) => Err(err(key, format!("{key} is {}, expected [x, y]", describe(v)))),
+            Some(v) => Err(self.err(key, format!("{key} is {}, expected [x, y]", describe(v)))),
         }
-    };
-    let start = cell("acotc_start")?;
-    let target = cell("acotc_target")?;
-    let robot_radius = match get("acotc_robot_radius") {
-        None => None,
-        Some(_) => Some(num("acotc_robot_radius", None)?),
-    };
-    let cell_size_cm = match get("acotc_cell_size_cm") {
-        None => None,
-        Some(_) => {
-            let cm = num("acotc_cell_size_cm", None)?;
-            if (cm - 100.0 * resolution).abs() > 1e-9 * cm.abs().max(1e-9) {
-                return Err(err(
-                    "acotc_cell_size_cm",
-                    format!("acotc_cell_size_cm {cm} disagrees with resolution {resolution} m"),
-                ));
-            }
-            Some(cm)
+    }
+
+    /// Our exact cell size, which must agree with `resolution` (metres).
+    fn cell_size_cm(&self, resolution: f64) -> Result<Option<f64>, MapError> {
+        if self.get("acotc_cell_size_cm").is_none() {
+            return Ok(None);
         }
-    };
-    Ok(RosMeta {
-        image,
-        resolution,
-        origin,
-        negate,
-        occupied_thresh,
-        free_thresh,
-        mode,
-        start,
-        target,
-        robot_radius,
-        cell_size_cm,
-    })
+        let cm = self.num("acotc_cell_size_cm", None)?;
+        if (cm - 100.0 * resolution).abs() > 1e-9 * cm.abs().max(1e-9) {
+            return Err(self.err(
+                "acotc_cell_size_cm",
+                format!("acotc_cell_size_cm {cm} disagrees with resolution {resolution} m"),
+            ));
+        }
+        Ok(Some(cm))
+    }
 }
 
 /// The occupancy value of one pixel under the map_server rule.

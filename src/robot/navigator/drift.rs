@@ -1,4 +1,4 @@
-//! Mode II under drift (issue 10): what the navigator does when the robot's pose estimate
+//! Mode II under drift: what the navigator does when the robot's pose estimate
 //! drifts. It corrects the pose from each stop's readings against the map as it was before any
 //! report ([`crate::robot::localize::match_scan`]), files the readings as obstacles, forgets
 //! reports that seal every route, backs off after stopping again for what the map holds, and
