@@ -1,10 +1,10 @@
-//! `acotc navigate` and `acotc sim-robot`: Mode II (issue 4).
+//! `acotc navigate` and `acotc sim-robot`: Mode II.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use anyhow::anyhow;
 use clap::Args;
@@ -14,11 +14,13 @@ use serialport::SerialPort as _;
 use super::{AcoArgs, Failure, MapArgs, bad, io, limits, link_failure, parse_cell};
 use crate::error::Kind;
 use crate::map::{Cell, GridMap};
+use crate::plot::nav_anim::{NavAnimOptions, NavRecorder};
 use crate::robot::connect::{self, LinkSpec};
+use crate::robot::events::count;
 use crate::robot::link::{Framed, RobotLink, mem_pair};
-use crate::robot::navigator::{NavConfig, NavEvent, Navigator, Outcome};
+use crate::robot::navigator::{NavConfig, NavEvent, NavReport, Navigator, Outcome};
 use crate::robot::serial;
-use crate::robot::sim::{self, FaultKind, FaultPlan, SimConfig, SimRobot};
+use crate::robot::sim::{self, FaultKind, FaultPlan, SimConfig, SimRobot, SimStatus};
 
 /// Options of the simulated robot, shared by `navigate --robot sim` and `sim-robot`.
 #[derive(Debug, Args)]
@@ -100,6 +102,19 @@ pub struct NavigateArgs {
     /// route and the driven trajectory.
     #[arg(long, value_name = "OUT.png")]
     plot: Option<PathBuf>,
+    /// Also write the navigation as an animated GIF: the map, the obstacles the planner knows
+    /// (those the robot reports appearing as it reports them; with `--robot sim`, the world's
+    /// obstacles not reported yet drawn faintly), the true path (`--robot sim`) and the estimated
+    /// one, the current route, start, target, a legend, the frame number and the time. A frame per
+    /// route planned, waypoint reached and obstacle reported or forgotten, and one at the end; at
+    /// most 150 frames (spaced further apart on long navigations); maps above 512 cells a side are
+    /// pooled to 512 pixels, beside a 200-pixel legend.
+    #[arg(long, value_name = "FILE.gif")]
+    gif: Option<PathBuf>,
+    /// A frame every N of the GIF's events (the end always has one).
+    #[arg(long = "gif-every", value_name = "N", default_value_t = 1, requires = "gif",
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1_000_000))]
+    gif_every: usize,
     /// Give up after this many seconds.
     #[arg(long, default_value_t = crate::robot::navigator::DEFAULT_DEADLINE_S, value_parser = limits::timeout, help = limits::TIMEOUT.help("Give up after this many seconds."))]
     timeout: f64,
@@ -137,6 +152,10 @@ pub(crate) fn footprint(map: &mut GridMap, radius_cm: Option<f64>) -> Result<f64
 
 /// `acotc sim-robot`: a simulated Boe-Bot on a pseudo-terminal.
 #[derive(Debug, Args)]
+#[command(after_help = "The simulated robot runs in real time (--time-scale 1: a 3 m route takes some 40 s, as \
+on the Boe-Bot; --time-scale 20 runs it 20 times faster) until killed. It prints a line on stderr when a \
+host connects, a route arrives, a waypoint is reached or an obstacle detected (--verbose: every line sent and \
+received).")]
 pub struct SimRobotArgs {
     /// The world map (default: an empty 50 × 50 map of 4 cm cells).
     #[arg(long)]
@@ -187,6 +206,9 @@ fn open_link(spec: &str) -> Result<Box<dyn RobotLink>, Failure> {
 pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let mut map = a.map.load()?;
     let radius_cm = footprint(&mut map, a.robot_radius_cm)?;
+    if let Some(p) = &a.gif {
+        check_out_dir("--gif", p)?;
+    }
     if !a.quiet {
         eprintln!("navigate: {}", crate::robot::navigator::footprint(radius_cm, &map));
     }
@@ -206,32 +228,18 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let navigator = Navigator::new(&map, &params, a.aco.seed, cfg).map_err(|e| Failure::new(e.kind(), e))?;
     let mut sim_thread = None;
     let mut optimum_cm = None;
+    let mut gif_world = None;
     let mut link: Box<dyn RobotLink> = if a.robot == "sim" {
-        let world = match &a.world {
-            Some(p) => {
-                let w = crate::map::formats::load(p).map_err(bad)?;
-                if (w.width(), w.height()) != (map.width(), map.height()) {
-                    return Err(bad(anyhow!(
-                        "--world {} is {}×{}, the map is {}×{}",
-                        p.display(),
-                        w.width(),
-                        w.height(),
-                        map.width(),
-                        map.height()
-                    )));
-                }
-                let mut w = w;
-                w.set_cell_size_cm(map.cell_size_cm()).map_err(bad)?;
-                w
-            }
-            None => map.clone(),
-        };
+        let world = sim_world(a.world.as_deref(), &map)?;
         // The shortest route on the true world, for the robot's radius on the planner's map.
         let mut truth = world.clone();
         truth.set_moves(map.moves());
         if truth.set_robot_radius(map.robot_radius()).is_ok() {
             let best = crate::baseline::optimal(&crate::map::CSpace::new(&truth), map.start(), map.target());
             optimum_cm = best.map(|b| b.length * map.cell_size_cm());
+        }
+        if a.gif.is_some() {
+            gif_world = Some(world.clone());
         }
         let mut scfg = a.sim.config(world, map.start(), a.aco.seed, 20.0)?;
         scfg.body_radius_cm = radius_cm;
@@ -246,8 +254,20 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
     };
     let cancel = Arc::new(AtomicBool::new(false));
     on_ctrl_c(Arc::clone(&cancel));
+    let opts = NavAnimOptions { every: a.gif_every, ..NavAnimOptions::default() };
+    let mut gif = a.gif.as_ref().map(|_| NavRecorder::new(&map, gif_world.as_ref(), &opts));
+    let sim_handle = sim_thread.as_ref().map(|(h, _)| h.clone());
+    let cell_cm = map.cell_size_cm();
+    let t0 = Instant::now();
     let mut poses = 0usize;
     let report = navigator.run(link.as_mut(), cancel.as_ref(), &mut |e| {
+        if let Some(g) = &mut gif {
+            let truth = match (e, &sim_handle) {
+                (NavEvent::Pose { .. }, Some(h)) => h.status.lock().ok().map(|s| [s.pose.x, s.pose.y]),
+                _ => None,
+            };
+            g.event(t0.elapsed().as_secs_f64(), e, truth);
+        }
         if a.quiet {
             return;
         }
@@ -256,7 +276,7 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
             if poses % 20 == 1 {
                 eprintln!("navigate: pose ({x_cm:.0}, {y_cm:.0}) cm, heading {heading_deg:.0}°, {state:?}");
             }
-        } else if let Some(line) = e.describe() {
+        } else if let Some(line) = e.describe_in(Some(cell_cm)) {
             eprintln!("navigate: {line}");
         }
     });
@@ -274,63 +294,21 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
         crate::robot::plots::navigation_figure(&map, &report, &first.unwrap_or_default(), p)
             .map_err(|e| bad(anyhow!("--plot {}: {e}", p.display())))?;
     }
+    let gif_out = match (&a.gif, &gif) {
+        (Some(p), Some(rec)) => Some(write_gif(p, rec)?),
+        _ => None,
+    };
+    let summary = Summary { map: &map, radius_cm, sim: sim_status.as_ref(), optimum_cm, gif: gif_out.as_ref() };
     if a.json {
         let mut v = serde_json::to_value(&report).map_err(|e| bad(anyhow!(e)))?;
         if let Some(o) = v.as_object_mut() {
-            o.insert("map".into(), json!(map.name()));
             o.insert("robot".into(), json!(a.robot));
             o.insert("seed".into(), json!(a.aco.seed));
-            o.insert("cell_size_cm".into(), json!(map.cell_size_cm()));
-            o.insert("robot_radius_cm".into(), json!(radius_cm));
-            o.insert("cspace_radius_cells".into(), json!(map.robot_radius()));
-            o.insert("moves".into(), json!(map.moves()));
-            o.insert("start".into(), json!(map.start()));
-            o.insert("target".into(), json!(map.target()));
-            // What only the simulated world knows: real contacts and the distance truly driven.
-            if let Some(st) = &sim_status {
-                o.insert("collisions".into(), json!(st.collisions));
-                o.insert("true_distance_cm".into(), json!(st.distance_cm));
-                // How far the robot's estimate is from where it truly stands at the end, and how
-                // far it truly stands from the target's centre.
-                let (tx, ty) = crate::map::cell_centre_cm(map.target(), map.cell_size_cm());
-                o.insert("pose_error_cm".into(), json!((st.pose.x - st.odometry.x).hypot(st.pose.y - st.odometry.y)));
-                o.insert("true_target_error_cm".into(), json!((st.pose.x - tx).hypot(st.pose.y - ty)));
-            }
-            o.insert("optimum_cm".into(), json!(optimum_cm));
+            summary.json(o);
         }
         writeln!(out, "{v}").map_err(io)?;
     } else {
-        writeln!(
-            out,
-            "{}: {} replans, {} obstacles reported, {:.1} cm driven, {} waypoints sent, {} lines rejected, {:.1} s",
-            if report.reached { "reached the target" } else { "did not reach the target" },
-            report.replans,
-            report.obstacles_reported,
-            report.distance_cm,
-            report.waypoints_sent,
-            report.rejected_lines,
-            report.elapsed_s
-        )
-        .map_err(io)?;
-        writeln!(out, "footprint: {}; {}", crate::robot::navigator::footprint(radius_cm, &map), map.moves().label())
-            .map_err(io)?;
-        if let Some(p) = report.paths.last() {
-            let wps: Vec<String> = p
-                .waypoints
-                .iter()
-                .map(|w| format!("({:.0}, {:.0}) cm turn {:+.0}°", w.x_cm, w.y_cm, w.turn_deg))
-                .collect();
-            writeln!(out, "last drivable path: {:.1} cm, {}", p.length_cm, wps.join(", ")).map_err(io)?;
-        }
-        if let Some(st) = &sim_status {
-            let best = optimum_cm.map_or_else(|| "no route on the world".into(), |c| format!("{c:.1} cm"));
-            writeln!(
-                out,
-                "simulated robot: {} collisions, {:.1} cm truly driven (shortest route on the world: {best}), {} pose corrections",
-                st.collisions, st.distance_cm, report.pose_corrections
-            )
-            .map_err(io)?;
-        }
+        summary.text(&report, out)?;
     }
     let Some(kind) = report.outcome.failure_kind() else { return Ok(()) };
     let error = match &report.outcome {
@@ -339,6 +317,146 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
         _ => anyhow!("cancelled; the robot was told to stop"),
     };
     Err(Failure::new(kind, error))
+}
+
+/// A bad output path before the navigation rather than after it: its directory must exist.
+fn check_out_dir(option: &str, path: &Path) -> Result<(), Failure> {
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() && !dir.is_dir() => {
+            Err(bad(anyhow!("{option} {}: the directory {} does not exist", path.display(), dir.display())))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The simulated robot's world: `--world` (the map's size; it takes the map's cell size), or the
+/// map itself.
+fn sim_world(path: Option<&Path>, map: &GridMap) -> Result<GridMap, Failure> {
+    let Some(p) = path else { return Ok(map.clone()) };
+    let mut w = crate::map::formats::load(p).map_err(bad)?;
+    if (w.width(), w.height()) != (map.width(), map.height()) {
+        return Err(bad(anyhow!(
+            "--world {} is {}×{}, the map is {}×{}",
+            p.display(),
+            w.width(),
+            w.height(),
+            map.width(),
+            map.height()
+        )));
+    }
+    w.set_cell_size_cm(map.cell_size_cm()).map_err(bad)?;
+    Ok(w)
+}
+
+/// What `--gif` wrote.
+struct GifOut {
+    path: PathBuf,
+    frames: usize,
+    size: (usize, usize),
+    bytes: usize,
+}
+
+/// Draws the navigation's GIF and writes it to `path` (atomically).
+fn write_gif(path: &Path, rec: &NavRecorder) -> Result<GifOut, Failure> {
+    let bytes = rec.gif().map_err(|e| bad(anyhow!("--gif {}: {e}", path.display())))?;
+    crate::plot::write_atomic(path, &bytes).map_err(|e| bad(anyhow!("--gif {e}")))?;
+    Ok(GifOut { path: path.to_path_buf(), frames: rec.frame_count(), size: rec.size(), bytes: bytes.len() })
+}
+
+/// What `navigate` reports beside the navigator's report.
+struct Summary<'a> {
+    map: &'a GridMap,
+    radius_cm: f64,
+    sim: Option<&'a SimStatus>,
+    optimum_cm: Option<f64>,
+    gif: Option<&'a GifOut>,
+}
+
+impl Summary<'_> {
+    /// Adds the fields to `--json`'s object.
+    fn json(&self, o: &mut serde_json::Map<String, serde_json::Value>) {
+        let map = self.map;
+        o.insert("map".into(), json!(map.name()));
+        o.insert("cell_size_cm".into(), json!(map.cell_size_cm()));
+        o.insert("robot_radius_cm".into(), json!(self.radius_cm));
+        o.insert("cspace_radius_cells".into(), json!(map.robot_radius()));
+        o.insert("moves".into(), json!(map.moves()));
+        o.insert("start".into(), json!(map.start()));
+        o.insert("target".into(), json!(map.target()));
+        // What only the simulated world knows: real contacts and the distance truly driven.
+        if let Some(st) = self.sim {
+            o.insert("collisions".into(), json!(st.collisions));
+            o.insert("true_distance_cm".into(), json!(st.distance_cm));
+            // How far the robot's estimate is from where it truly stands at the end, and how
+            // far it truly stands from the target's centre.
+            let (tx, ty) = crate::map::cell_centre_cm(map.target(), map.cell_size_cm());
+            o.insert("pose_error_cm".into(), json!((st.pose.x - st.odometry.x).hypot(st.pose.y - st.odometry.y)));
+            o.insert("true_target_error_cm".into(), json!((st.pose.x - tx).hypot(st.pose.y - ty)));
+        }
+        o.insert("optimum_cm".into(), json!(self.optimum_cm));
+        if let Some(g) = self.gif {
+            o.insert("gif".into(), json!(g.path.display().to_string()));
+            o.insert("gif_frames".into(), json!(g.frames));
+            o.insert("gif_size_px".into(), json!([g.size.0, g.size.1]));
+            o.insert("gif_bytes".into(), json!(g.bytes));
+        }
+    }
+
+    /// The text summary.
+    fn text(&self, report: &NavReport, out: &mut dyn Write) -> Result<(), Failure> {
+        writeln!(
+            out,
+            "{}: {}, {} reported, {:.1} cm driven, {} sent, {} rejected, {:.1} s",
+            if report.reached { "reached the target" } else { "did not reach the target" },
+            count(report.replans, "replan"),
+            count(report.obstacles_reported, "obstacle"),
+            report.distance_cm,
+            count(report.waypoints_sent, "waypoint"),
+            count(usize::try_from(report.rejected_lines).unwrap_or(usize::MAX), "line"),
+            report.elapsed_s
+        )
+        .map_err(io)?;
+        let map = self.map;
+        writeln!(
+            out,
+            "footprint: {}; {}",
+            crate::robot::navigator::footprint(self.radius_cm, map),
+            map.moves().label()
+        )
+        .map_err(io)?;
+        if let Some(p) = report.paths.last() {
+            let wps: Vec<String> = p
+                .waypoints
+                .iter()
+                .map(|w| format!("({:.0}, {:.0}) cm turn {:+.0}°", w.x_cm, w.y_cm, w.turn_deg))
+                .collect();
+            writeln!(out, "last drivable path: {:.1} cm, {}", p.length_cm, wps.join(", ")).map_err(io)?;
+        }
+        if let Some(st) = self.sim {
+            let best = self.optimum_cm.map_or_else(|| "no route on the world".into(), |c| format!("{c:.1} cm"));
+            writeln!(
+                out,
+                "simulated robot: {}, {:.1} cm truly driven (shortest route on the world: {best}), {}",
+                count(st.collisions as usize, "collision"),
+                st.distance_cm,
+                count(report.pose_corrections, "pose correction")
+            )
+            .map_err(io)?;
+        }
+        if let Some(g) = self.gif {
+            writeln!(
+                out,
+                "gif: {}, {}×{} px, {} bytes, written to {}",
+                count(g.frames, "frame"),
+                g.size.0,
+                g.size.1,
+                g.bytes,
+                g.path.display()
+            )
+            .map_err(io)?;
+        }
+        Ok(())
+    }
 }
 
 /// Runs `acotc sim-robot`: opens a pseudo-terminal, prints its path on the first stdout line,
@@ -354,6 +472,7 @@ pub fn sim_robot(a: SimRobotArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let start = a.start.unwrap_or_else(|| world.start());
     let mut cfg = a.sim.config(world, start, a.seed, 1.0)?;
     cfg.verbose = a.verbose;
+    cfg.progress = true;
     let (master, slave) = pty_pair()?;
     let path = slave.name().ok_or_else(|| link_failure(anyhow!("the pseudo-terminal has no path")))?;
     writeln!(out, "{path}").map_err(io)?;

@@ -26,6 +26,7 @@
 pub mod anim;
 mod chart;
 mod map;
+pub mod nav_anim;
 pub mod paper;
 pub mod pareto;
 

@@ -132,14 +132,20 @@ impl std::fmt::Display for Outcome {
 
 impl NavEvent {
     /// One line for a log (the CLI's progress lines and the window's message log), or `None` for
-    /// the frequent pose updates.
+    /// the frequent pose updates. Lengths are in cells; [`NavEvent::describe_in`] adds cm.
     pub fn describe(&self) -> Option<String> {
+        self.describe_in(None)
+    }
+
+    /// [`NavEvent::describe`], with a route's length also in cm on cells of `cell_cm` when given.
+    pub fn describe_in(&self, cell_cm: Option<f64>) -> Option<String> {
         Some(match self {
             NavEvent::Planned { route, cells, waypoints, length, replan } => format!(
-                "{} route {route}: {} cells, {} waypoints, length {length:.1}",
+                "{} route {route}: {}, {}, length {length:.1} cells{}",
                 if *replan { "replanned" } else { "planned" },
-                cells.len(),
-                waypoints.len()
+                count(cells.len(), "cell"),
+                count(waypoints.len(), "waypoint"),
+                cell_cm.map_or_else(String::new, |c| format!(" ({:.1} cm)", length * c))
             ),
             NavEvent::Connected { link, robot, version } => {
                 format!("connected to {robot} over {link} (protocol v{version})")
@@ -150,7 +156,7 @@ impl NavEvent {
                 format!("obstacle reported at ({}, {}){}", cell.0, cell.1, if *new { "" } else { " (already known)" })
             }
             NavEvent::Replanning { from, blocked } => {
-                format!("replanning from ({}, {}); {blocked} cells blocked for the robot", from.0, from.1)
+                format!("replanning from ({}, {}); {} blocked for the robot", from.0, from.1, count(*blocked, "cell"))
             }
             NavEvent::PoseCorrected { from, to, matched, readings } => format!(
                 "pose corrected from ({:.0}, {:.0}) cm, {:.0}° to ({:.0}, {:.0}) cm, {:.0}°: {matched} of {readings} readings fit the map",
@@ -171,6 +177,11 @@ impl NavEvent {
     }
 }
 
+/// `n` and the noun, plural unless `n` is 1 ("1 cell", "2 cells"); the plural adds an "s".
+pub fn count(n: usize, noun: &str) -> String {
+    format!("{n} {noun}{}", if n == 1 { "" } else { "s" })
+}
+
 /// An event with the time it happened, seconds since the start.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TimedEvent {
@@ -179,4 +190,29 @@ pub struct TimedEvent {
     /// The event.
     #[serde(flatten)]
     pub event: NavEvent,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_are_singular_or_plural() {
+        assert_eq!(count(1, "cell"), "1 cell");
+        assert_eq!(count(0, "cell"), "0 cells");
+        assert_eq!(count(2, "waypoint"), "2 waypoints");
+    }
+
+    #[test]
+    fn a_route_length_has_its_unit() {
+        let e =
+            NavEvent::Planned { route: 1, cells: vec![(0, 0)], waypoints: vec![[2, 2]], length: 65.1, replan: false };
+        assert_eq!(e.describe().as_deref(), Some("planned route 1: 1 cell, 1 waypoint, length 65.1 cells"));
+        assert_eq!(
+            e.describe_in(Some(4.0)).as_deref(),
+            Some("planned route 1: 1 cell, 1 waypoint, length 65.1 cells (260.4 cm)")
+        );
+        let r = NavEvent::Replanning { from: (3, 4), blocked: 1 };
+        assert_eq!(r.describe().as_deref(), Some("replanning from (3, 4); 1 cell blocked for the robot"));
+    }
 }

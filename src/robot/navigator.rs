@@ -547,8 +547,10 @@ impl Navigator {
             let from = backoff.unwrap_or_else(|| self.plan_from());
             self.emit(on_event, NavEvent::Replanning { from, blocked });
             if self.report.replans > self.cfg.max_replans {
-                let (o, _) =
-                    self.stop_robot(Outcome::NoRoute(format!("gave up after {} replans", self.cfg.max_replans)));
+                let (o, _) = self.stop_robot(Outcome::NoRoute(format!(
+                    "gave up after {}",
+                    super::events::count(self.cfg.max_replans, "replan")
+                )));
                 return (self.next_pending(), Some((o, false)));
             }
             if let Err(why) = self.plan_or_forget(from, cancel, on_event) {

@@ -75,9 +75,9 @@ pub fn navigation_figure(start_map: &GridMap, r: &NavReport, first: &[Cell], out
         .filter(|&c| r.map.is_obstacle(c) && !start_map.is_obstacle(c))
         .collect();
     let title = format!(
-        "{}: {} replans, {}",
+        "{}: {}, {}",
         start_map.name(),
-        r.replans,
+        super::events::count(r.replans, "replan"),
         if r.reached { "target reached" } else { "target not reached" }
     );
     let mut view =

@@ -70,6 +70,9 @@ pub struct SimConfig {
     pub name: String,
     /// Log every line received and sent on stderr (`sim-robot --verbose`).
     pub verbose: bool,
+    /// A line on stderr per step of the navigation: a host connected, a route received, driving,
+    /// a waypoint reached, an obstacle detected, told to stop (`sim-robot`).
+    pub progress: bool,
 }
 
 impl SimConfig {
@@ -120,6 +123,7 @@ impl SimConfig {
             faults: FaultPlan::default(),
             name: "SIMBOT".into(),
             verbose: false,
+            progress: false,
         }
     }
 }
@@ -400,7 +404,29 @@ impl SimRobot {
         }
     }
 
+    /// Prints a progress line (`SimConfig::progress`).
+    fn progress(&self, line: impl FnOnce() -> String) {
+        if self.cfg.progress {
+            eprintln!("sim-robot: {}", line());
+        }
+    }
+
     fn apply(&mut self, msg: ToRobot) {
+        match &msg {
+            ToRobot::Welcome { version } if *version == VERSION && !self.welcomed => {
+                self.progress(|| format!("a host connected (protocol v{version})"));
+            }
+            ToRobot::Route { route, count } => {
+                self.progress(|| {
+                    format!("route {route} received: {count} waypoint{}", if *count == 1 { "" } else { "s" })
+                });
+            }
+            ToRobot::Go { route } if self.route.map(|r| r.0) == Some(*route) => {
+                self.progress(|| format!("driving route {route}"));
+            }
+            ToRobot::Stop => self.progress(|| "told to stop".into()),
+            _ => {}
+        }
         match msg {
             ToRobot::Welcome { version } => self.welcomed = version == VERSION,
             ToRobot::Ok | ToRobot::Error { .. } => {}
@@ -484,6 +510,15 @@ impl SimRobot {
         let msg = if !self.welcomed {
             FromRobot::Hello { version: VERSION, name: self.cfg.name.clone() }
         } else if let Some(e) = self.events.pop_front() {
+            match &e {
+                FromRobot::Reached { route, index, x_cm, y_cm } => {
+                    self.progress(|| format!("waypoint {index} of route {route} reached at ({x_cm}, {y_cm}) cm"));
+                }
+                FromRobot::Obstacle { x_cm, y_cm, .. } => {
+                    self.progress(|| format!("obstacle detected at ({x_cm}, {y_cm}) cm; waiting for a new route"));
+                }
+                _ => {}
+            }
             e
         } else if let Some((route, count)) = self.route
             && self.queue.len() < 2
