@@ -19,6 +19,7 @@ use super::map::draw_marker_px;
 use super::{Area, FONT, INFLATED, INK, Key, MarkerShape, OBSTACLE, PlotError, draw_err, draw_legend};
 use crate::map::{CSpace, Cell, GridMap};
 use crate::robot::events::{NavEvent, count};
+use crate::robot::protocol::RobotState;
 
 /// The most frames of an animation by default ([`NavAnimOptions::max_frames`]).
 pub const DEFAULT_MAX_FRAMES: usize = 150;
@@ -95,7 +96,8 @@ pub struct NavRecorder {
     replans: usize,
     frames: Vec<Frame>,
     finished: bool,
-    /// Whether pose reports are recorded: from the first route on, until the robot resets.
+    /// Whether pose reports are recorded: from the first one of a robot on its way (not idle)
+    /// on, until the robot resets.
     tracking: bool,
 }
 
@@ -156,8 +158,10 @@ impl NavRecorder {
             return;
         }
         let what = match e {
-            NavEvent::Pose { x_cm, y_cm, .. } => {
-                // A robot not told its pose yet (at power-up, after a reset) reports the origin.
+            NavEvent::Pose { x_cm, y_cm, state, .. } => {
+                // A robot not told its pose yet (idle at power-up, after a reset) reports the
+                // origin: the paths start once it moves.
+                self.tracking |= *state != RobotState::Idle;
                 if self.tracking {
                     self.est.push([*x_cm, *y_cm]);
                     self.truth.extend(truth_cm);
@@ -173,7 +177,6 @@ impl NavRecorder {
                 return;
             }
             NavEvent::Planned { route, cells, replan, .. } => {
-                self.tracking = true;
                 self.routes.push(cells.clone());
                 self.replans += usize::from(*replan);
                 format!("{} route {route}", if *replan { "replanned" } else { "planned" })
@@ -440,7 +443,6 @@ impl Palette {
 mod tests {
     use super::*;
     use crate::robot::events::Outcome;
-    use crate::robot::protocol::RobotState;
 
     fn pose(x: f64, y: f64) -> NavEvent {
         NavEvent::Pose { x_cm: x, y_cm: y, heading_deg: 0.0, state: RobotState::Following }
@@ -453,7 +455,8 @@ mod tests {
     /// A short navigation: a plan, poses, waypoints, an obstacle, a replan, the end.
     fn record(map: &GridMap, world: Option<&GridMap>, opts: &NavAnimOptions, reached: usize) -> NavRecorder {
         let mut r = NavRecorder::new(map, world, opts);
-        r.event(0.0, &pose(0.0, 0.0), Some([6.0, 6.0]));
+        let idle = NavEvent::Pose { x_cm: 0.0, y_cm: 0.0, heading_deg: 0.0, state: RobotState::Idle };
+        r.event(0.0, &idle, Some([6.0, 6.0]));
         r.event(0.0, &planned(false, vec![(1, 1), (5, 1), (8, 8)]), None);
         for i in 0..reached {
             let x = 4.0 + i as f64;
@@ -497,7 +500,7 @@ mod tests {
         assert_eq!((usize::from(w), usize::from(h)), r.size());
         // 10 cells at 12 px beside the legend.
         assert_eq!(r.size(), (120 + LEGEND_W, MIN_H));
-        // The pose before the first plan (the origin of a robot not told its pose) is left out.
+        // The idle robot's first pose (the origin, before it is told its pose) is left out.
         assert_eq!((r.est.len(), r.truth.len()), (3, 3));
         assert_eq!(r.est[0], [4.0, 4.0]);
         let every2 = record(&map, None, &NavAnimOptions { every: 2, ..NavAnimOptions::default() }, 3);
