@@ -12,9 +12,9 @@ use pathfinding::prelude::{astar, bfs_reach};
 
 use crate::map::{CSpace, Cell, DIRS, Moves, SQRT2};
 
-const SCALE: f64 = 1_000_000_000.0;
-const STRAIGHT: u64 = SCALE as u64;
-const DIAGONAL: u64 = 1_414_213_562; // round(√2 · SCALE)
+pub(crate) const SCALE: f64 = 1_000_000_000.0;
+pub(crate) const STRAIGHT: u64 = SCALE as u64;
+pub(crate) const DIAGONAL: u64 = 1_414_213_562; // round(√2 · SCALE)
 
 /// An optimal route and its length.
 #[derive(Clone, Debug, PartialEq)]

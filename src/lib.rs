@@ -4,6 +4,7 @@
 //! - [`aco`]: the ant colony planner: SACO, SACOdm, MMAS and ACS, their helpers and pure settings.
 //! - [`fuzzy`]: Mamdani fuzzy inference, the Simple Tuning Algorithm, the paper's route-cost FIS.
 //! - [`baseline`]: the exact optimal route under the same rules, for comparison.
+//! - [`dstar_lite`]: D* Lite (Koenig & Likhachev 2002), incremental replanning on the same C-space.
 //! - [`pareto`]: the exact Pareto front of (length, effort), the best fuzzy cost and a bound below every route.
 //! - [`route`]: any route read from text, checked step by step against the C-space, and scored.
 //! - [`error`]: the kind of a failure (bad input, no route, link failure, cancelled).
@@ -28,6 +29,7 @@ pub mod app;
 pub mod baseline;
 pub mod cli;
 pub mod compare;
+pub mod dstar_lite;
 pub mod error;
 pub mod experiment;
 pub mod fuzzy;
