@@ -23,6 +23,12 @@ pub(crate) struct Scratch {
     /// (the colony's memory for relinking; see [`Colony::remember_routes`]).
     memory: Vec<u32>,
     memory_stamp: u32,
+    /// How many cells the memory holds.
+    memory_cells: usize,
+    /// The memory's size when its best-cost search last ran past the label budget in this run
+    /// (the memory only grows, so a larger one is not searched again: see
+    /// [`Colony::best_cost_in_memory`]).
+    memory_over_budget: Option<usize>,
     /// The best-cost route found in the corridor around each route this run (the ants of a
     /// converging colony walk the same routes again).
     best_in_corridor: std::collections::HashMap<Vec<u32>, Option<Vec<u32>>>,
@@ -46,6 +52,8 @@ impl Scratch {
                 heap: BinaryHeap::new(),
                 memory: vec![0; n],
                 memory_stamp: 1,
+                memory_cells: 0,
+                memory_over_budget: None,
                 best_in_corridor: std::collections::HashMap::new(),
                 best_in_memory: None,
             };
@@ -62,16 +70,16 @@ impl Scratch {
 }
 
 /// Marks every cell within Chebyshev distance `r` of a node of `route` (on a `w` × `h` map) in
-/// `mask` with `stamp`; returns whether a cell was not marked before.
-fn mark_tube(mask: &mut [u32], route: &[u32], r: i32, w: usize, h: usize, stamp: u32) -> bool {
+/// `mask` with `stamp`; returns how many cells were not marked before.
+fn mark_tube(mask: &mut [u32], route: &[u32], r: i32, w: usize, h: usize, stamp: u32) -> usize {
     let (wi, hi) = (w as i32, h as i32);
-    let mut grew = false;
+    let mut grew = 0;
     for &i in route {
         let (x, y) = ((i as usize % w) as i32, (i as usize / w) as i32);
         for yy in (y - r).max(0)..=(y + r).min(hi - 1) {
             let row = yy as usize * w;
             let span = &mut mask[row + (x - r).max(0) as usize..=row + (x + r).min(wi - 1) as usize];
-            grew |= span.iter().any(|&m| m != stamp);
+            grew += span.iter().filter(|&&m| m != stamp).count();
             span.fill(stamp);
         }
     }
@@ -166,11 +174,41 @@ impl Colony {
         {
             return found.clone();
         }
-        let found = self.best_cost_in_region(s, t, stamp, memory);
+        let found = if memory { self.best_cost_in_memory(route) } else { self.best_cost_in_region(s, t, stamp, false) };
         if memory {
             self.scratch.best_in_memory = Some(((s, t), found.clone()));
         }
         found
+    }
+
+    /// The best-cost route between `route`'s ends among the remembered cells. When the memory's
+    /// front is beyond the label budget (a long query on a large map, where the memory holds many
+    /// near-equal routes), the corridor of the search radius around `route` (the shortest route
+    /// of the memory, which the memory holds) is searched instead, then corridors of half that
+    /// radius down to 1: a narrower region has fewer labels, and the best-cost route often runs
+    /// close to the shortest. A memory at least as large as one that was over the budget in this
+    /// run is not searched again (it only grows), which also keeps such queries from paying for
+    /// a failed search every epoch.
+    fn best_cost_in_memory(&mut self, route: &[u32]) -> Option<Vec<u32>> {
+        let (&s, &t) = (route.first()?, route.last()?);
+        let sc = &self.scratch;
+        if sc.memory_over_budget.is_none_or(|n| sc.memory_cells < n) {
+            let found = self.best_cost_in_region(s, t, 0, true);
+            if found.is_some() {
+                return found;
+            }
+            self.scratch.memory_over_budget = Some(self.scratch.memory_cells);
+        }
+        let mut r = self.params.local_search.max(1);
+        loop {
+            let stamp = self.scratch.next_stamp(self.map.len());
+            mark_tube(&mut self.scratch.tube, route, r as i32, self.map.width(), self.map.height(), stamp);
+            let found = self.best_cost_in_region(s, t, stamp, false);
+            if found.is_some() || r == 1 {
+                return found;
+            }
+            r /= 2;
+        }
     }
 
     fn best_cost_in_region(&mut self, s: u32, t: u32, stamp: u32, memory: bool) -> Option<Vec<u32>> {
@@ -223,6 +261,8 @@ impl Colony {
         sc.next_stamp(self.map.len());
         sc.best_in_corridor.clear();
         sc.best_in_memory = None;
+        sc.memory_cells = 0;
+        sc.memory_over_budget = None;
         sc.memory_stamp = sc.memory_stamp.wrapping_add(1);
         if sc.memory_stamp == 0 {
             sc.memory.fill(0);
@@ -236,7 +276,9 @@ impl Colony {
         let sc = &mut self.scratch;
         sc.next_stamp(self.map.len());
         for route in routes {
-            if mark_tube(&mut sc.memory, route, r as i32, w, h, sc.memory_stamp) {
+            let grew = mark_tube(&mut sc.memory, route, r as i32, w, h, sc.memory_stamp);
+            if grew > 0 {
+                sc.memory_cells += grew;
                 sc.best_in_memory = None;
             }
         }
@@ -472,5 +514,32 @@ mod tests {
         colony.remember_routes(&[&b], 1);
         let (_, again) = colony.shortest_in_memory(s, t).expect("memory of B");
         assert!(again > 39.0 + 1e-9, "the memory of the last run was kept: {again}");
+    }
+
+    #[test]
+    fn a_memory_over_the_label_budget_falls_back_to_the_corridor() {
+        // A staircase route on a free map: its corridor of radius 6 holds the straight diagonal
+        // (one turn less), which the best-cost search finds when the memory is not searched.
+        let map = GridMap::new(30, 30).expect("size");
+        let mut colony = Colony::new(&map, &Params::default()).expect("colony");
+        let route = polyline(&map, &[(0, 0), (10, 0), (10, 10), (20, 10), (20, 20), (29, 29)]);
+        colony.forget_routes();
+        colony.remember_routes(&[&route], 6);
+        let from_memory = colony.best_cost_in_memory(&route).expect("the memory's best-cost route");
+        // As if the memory had been over the budget before: it is not searched again.
+        colony.scratch.memory_over_budget = Some(0);
+        let from_corridor = colony.best_cost_in_memory(&route).expect("the corridor's best-cost route");
+        for found in [&from_memory, &from_corridor] {
+            assert_eq!((found[0], *found.last().expect("nodes")), (route[0], *route.last().expect("nodes")));
+            assert!(found.windows(2).all(|p| {
+                let (a, b) = (map.cell(p[0] as usize), map.cell(p[1] as usize));
+                (a.0 - b.0).abs() <= 1 && (a.1 - b.1).abs() <= 1 && a != b
+            }));
+        }
+        let cheaper = colony.cheaper(route.clone(), Some(from_corridor.clone()));
+        assert_eq!(cheaper, from_corridor, "the corridor's route costs less than the staircase");
+        // A new run searches its memory again.
+        colony.forget_routes();
+        assert_eq!(colony.scratch.memory_over_budget, None);
     }
 }
