@@ -12,7 +12,8 @@
 //! - [`ompl`]: results in OMPL's benchmark log format and its SQLite results database (Planner Arena).
 //! - [`params_file`]: the parameter file that `acotc tune` writes and `--params` reads.
 //! - [`tune`]: automatic parameter choice (`acotc tune`).
-//! - [`plot`]: PNG figures (maps with routes, line charts, heat maps) for the CLI.
+//! - [`plot`]: drawing only: PNG maps with routes, line charts, heat maps, a run as a GIF.
+//! - [`figures`]: figures that run something first (the paper's, Mode II's), above `robot` and `plot`.
 //! - [`stats`]: Mann–Whitney U, Vargha–Delaney A₁₂, Holm's correction, bootstrap intervals (no I/O).
 //! - [`robot`]: Mode II: robot link protocol, transports, simulated Boe-Bot, navigator with replanning.
 //! - [`experiment`]: seeded batches of runs, their statistics and the references beside them.
@@ -32,6 +33,7 @@ pub mod compare;
 pub mod dstar_lite;
 pub mod error;
 pub mod experiment;
+pub mod figures;
 pub mod fuzzy;
 pub mod map;
 pub mod ompl;

@@ -151,5 +151,6 @@ fn cli_compare_refuses_bad_input() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("nope"));
     let out = acotc(&["compare", &m, "--start", "15,2", "--target", "1,27", "--runs", "0"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--runs 0"));
+    let e = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(e.contains("--runs") && e.contains("[1, 100000]"), "{e}");
 }

@@ -70,7 +70,7 @@ fn a_file_in_place_of_the_folder_is_bad_input_naming_it() {
 
 #[test]
 fn fig12b_replans_around_the_obstacle_from_the_robots_cell() {
-    let r = plot::paper::fig12b().unwrap();
+    let r = acotc::figures::paper::fig12b().unwrap();
     let robot = r.first[r.at];
     assert_eq!(r.second.first(), Some(&robot));
     assert_eq!(r.second.last(), Some(&r.map.target()));
@@ -83,7 +83,7 @@ fn fig12b_replans_around_the_obstacle_from_the_robots_cell() {
 
 #[test]
 fn fig11_panels_hold_the_first_epoch_routes() {
-    let panels = plot::paper::fig11_panels().unwrap();
+    let panels = acotc::figures::paper::fig11_panels().unwrap();
     assert_eq!(panels.iter().map(|p| p.routes.len()).collect::<Vec<_>>(), vec![1, 1, 3, 3]);
     for p in &panels {
         for (route, ant) in &p.routes {
@@ -95,7 +95,7 @@ fn fig11_panels_hold_the_first_epoch_routes() {
 
 #[test]
 fn fig8_routes_are_equally_long_and_the_straighter_costs_less() {
-    let (a, b) = plot::paper::fig8_routes();
+    let (a, b) = acotc::figures::paper::fig8_routes();
     let cost = acotc::fuzzy::PathCost::paper(acotc::fuzzy::DEFAULT_K);
     let d0 = acotc::map::distance((1, 1), (10, 10));
     let (ca, cb) = (cost.evaluate(&a, d0), cost.evaluate(&b, d0));

@@ -535,9 +535,6 @@ pub(super) fn weighted_step(clear: &[f64], a: usize, b: usize, len: f64) -> f64 
     if clear.is_empty() { len } else { len + clearance_part(clear, a, b, len) }
 }
 
-/// The clearance term of one step, `len` × the mean clearance cost of its two cells (`clear`
-/// must not be empty).
-#[inline]
 /// The stop reason of a run that converged under `rule`.
 fn converged_stop(rule: Convergence) -> StopReason {
     match rule {
@@ -546,6 +543,9 @@ fn converged_stop(rule: Convergence) -> StopReason {
     }
 }
 
+/// The clearance term of one step, `len` × the mean clearance cost of its two cells (`clear`
+/// must not be empty).
+#[inline]
 fn clearance_part(clear: &[f64], a: usize, b: usize, len: f64) -> f64 {
     len * 0.5 * (clear[a] + clear[b])
 }

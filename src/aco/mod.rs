@@ -245,3 +245,21 @@ pub fn run<R: Rng + ?Sized, O: Observer + ?Sized>(
 ) -> Result<RunResult, PlanError> {
     Colony::new(map, params)?.run(map.start(), rng, observer)
 }
+
+impl crate::error::Kind for PlanError {
+    /// Bad parameters are bad input; a blocked end, an unreachable target or an exhausted step
+    /// budget mean no route; a cancel is a cancel. A start or target off the map is bad input, but
+    /// front ends check that before planning ([`crate::map::GridMap::check_on_map`]), so a blocked
+    /// end here is one the robot cannot stand on.
+    fn kind(&self) -> crate::error::ErrorKind {
+        use crate::error::ErrorKind;
+        match self {
+            PlanError::BadParams(_) => ErrorKind::BadInput,
+            PlanError::StartBlocked { .. }
+            | PlanError::TargetBlocked { .. }
+            | PlanError::Unreachable { .. }
+            | PlanError::BudgetExhausted { .. } => ErrorKind::NoRoute,
+            PlanError::Cancelled => ErrorKind::Cancelled,
+        }
+    }
+}

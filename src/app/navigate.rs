@@ -13,9 +13,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::aco::Params;
 use crate::map::{Cell, GridMap, cell_of_cm};
-use crate::robot::connect::{self, LinkSpec};
-use crate::robot::link::{Framed, RobotLink, mem_pair};
-use crate::robot::navigator::{NavConfig, NavEvent, NavReport, Navigator, Outcome, footprint, radius_cm_of};
+use crate::robot::connect::LinkSpec;
+use crate::robot::mission::{self, Mission, MissionEvent, RobotSpec};
+use crate::robot::navigator::{NavConfig, NavEvent, NavReport, Outcome, footprint, radius_cm_of};
 use crate::robot::serial::{self, PortInfo};
 use crate::robot::sim::{self, FaultKind, FaultPlan, SimConfig, SimHandle};
 use crate::robot::{ble, protocol::RobotState};
@@ -76,6 +76,7 @@ enum NavMsg {
     Ports(Result<Vec<PortInfo>, String>),
     Ble(Result<Vec<String>, String>),
     Connecting(String),
+    Simulator(SimHandle),
     Failed(String),
     Event(NavEvent),
     Done(Box<NavReport>),
@@ -292,7 +293,6 @@ impl NavPanel {
         let footprint = footprint(radius_cm_of(map.robot_radius(), map.cell_size_cm()), map);
         let generation = self.generation;
         let cancel = Arc::new(AtomicBool::new(false));
-        let mut sim_handle = None;
         let mut params = params.clone();
         params.keep_routes = false;
         let link_desc = match s.kind {
@@ -300,27 +300,7 @@ impl NavPanel {
             LinkKind::Serial => format!("serial {} @ {} baud", s.serial_path.trim(), s.baud),
             LinkKind::Ble => format!("Bluetooth LE {}", s.ble_name.trim()),
         };
-        // The simulated robot: its world is the map plus the hidden obstacles.
-        let sim_parts = (s.kind == LinkKind::Simulated).then(|| {
-            let mut world = map.clone();
-            for &c in &self.hidden {
-                if world.contains(c) && c != map.start() && c != map.target() {
-                    world.set_obstacle(c, true);
-                }
-            }
-            let mut cfg = SimConfig::new(world);
-            cfg.start = map.start();
-            cfg.time_scale = s.time_scale.clamp(0.1, 100.0);
-            cfg.seed = seed;
-            cfg.faults = s.faults.clone();
-            cfg.body_radius_cm = radius_cm_of(map.robot_radius(), map.cell_size_cm()).min(sim::MAX_BODY_RADIUS_CM);
-            let (host, robot) = mem_pair();
-            let (handle, _join) = sim::spawn(cfg, Box::new(robot));
-            sim_handle = Some(handle.clone());
-            (host, handle)
-        });
-        let kind = s.kind;
-        let (path, baud, name) = (s.serial_path.trim().to_string(), s.baud, s.ble_name.trim().to_string());
+        let robot = self.robot_spec(map, seed, s);
         let (tx, wctx, flag) = (self.tx.clone(), ctx.clone(), cancel.clone());
         let map = map.clone();
         let spawned = std::thread::Builder::new().name("gui-navigate".into()).spawn(move || {
@@ -328,46 +308,20 @@ impl NavPanel {
                 let _ = tx.send((generation, m));
                 wctx.request_repaint();
             };
-            let (link, sim): (Result<Box<dyn RobotLink>, String>, Option<SimHandle>) = match (kind, sim_parts) {
-                (LinkKind::Simulated, Some((host, handle))) => {
-                    (Ok(Box::new(Framed::new(Box::new(host)))), Some(handle))
-                }
-                (LinkKind::Serial, _) if path.is_empty() => (Err("no serial port chosen".into()), None),
-                (LinkKind::Serial, _) => {
-                    send(NavMsg::Connecting(format!("opening {path} at {baud} baud…")));
-                    (connect::open(&LinkSpec::Serial { path, baud }).map_err(|e| e.to_string()), None)
-                }
-                (LinkKind::Ble, _) if name.is_empty() => (Err("no Bluetooth LE device chosen".into()), None),
-                (LinkKind::Ble, _) => {
-                    send(NavMsg::Connecting(format!("connecting to {name} over Bluetooth LE…")));
-                    (connect::open(&LinkSpec::Ble { name }).map_err(|e| e.to_string()), None)
-                }
-                (LinkKind::Simulated, None) => (Err("the simulated robot did not start".into()), None),
+            let robot = match robot {
+                Ok(r) => r,
+                Err(e) => return send(NavMsg::Failed(e)),
             };
-            let mut link = match link {
-                Ok(l) => l,
-                Err(e) => {
-                    send(NavMsg::Failed(e));
-                    return;
-                }
-            };
-            let navigator = match Navigator::new(&map, &params, seed, NavConfig::default()) {
-                Ok(n) => n,
-                Err(e) => {
-                    send(NavMsg::Failed(e.to_string()));
-                    if let Some(h) = &sim {
-                        h.stop.store(true, Ordering::Relaxed);
-                    }
-                    return;
-                }
-            };
-            send(NavMsg::Connecting("handshake…".into()));
-            let report = navigator.run(link.as_mut(), &flag, &mut |e| send(NavMsg::Event(e.clone())));
-            drop(link);
-            if let Some(h) = &sim {
-                h.stop.store(true, Ordering::Relaxed);
+            let mission = Mission { map, params, seed, nav: NavConfig::default(), robot };
+            let done = mission::run(mission, &flag, &mut |e| match e {
+                MissionEvent::Connecting(line) => send(NavMsg::Connecting(line.to_string())),
+                MissionEvent::Simulator(h) => send(NavMsg::Simulator(h.clone())),
+                MissionEvent::Nav(e, _) => send(NavMsg::Event(e.clone())),
+            });
+            match done {
+                Ok(r) => send(NavMsg::Done(Box::new(r.nav))),
+                Err(e) => send(NavMsg::Failed(e.to_string())),
             }
-            send(NavMsg::Done(Box::new(report)));
         });
         let state = if spawned.is_ok() { "connecting…".to_string() } else { "could not start a thread".to_string() };
         self.run = Some(NavRun {
@@ -383,13 +337,41 @@ impl NavPanel {
             reached_waypoints: 0,
             outcome: spawned.is_err().then(|| Outcome::LinkFailure("could not start a thread".into())),
             report: None,
-            sim: sim_handle,
+            sim: None,
             cancel,
             generation,
             started: Instant::now(),
         });
         self.log.clear();
         self.push_log(format!("navigating with the {link_desc}; {footprint}"));
+    }
+
+    /// The robot of a navigation: the simulated Boe-Bot in the map plus the hidden obstacles, or
+    /// the chosen serial port or BLE device (a message when none is chosen).
+    fn robot_spec(&self, map: &GridMap, seed: u64, s: &NavSettings) -> Result<RobotSpec, String> {
+        match s.kind {
+            LinkKind::Simulated => {
+                let mut world = map.clone();
+                for &c in &self.hidden {
+                    if world.contains(c) && c != map.start() && c != map.target() {
+                        world.set_obstacle(c, true);
+                    }
+                }
+                let mut cfg = SimConfig::new(world);
+                cfg.start = map.start();
+                cfg.time_scale = s.time_scale.clamp(0.1, 100.0);
+                cfg.seed = seed;
+                cfg.faults = s.faults.clone();
+                cfg.body_radius_cm = radius_cm_of(map.robot_radius(), map.cell_size_cm()).min(sim::MAX_BODY_RADIUS_CM);
+                Ok(RobotSpec::Simulated(Box::new(cfg)))
+            }
+            LinkKind::Serial if s.serial_path.trim().is_empty() => Err("no serial port chosen".into()),
+            LinkKind::Serial => {
+                Ok(RobotSpec::Link(LinkSpec::Serial { path: s.serial_path.trim().to_string(), baud: s.baud }))
+            }
+            LinkKind::Ble if s.ble_name.trim().is_empty() => Err("no Bluetooth LE device chosen".into()),
+            LinkKind::Ble => Ok(RobotSpec::Link(LinkSpec::Ble { name: s.ble_name.trim().to_string() })),
+        }
     }
 
     /// Tells the robot to halt: the navigator sends `STOP` and ends.
@@ -468,6 +450,11 @@ impl NavPanel {
                         r.outcome = Some(Outcome::LinkFailure(e.clone()));
                     }
                     self.push_log(format!("cannot connect: {e}"));
+                }
+                NavMsg::Simulator(h) => {
+                    if let Some(r) = self.run.as_mut() {
+                        r.sim = Some(h);
+                    }
                 }
                 NavMsg::Event(e) => self.event(e),
                 NavMsg::Done(report) => {

@@ -62,7 +62,7 @@ fn read_route(path: &PathBuf) -> Result<Vec<Cell>, Failure> {
 /// Bad input (exit 2): the map, the route file, or a route that is not one of the map (the
 /// message names the first bad cell or step).
 pub fn cost(a: CostArgs, out: &mut dyn Write) -> Result<(), Failure> {
-    let mut map = a.map.load()?;
+    let mut map = a.map.load_any_ends()?;
     let path = read_route(&a.route)?;
     let (first, last) = (path[0], path[path.len() - 1]);
     if a.map.start.is_none() {

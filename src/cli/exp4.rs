@@ -2,8 +2,6 @@
 
 use std::io::Write;
 use std::path::PathBuf;
-use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
 
 use anyhow::anyhow;
 use clap::Args;
@@ -32,7 +30,8 @@ pub struct Exp4Args {
     #[arg(long, default_value_t = 50.0, value_parser = limits::time_scale, help = limits::TIME_SCALE.help("Simulated seconds per real second."))]
     time_scale: f64,
     /// The robot's outer radius, cm (the Boe-Bot's: 10).
-    #[arg(long, default_value_t = exp4::BOEBOT_RADIUS_CM, value_parser = super::navigate::radius_cm)]
+    #[arg(long, default_value_t = exp4::BOEBOT_RADIUS_CM, value_parser = super::navigate::radius_cm,
+          help = format!("The robot's outer radius, cm (the Boe-Bot's: 10). Accepted: [0, {}] cm.", crate::robot::sim::MAX_BODY_RADIUS_CM))]
     robot_radius_cm: f64,
     /// No progress on stderr.
     #[arg(long)]
@@ -51,8 +50,7 @@ pub fn exp4(a: Exp4Args, out: &mut dyn Write) -> Result<(), Failure> {
         robot_radius_cm: a.robot_radius_cm,
         ..Exp4Config::new(a.seed)
     };
-    let cancel = Arc::new(AtomicBool::new(false));
-    super::navigate::on_ctrl_c(Arc::clone(&cancel));
+    let cancel = super::interrupt::on_ctrl_c("exp4: Ctrl-C: telling the robot to stop");
     let quiet = a.quiet;
     let r = exp4::run(&cfg, cancel.as_ref(), &mut |e| {
         if !quiet
@@ -64,7 +62,7 @@ pub fn exp4(a: Exp4Args, out: &mut dyn Write) -> Result<(), Failure> {
     })
     .map_err(|e| bad(anyhow!("exp4: {e}")))?;
     if let Some(p) = &a.plot {
-        exp4::figure(&r, p).map_err(|e| bad(anyhow!("--plot {}: {e}", p.display())))?;
+        crate::figures::robot::exp4_figure(&r, p).map_err(|e| bad(anyhow!("--plot {}: {e}", p.display())))?;
     }
     if a.json {
         let mut v = serde_json::to_value(&r).map_err(|e| bad(anyhow!(e)))?;

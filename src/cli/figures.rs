@@ -1,5 +1,5 @@
 //! `acotc figures DIR`: the paper's Figs. 5–12 as PNG files, drawn by
-//! [`crate::plot::paper`].
+//! [`crate::figures::paper`].
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -32,7 +32,7 @@ pub fn figures(a: FiguresArgs, out: &mut dyn Write) -> Result<(), Failure> {
         PlotError::Write { .. } => bad(anyhow!(e)),
         e => bad(anyhow!("{}: {e}", dir.join(file).display())),
     };
-    let figures = plot::paper::figures().map_err(|e| named(e, "fig*.png"))?;
+    let figures = crate::figures::paper::figures().map_err(|e| named(e, "fig*.png"))?;
     for f in &figures {
         let path = dir.join(f.file);
         let png = f.render().map_err(|e| named(e, f.file))?;

@@ -90,10 +90,10 @@ pub struct ScenArgs {
     #[command(flatten)]
     pub aco: AcoArgs,
     /// Run only the first N scenarios.
-    #[arg(long)]
+    #[arg(long, value_parser = super::limits::queries, help = super::limits::QUERIES.help("Run only the first N scenarios."))]
     pub limit: Option<usize>,
     /// Run N scenarios spread evenly over the file (every bucket, short and long queries).
-    #[arg(long, conflicts_with = "limit")]
+    #[arg(long, conflicts_with = "limit", value_parser = super::limits::queries, help = super::limits::QUERIES.help("Run N scenarios spread evenly over the file (every bucket, short and long queries)."))]
     pub sample: Option<usize>,
     /// ACO: stop a query's colony after the first epoch that ends past this many milliseconds.
     #[arg(long, value_parser = limits::query_ms, help = limits::QUERY_MS.help("ACO: stop a query's colony after the first epoch that ends past this many milliseconds."))]
@@ -104,7 +104,7 @@ pub struct ScenArgs {
     /// No progress bar on stderr (there is none when stderr is not a terminal either).
     #[arg(long)]
     pub quiet: bool,
-    /// Threads for the queries (default: every core); the results are the same for any number.
+    /// Threads for the queries (default: every core); the results are the same for any number. Accepted: [1, 65535].
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
     pub jobs: Option<u16>,
     /// Run only share K of N (queries K, K+N, …; K from 0); `acotc merge` joins the JSON outputs.

@@ -150,6 +150,11 @@ pub const REFERENCE_LABELS: Limit = Limit::closed(0.0, 1e9, "labels");
 /// Colony runs drawn beside the front (`pareto --colony-runs`).
 pub const COLONY_RUNS: Limit = Limit::closed(0.0, 1000.0, "");
 
+/// Queries of a scenario file (`scen`, `tune`: `--limit`, `--sample`).
+pub const QUERIES: Limit = Limit::closed(1.0, 10_000_000.0, "queries");
+/// `tune --budget-defaults`: a factor of the defaults' mean time per query.
+pub const BUDGET_FACTOR: Limit = Limit::above(0.0, 1000.0, "× the defaults' time");
+
 /// Waypoints before a one-shot fault.
 pub const FAULT_AFTER: Limit = Limit::closed(0.0, 65_535.0, "waypoints");
 
@@ -199,11 +204,13 @@ parsers!(
     fault_rate: FAULT_RATE as f64, fault_duration: FAULT_DURATION as f64, threshold: THRESHOLD as f64,
     cell_cm: CELL_CM as f64, query_ms: QUERY_MS as f64, beta_decay: BETA_DECAY as f64, q0: Q0 as f64,
     local_rho: LOCAL_RHO as f64, p_best: P_BEST as f64, patience: PATIENCE as f64,
-    clearance: CLEARANCE as f64, persistence: PERSISTENCE as f64, significance: SIGNIFICANCE as f64;
+    clearance: CLEARANCE as f64, persistence: PERSISTENCE as f64, significance: SIGNIFICANCE as f64,
+    budget_factor: BUDGET_FACTOR as f64;
     ants: ANTS as usize, epochs: EPOCHS as usize, gamma: GAMMA as usize, max_steps: MAX_STEPS as usize,
     escape_after: ESCAPE_AFTER as usize, runs: RUNS as usize, restart_after: RESTART_AFTER as usize,
     local_search: LOCAL_SEARCH as usize, escape_scale: ESCAPE_SCALE as usize, max_labels: MAX_LABELS as usize,
-    reference_labels: REFERENCE_LABELS as usize, smooth_window: SMOOTH_WINDOW as usize, colony_runs: COLONY_RUNS as usize
+    reference_labels: REFERENCE_LABELS as usize, smooth_window: SMOOTH_WINDOW as usize, colony_runs: COLONY_RUNS as usize,
+    queries: QUERIES as usize
 );
 
 #[cfg(test)]

@@ -406,6 +406,17 @@ impl MapArgs {
     /// # Errors
     /// A bad-input [`Failure`] naming the file and the problem.
     pub fn load(&self) -> Result<GridMap, Failure> {
+        let m = self.load_any_ends()?;
+        self.check_default_ends(&m)?;
+        Ok(m)
+    }
+
+    /// As [`MapArgs::load`], without refusing a blocked default end (`cost` takes a route's ends
+    /// where the file holds none).
+    ///
+    /// # Errors
+    /// A bad-input [`Failure`] naming the file and the problem.
+    pub fn load_any_ends(&self) -> Result<GridMap, Failure> {
         let mut m = map::formats::load(&self.map).map_err(bad)?;
         let file = self.map.display();
         if let Some(s) = self.start {
@@ -422,7 +433,6 @@ impl MapArgs {
         if let Some(rule) = self.moves {
             m.set_moves(rule);
         }
-        self.check_default_ends(&m)?;
         Ok(m)
     }
 

@@ -2,8 +2,6 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use anyhow::anyhow;
@@ -13,12 +11,12 @@ use serialport::SerialPort as _;
 
 use super::{AcoArgs, Failure, MapArgs, bad, io, limits, link_failure, parse_cell};
 use crate::error::Kind;
+use crate::figures::nav_anim::{NavAnimOptions, NavRecorder};
 use crate::map::{Cell, GridMap};
-use crate::plot::nav_anim::{NavAnimOptions, NavRecorder};
-use crate::robot::connect::{self, LinkSpec};
+use crate::robot::connect::LinkSpec;
 use crate::robot::events::count;
-use crate::robot::link::{Framed, RobotLink, mem_pair};
-use crate::robot::navigator::{NavConfig, NavEvent, NavReport, Navigator, Outcome};
+use crate::robot::mission::{self, Mission, MissionEvent, RobotSpec};
+use crate::robot::navigator::{NavConfig, NavEvent, NavReport, Outcome};
 use crate::robot::serial;
 use crate::robot::sim::{self, FaultKind, FaultPlan, SimConfig, SimRobot, SimStatus};
 
@@ -92,10 +90,10 @@ pub struct NavigateArgs {
     link_timeout: f64,
     /// The robot's outer radius in cm (the Boe-Bot's is about 10); with the map's cell size it
     /// gives the C-space radius in cells. Default: the map's own robot radius (0 = a point robot).
-    #[arg(long, value_parser = radius_cm)]
+    #[arg(long, value_parser = radius_cm, help = format!("The robot's outer radius in cm (the Boe-Bot's is about 10); with the map's cell size it gives the C-space radius in cells. Default: the map's own robot radius (0 = a point robot). Accepted: [0, {}] cm.", sim::MAX_BODY_RADIUS_CM))]
     robot_radius_cm: Option<f64>,
     /// How far the driven segments keep from the C-space border where they can, in cells (at
-    /// least 0.5, what every grid step keeps).
+    /// least 0.5, what every grid step keeps). Accepted: [0.5, 10] cells.
     #[arg(long, default_value_t = 1.0, value_parser = margin_cells)]
     margin: f64,
     /// Write a PNG of the navigation: the map, the first route, the reported obstacles, the last
@@ -111,7 +109,7 @@ pub struct NavigateArgs {
     /// pooled to 512 pixels, beside a 200-pixel legend.
     #[arg(long, value_name = "FILE.gif")]
     gif: Option<PathBuf>,
-    /// A frame every N of the GIF's events (the end always has one).
+    /// A frame every N of the GIF's events (the end always has one). Accepted: [1, 1000000].
     #[arg(long = "gif-every", value_name = "N", default_value_t = 1, requires = "gif",
           value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1_000_000))]
     gif_every: usize,
@@ -173,30 +171,12 @@ pub struct SimRobotArgs {
     sim: SimOptions,
 }
 
-/// Ctrl-C (SIGINT, or Ctrl-C/Ctrl-Break on Windows) sets `cancel`: the navigator then answers the
-/// robot's next request with `STOP`, waits for it to confirm, and the command exits 130. A second
-/// Ctrl-C exits at once (130) without waiting for the robot.
-pub(crate) fn on_ctrl_c(cancel: Arc<AtomicBool>) {
-    let presses = AtomicUsize::new(0);
-    let installed = ctrlc::set_handler(move || {
-        if presses.fetch_add(1, Ordering::SeqCst) == 0 {
-            eprintln!("navigate: Ctrl-C: telling the robot to stop (press again to quit at once)");
-            cancel.store(true, Ordering::SeqCst);
-        } else {
-            std::process::exit(i32::from(crate::cli::exit_code(crate::error::ErrorKind::Cancelled)));
-        }
-    });
-    if let Err(e) = installed {
-        eprintln!("navigate: Ctrl-C will not stop the robot first: {e}");
-    }
-}
-
-fn open_link(spec: &str) -> Result<Box<dyn RobotLink>, Failure> {
+/// The robot of `--robot serial:…|ble:…`.
+fn link_spec(spec: &str) -> Result<LinkSpec, Failure> {
     if !spec.starts_with("serial:") && !spec.starts_with("ble:") {
         return Err(bad(anyhow!("--robot '{spec}': expected sim, serial:PATH[@BAUD] or ble:NAME")));
     }
-    let spec: LinkSpec = spec.parse().map_err(|e| bad(anyhow!("--robot {spec}: {e}")))?;
-    connect::open(&spec).map_err(|e| Failure::new(e.kind(), e))
+    spec.parse().map_err(|e| bad(anyhow!("--robot {spec}: {e}")))
 }
 
 /// Runs `acotc navigate`.
@@ -225,47 +205,42 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
         margin_cells: a.margin,
         ..NavConfig::default()
     };
-    let navigator = Navigator::new(&map, &params, a.aco.seed, cfg).map_err(|e| Failure::new(e.kind(), e))?;
-    let mut sim_thread = None;
-    let mut optimum_cm = None;
     let mut gif_world = None;
-    let mut link: Box<dyn RobotLink> = if a.robot == "sim" {
+    let robot = if a.robot == "sim" {
         let world = sim_world(a.world.as_deref(), &map)?;
-        // The shortest route on the true world, for the robot's radius on the planner's map.
-        let mut truth = world.clone();
-        truth.set_moves(map.moves());
-        if truth.set_robot_radius(map.robot_radius()).is_ok() {
-            let best = crate::baseline::optimal(&crate::map::CSpace::new(&truth), map.start(), map.target());
-            optimum_cm = best.map(|b| b.length * map.cell_size_cm());
-        }
         if a.gif.is_some() {
             gif_world = Some(world.clone());
         }
         let mut scfg = a.sim.config(world, map.start(), a.aco.seed, 20.0)?;
         scfg.body_radius_cm = radius_cm;
-        let (host, robot) = mem_pair();
-        sim_thread = Some(sim::spawn(scfg, Box::new(robot)));
-        Box::new(Framed::new(Box::new(host)))
+        RobotSpec::Simulated(Box::new(scfg))
     } else {
         if a.world.is_some() || a.sim.fault.is_some() {
             eprintln!("navigate: --world and --fault only apply to --robot sim (or to `acotc sim-robot`)");
         }
-        open_link(&a.robot)?
+        RobotSpec::Link(link_spec(&a.robot)?)
     };
-    let cancel = Arc::new(AtomicBool::new(false));
-    on_ctrl_c(Arc::clone(&cancel));
+    // Ctrl-C: the navigator answers the robot's next request with STOP, waits for it to confirm,
+    // and the command exits 130; a second Ctrl-C exits at once.
+    let cancel = super::interrupt::on_ctrl_c("navigate: Ctrl-C: telling the robot to stop");
     let opts = NavAnimOptions { every: a.gif_every, ..NavAnimOptions::default() };
     let mut gif = a.gif.as_ref().map(|_| NavRecorder::new(&map, gif_world.as_ref(), &opts));
-    let sim_handle = sim_thread.as_ref().map(|(h, _)| h.clone());
     let cell_cm = map.cell_size_cm();
     let t0 = Instant::now();
     let mut poses = 0usize;
-    let report = navigator.run(link.as_mut(), cancel.as_ref(), &mut |e| {
+    let mission = Mission { map: map.clone(), params, seed: a.aco.seed, nav: cfg, robot };
+    let done = mission::run(mission, &cancel, &mut |e| {
+        let (e, truth) = match e {
+            MissionEvent::Nav(e, truth) => (e, truth),
+            MissionEvent::Connecting(line) => {
+                if !a.quiet {
+                    eprintln!("navigate: {line}");
+                }
+                return;
+            }
+            MissionEvent::Simulator(_) => return,
+        };
         if let Some(g) = &mut gif {
-            let truth = match (e, &sim_handle) {
-                (NavEvent::Pose { .. }, Some(h)) => h.status.lock().ok().map(|s| [s.pose.x, s.pose.y]),
-                _ => None,
-            };
             g.event(t0.elapsed().as_secs_f64(), e, truth);
         }
         if a.quiet {
@@ -279,19 +254,17 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
         } else if let Some(line) = e.describe_in(Some(cell_cm)) {
             eprintln!("navigate: {line}");
         }
-    });
-    drop(link);
-    let sim_status = sim_thread.map(|(h, j)| {
-        h.stop.store(true, Ordering::Relaxed);
-        let _ = j.join();
-        h.snapshot()
-    });
+    })
+    .map_err(|e| Failure::new(e.kind(), e))?;
+    let report = done.nav;
+    let sim_status = done.truth.as_ref().map(|t| t.status.clone());
+    let optimum_cm = done.truth.as_ref().and_then(|t| t.optimum_cm);
     if let Some(p) = &a.plot {
         let first = report.events.iter().find_map(|t| match &t.event {
             NavEvent::Planned { cells, .. } => Some(cells.clone()),
             _ => None,
         });
-        crate::robot::plots::navigation_figure(&map, &report, &first.unwrap_or_default(), p)
+        crate::figures::robot::navigation_figure(&map, &report, &first.unwrap_or_default(), p)
             .map_err(|e| bad(anyhow!("--plot {}: {e}", p.display())))?;
     }
     let gif_out = match (&a.gif, &gif) {

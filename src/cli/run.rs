@@ -48,7 +48,7 @@ pub struct GifArgs {
     /// are pooled to 512 pixels; at most 120 frames, spaced further apart on long runs).
     #[arg(long = "gif", value_name = "FILE.gif")]
     pub path: Option<PathBuf>,
-    /// A frame every N epochs (the last epoch always has one).
+    /// A frame every N epochs (the last epoch always has one). Accepted: [1, 1000000].
     #[arg(long = "gif-every", value_name = "N", default_value_t = 1, requires = "path",
           value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1_000_000))]
     pub every: usize,

@@ -34,30 +34,30 @@ pub struct TuneArgs {
     /// Algorithms to search among (comma-separated; default all four).
     #[arg(long, value_delimiter = ',', value_parser = choice::<Algorithm>(Algorithm::ALL.map(Algorithm::name)))]
     pub algo: Vec<Algorithm>,
-    /// Trials after the defaults.
+    /// Trials after the defaults. Accepted: [0, 10000].
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(0..=10_000))]
     pub trials: u32,
     /// Mean planning time per query must be at most this (ms; measured on this machine).
     #[arg(long, value_parser = limits::query_ms, help = limits::QUERY_MS.help("Mean planning time per query must be at most this many ms (measured)."))]
     pub budget_ms: Option<f64>,
     /// Instead of --budget-ms: at most F × the defaults' mean time per query, measured in this run.
-    #[arg(long, value_name = "F", conflicts_with = "budget_ms", value_parser = limits::query_ms)]
+    #[arg(long, value_name = "F", conflicts_with = "budget_ms", value_parser = limits::budget_factor, help = limits::BUDGET_FACTOR.help("Instead of --budget-ms: at most F × the defaults' mean time per query, measured in this run."))]
     pub budget_defaults: Option<f64>,
     /// Seed of the search and of the colonies (query i runs with seed + i, as in `acotc scen`).
-    #[arg(long, default_value_t = 1, value_parser = limits::seed)]
+    #[arg(long, default_value_t = 1, value_parser = limits::seed, help = format!("Seed of the search and of the colonies (query i runs with seed + i, as in `acotc scen`). Accepted: {}.", limits::SEED_RANGE))]
     pub seed: u64,
-    /// Threads for the queries of a trial (default: every core); the figures are the same for any number.
+    /// Threads for the queries of a trial (default: every core); the figures are the same for any number. Accepted: [1, 65535].
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
     pub jobs: Option<u16>,
     /// Before choosing, score the 5 best trials and the defaults again with N other colony seeds
-    /// and choose by the mean over all seeds (0: the lowest first score wins).
+    /// and choose by the mean over all seeds (0: the lowest first score wins). Accepted: [0, 20].
     #[arg(long, value_name = "N", default_value_t = tune::DEFAULT_CONFIRM as u32, value_parser = clap::value_parser!(u32).range(0..=20))]
     pub confirm: u32,
     /// Use only the first N queries of each file.
-    #[arg(long)]
+    #[arg(long, value_parser = limits::queries, help = limits::QUERIES.help("Use only the first N queries of each file."))]
     pub limit: Option<usize>,
     /// Use N queries spread evenly over each file.
-    #[arg(long, conflicts_with = "limit")]
+    #[arg(long, conflicts_with = "limit", value_parser = limits::queries, help = limits::QUERIES.help("Use N queries spread evenly over each file."))]
     pub sample: Option<usize>,
     /// Where to write the parameter file.
     #[arg(long)]

@@ -67,3 +67,10 @@ impl MapError {
         MapError::Parse { path: path.to_path_buf(), line, message: message.into() }
     }
 }
+
+impl crate::error::Kind for MapError {
+    /// Every map error is bad input: a file, a size, a value.
+    fn kind(&self) -> crate::error::ErrorKind {
+        crate::error::ErrorKind::BadInput
+    }
+}

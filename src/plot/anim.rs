@@ -12,7 +12,8 @@ use std::collections::HashMap;
 
 use plotters::prelude::*;
 
-use super::map::{draw_marker_px, log_range};
+use super::map::log_range;
+use super::marks::draw_marker_px;
 use super::{Area, FONT, INFLATED, INK, Key, MarkerShape, OBSTACLE, PlotError, draw_err, draw_legend, heat};
 use crate::aco::{Control, EpochRecord, Observer};
 use crate::map::{CSpace, Cell, GridMap};

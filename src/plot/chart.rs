@@ -2,7 +2,7 @@
 
 use plotters::prelude::*;
 
-use super::map::{MarkerShape, draw_marker_px, font_sizes};
+use super::marks::{MarkerShape, draw_marker_px, font_sizes, legend_size};
 use super::{Area, INK, Key, PlotError, RGBColor, draw_err, draw_legend, viridis};
 
 /// One labelled curve of a [`LineChart`].
@@ -179,7 +179,7 @@ pub fn draw_line_chart(area: &Area<'_>, chart: &LineChart) -> Result<(), PlotErr
         })
         .collect();
     let area = area.titled(&chart.title, (super::FONT, title_px).into_font().color(&INK)).map_err(draw_err)?;
-    let (lw, lh) = super::map::legend_size(&area, &keys, font_px);
+    let (lw, lh) = legend_size(&area, &keys, font_px);
     let (main, side) = if chart.legend == ChartLegend::Outside && !keys.is_empty() {
         let (a, b) = area.split_horizontally(area.dim_in_pixel().0.saturating_sub(lw as u32 + 12));
         (a, Some(b))

@@ -26,8 +26,7 @@
 pub mod anim;
 mod chart;
 mod map;
-pub mod nav_anim;
-pub mod paper;
+mod marks;
 pub mod pareto;
 
 use std::path::{Path, PathBuf};
@@ -36,7 +35,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 pub use chart::{ChartLegend, HeatMap, LineChart, Series, SeriesMarker, draw_heat_map, draw_line_chart};
-pub use map::{LegendAt, MapView, Marker, MarkerShape, Polyline, cm_to_cells, draw_map};
+pub use map::{LegendAt, MapView, Marker, Polyline, cm_to_cells, draw_map};
+pub use marks::MarkerShape;
+pub(crate) use marks::draw_marker_px;
 pub use plotters::style::RGBColor;
 
 /// Where a figure is drawn: a bitmap, or a part of one.
@@ -272,11 +273,11 @@ pub(crate) fn draw_legend(
                     area.draw(&PathElement::new(vec![(sx0, cy), (sx1, cy)], style)).map_err(draw_err)?;
                 }
                 if let Key::LineMark { shape, .. } = *key {
-                    map::draw_marker_px(area, shape, color, ((sx0 + sx1) / 2, cy), (font_px as i32 / 3).max(4))?;
+                    marks::draw_marker_px(area, shape, color, ((sx0 + sx1) / 2, cy), (font_px as i32 / 3).max(4))?;
                 }
             }
             Key::Mark { shape, color } => {
-                map::draw_marker_px(area, shape, color, ((sx0 + sx1) / 2, cy), (font_px as i32 / 2).max(4))?;
+                marks::draw_marker_px(area, shape, color, ((sx0 + sx1) / 2, cy), (font_px as i32 / 2).max(4))?;
             }
             Key::Swatch(color) => {
                 let s = (font_px as i32 / 2).max(4);

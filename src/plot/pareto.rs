@@ -9,7 +9,7 @@
 use plotters::prelude::*;
 
 use super::chart::contour_segments;
-use super::map::{draw_mark, font_sizes, legend_size};
+use super::marks::{draw_mark, font_sizes, legend_size};
 use super::{Area, INK, Key, MarkerShape, PlotError, RGBColor, draw_err, draw_legend};
 
 /// The cost sampled on a grid of (length, effort), with the levels to draw as iso-cost lines:

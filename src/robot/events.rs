@@ -192,6 +192,19 @@ pub struct TimedEvent {
     pub event: NavEvent,
 }
 
+impl Outcome {
+    /// The kind of failure this outcome is, or `None` when the robot arrived.
+    pub fn failure_kind(&self) -> Option<crate::error::ErrorKind> {
+        use crate::error::ErrorKind;
+        match self {
+            Outcome::Reached => None,
+            Outcome::NoRoute(_) => Some(ErrorKind::NoRoute),
+            Outcome::LinkFailure(_) => Some(ErrorKind::LinkFailure),
+            Outcome::Cancelled => Some(ErrorKind::Cancelled),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

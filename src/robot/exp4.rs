@@ -3,15 +3,16 @@
 //! colony replans from the robot's position with the pheromone around the obstacle reset
 //! ([`crate::aco::Colony::add_obstacles`]).
 //!
-//! [`run`] is the one code path of `acotc exp4` and of the figure `fig12a` of `acotc figures`.
+//! [`run`] is the one code path of `acotc exp4` and of the figure `fig12a` of `acotc figures`
+//! ([`crate::figures::robot`] draws it).
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 
 use serde::Serialize;
 
-use super::link::{Framed, RobotLink, mem_pair};
-use super::navigator::{NavConfig, NavError, NavEvent, NavReport, Navigator};
-use super::sim::{self, SimConfig};
+use super::mission::{self, Mission, MissionError, MissionEvent, RobotSpec, Truth};
+use super::navigator::{NavConfig, NavError, NavEvent, NavReport};
+use super::sim::{self, SimConfig, SimHandle, SimStatus};
 use crate::aco::Params;
 use crate::map::{Cell, GridMap};
 
@@ -193,26 +194,35 @@ pub fn run(
             )));
         }
     }
-    let navigator = Navigator::new(&map, &cfg.params, cfg.seed, cfg.nav.clone())?;
     let mut scfg = SimConfig::new(cfg.map.clone());
     scfg.time_scale = cfg.time_scale;
     scfg.noise = cfg.noise;
     scfg.seed = cfg.seed;
     scfg.body_radius_cm = cfg.robot_radius_cm;
-    scfg.validate().map_err(|e| bad(format!("simulated robot: {e}")))?;
-    let (host, robot) = mem_pair();
-    let (handle, join) = sim::spawn(scfg, Box::new(robot));
-    let mut link: Box<dyn RobotLink> = Box::new(Framed::new(Box::new(host)));
-
+    let mission = Mission {
+        map: map.clone(),
+        params: cfg.params.clone(),
+        seed: cfg.seed,
+        nav: cfg.nav.clone(),
+        robot: RobotSpec::Simulated(Box::new(scfg)),
+    };
+    let mut handle: Option<SimHandle> = None;
     let mut first_route: Vec<Cell> = Vec::new();
     let mut first_len_cm = 0.0;
     let mut driven = 0.0;
     let mut last: Option<[f64; 2]> = None;
     let mut obstacle: Vec<Cell> = Vec::new();
     let mut replanned: Vec<Cell> = Vec::new();
-    let mut truth: Vec<[f64; 2]> = Vec::new();
     let keep = map.robot_radius() + 2.0 + sim::DEFAULT_SENSOR_RANGE_CM / cell_cm;
-    let report = navigator.run(link.as_mut(), cancel, &mut |e| {
+    let done = mission::run(mission, cancel, &mut |e| {
+        let e = match e {
+            MissionEvent::Simulator(h) => {
+                handle = Some(h.clone());
+                return;
+            }
+            MissionEvent::Connecting(_) => return,
+            MissionEvent::Nav(e, _) => e,
+        };
         match e {
             NavEvent::Planned { cells, replan, .. } => {
                 if first_route.is_empty() && !*replan {
@@ -227,17 +237,14 @@ pub fn run(
                     driven += (x_cm - px).hypot(y_cm - py);
                 }
                 last = Some([*x_cm, *y_cm]);
-                if let Ok(s) = handle.status.lock() {
-                    truth.push([s.pose.x, s.pose.y]);
-                }
                 if obstacle.is_empty() && first_len_cm > 0.0 && driven >= cfg.appear_at * first_len_cm {
                     let here = crate::map::cell_of_cm(*x_cm, *y_cm, cell_cm);
                     // Centred on the route ahead: at `place_at`, or further if the robot is past it.
                     let at = cell_at(&first_route, cfg.place_at.max(cfg.appear_at + 0.2).min(0.9));
-                    if let Some(c) = at {
+                    if let (Some(c), Some(h)) = (at, &handle) {
                         obstacle = obstacle_cells(&map, c, cfg.half_side, here, keep);
                         for &o in &obstacle {
-                            handle.add_obstacle(o);
+                            h.add_obstacle(o);
                         }
                     }
                 }
@@ -245,17 +252,20 @@ pub fn run(
             _ => {}
         }
         on_event(e);
-    });
-    drop(link);
-    handle.stop.store(true, Ordering::Relaxed);
-    let _ = join.join();
-    let st = handle.snapshot();
+    })
+    .map_err(|e| match e {
+        MissionError::Nav(n) => Exp4Error::Nav(n),
+        other => Exp4Error::Bad(other.to_string()),
+    })?;
+    let truth =
+        done.truth.unwrap_or_else(|| Truth { status: SimStatus::default(), trajectory: Vec::new(), optimum_cm: None });
+    let (report, st) = (done.nav, truth.status);
     Ok(Exp4Report {
         nav: report,
         first_route,
         replanned_route: replanned,
         obstacle,
-        true_trajectory: truth,
+        true_trajectory: truth.trajectory,
         collisions: st.collisions,
         true_distance_cm: st.distance_cm,
         robot_radius_cm: cfg.robot_radius_cm,
@@ -263,14 +273,6 @@ pub fn run(
         cell_size_cm: cell_cm,
         known: map,
     })
-}
-
-/// Fig. 12a of this run as a PNG at `out`: see [`super::plots::exp4_figure`].
-///
-/// # Errors
-/// A [`crate::plot::PlotError`] from drawing or writing the file.
-pub fn figure(r: &Exp4Report, out: &std::path::Path) -> Result<(), crate::plot::PlotError> {
-    super::plots::exp4_figure(r, out)
 }
 
 #[cfg(test)]

@@ -253,3 +253,10 @@ impl Transport for MemTransport {
         "simulated robot (in process)".into()
     }
 }
+
+impl crate::error::Kind for LinkError {
+    /// Every link error is a link failure (bad link *specs* are caught before a link opens).
+    fn kind(&self) -> crate::error::ErrorKind {
+        crate::error::ErrorKind::LinkFailure
+    }
+}

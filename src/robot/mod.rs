@@ -10,7 +10,7 @@
 //! - [`faults`]: the link faults the simulated robot injects.
 //! - [`localize`]: correcting the pose estimate from IR readings against the known map.
 //! - [`navigator`]: the navigation state machine with replanning.
-//! - [`plots`]: the figures of a navigation and of Experiment 4, through [`crate::plot`].
+//! - [`mission`]: one Mode II mission (a robot, the map, the colony, a cancel flag) from start to report.
 //! - [`exp4`]: the paper's Experiment 4 (an obstacle appears on the route) on the simulated Boe-Bot.
 
 pub mod ble;
@@ -20,8 +20,8 @@ pub mod exp4;
 pub mod faults;
 pub mod link;
 pub mod localize;
+pub mod mission;
 pub mod navigator;
-pub mod plots;
 pub mod protocol;
 pub mod serial;
 pub mod sim;

@@ -675,3 +675,11 @@ impl Navigator {
         }
     }
 }
+
+impl crate::error::Kind for NavError {
+    fn kind(&self) -> crate::error::ErrorKind {
+        match self {
+            NavError::Plan(e) => e.kind(),
+        }
+    }
+}

@@ -14,10 +14,10 @@ use std::collections::HashMap;
 
 use plotters::prelude::*;
 
-use super::anim::{MAX_CELL_PX, MAX_MAP_PX};
-use super::map::draw_marker_px;
-use super::{Area, FONT, INFLATED, INK, Key, MarkerShape, OBSTACLE, PlotError, draw_err, draw_legend};
 use crate::map::{CSpace, Cell, GridMap};
+use crate::plot::anim::{MAX_CELL_PX, MAX_MAP_PX};
+use crate::plot::draw_marker_px;
+use crate::plot::{Area, FONT, INFLATED, INK, Key, MarkerShape, OBSTACLE, PlotError, draw_err, draw_legend};
 use crate::robot::events::{NavEvent, count};
 use crate::robot::protocol::RobotState;
 
@@ -250,7 +250,7 @@ impl NavRecorder {
         if self.frames.is_empty() {
             return Err(PlotError::Empty("no navigation event was recorded".into()));
         }
-        super::ensure_font()?;
+        crate::plot::ensure_font()?;
         let (w, h) = self.size();
         let (Ok(w16), Ok(h16)) = (u16::try_from(w), u16::try_from(h)) else {
             return Err(PlotError::Draw(format!("{w}×{h} pixels are too many for a GIF")));
@@ -321,8 +321,8 @@ impl NavRecorder {
         let here = est.last().copied();
         root.draw(&PathElement::new(est, EST.stroke_width(1))).map_err(draw_err)?;
         let r = (self.px as i32 / 2 + 2).clamp(4, 7);
-        draw_marker_px(&root, MarkerShape::Circle, super::GREEN, self.cell_px(self.map.start()), r)?;
-        draw_marker_px(&root, MarkerShape::Diamond, super::RED, self.cell_px(self.map.target()), r)?;
+        draw_marker_px(&root, MarkerShape::Circle, crate::plot::GREEN, self.cell_px(self.map.start()), r)?;
+        draw_marker_px(&root, MarkerShape::Diamond, crate::plot::RED, self.cell_px(self.map.target()), r)?;
         if let Some(p) = here {
             draw_marker_px(&root, MarkerShape::Square, EST, p, r)?;
         }
@@ -340,8 +340,8 @@ impl NavRecorder {
         }
         keys.push((Key::Line { color: EST, width: 1, dashed: false }, "estimated path".into()));
         keys.push((Key::Mark { shape: MarkerShape::Square, color: EST }, "the robot (estimate)".into()));
-        keys.push((Key::Mark { shape: MarkerShape::Circle, color: super::GREEN }, "start".into()));
-        keys.push((Key::Mark { shape: MarkerShape::Diamond, color: super::RED }, "target".into()));
+        keys.push((Key::Mark { shape: MarkerShape::Circle, color: crate::plot::GREEN }, "start".into()));
+        keys.push((Key::Mark { shape: MarkerShape::Diamond, color: crate::plot::RED }, "target".into()));
         let x = (size.0 - LEGEND_W + 6) as i32;
         draw_legend(&root, (x, TITLE_H as i32), &keys, 12)?;
         root.present().map_err(draw_err)
@@ -371,7 +371,7 @@ impl NavRecorder {
             let b = (i / mw / self.block) * bw + (i % mw) / self.block;
             class[b] = class[b].max(c);
         }
-        let colours = [super::FREE, INFLATED, HIDDEN, REPORTED, OBSTACLE];
+        let colours = [crate::plot::FREE, INFLATED, HIDDEN, REPORTED, OBSTACLE];
         for by in 0..bh {
             for bx in 0..bw {
                 let c = colours[usize::from(class[by * bw + bx])];
@@ -399,7 +399,7 @@ impl Palette {
     fn new() -> Self {
         let fixed = [
             WHITE,
-            super::FREE,
+            crate::plot::FREE,
             OBSTACLE,
             INFLATED,
             INK,
@@ -408,8 +408,8 @@ impl Palette {
             ROUTE,
             EST,
             TRUTH,
-            super::GREEN,
-            super::RED,
+            crate::plot::GREEN,
+            crate::plot::RED,
         ];
         let mut colors: Vec<[u8; 3]> = fixed.iter().map(|c| [c.0, c.1, c.2]).collect();
         for t in [0.25, 0.5, 0.75] {
@@ -417,8 +417,8 @@ impl Palette {
                 let m = |x: u8, y: u8| (f64::from(x) * t + f64::from(y) * (1.0 - t)).round() as u8;
                 [m(a.0, b.0), m(a.1, b.1), m(a.2, b.2)]
             };
-            for line in [ROUTE, EST, TRUTH, super::GREEN, super::RED, INK] {
-                colors.extend([mix(line, super::FREE), mix(line, WHITE), mix(line, INFLATED), mix(line, HIDDEN)]);
+            for line in [ROUTE, EST, TRUTH, crate::plot::GREEN, crate::plot::RED, INK] {
+                colors.extend([mix(line, crate::plot::FREE), mix(line, WHITE), mix(line, INFLATED), mix(line, HIDDEN)]);
             }
         }
         let used = colors.len();
@@ -540,7 +540,7 @@ mod tests {
         assert!(r.paint_cells(&mut rgb, w, &r.known(last)));
         assert_eq!(pixel(&rgb, (5, 5)), [REPORTED.0, REPORTED.1, REPORTED.2]);
         assert_eq!(pixel(&rgb, (6, 2)), [HIDDEN.0, HIDDEN.1, HIDDEN.2]);
-        assert_eq!(pixel(&rgb, (0, 0)), [super::super::FREE.0, super::super::FREE.1, super::super::FREE.2]);
+        assert_eq!(pixel(&rgb, (0, 0)), [crate::plot::FREE.0, crate::plot::FREE.1, crate::plot::FREE.2]);
     }
 
     #[test]

@@ -3,10 +3,10 @@
 
 use std::path::Path;
 
-use super::exp4::Exp4Report;
-use super::navigator::NavReport;
 use crate::map::{Cell, GridMap};
 use crate::plot::{self, MapView, Marker, PlotError, Polyline};
+use crate::robot::exp4::Exp4Report;
+use crate::robot::navigator::NavReport;
 
 /// The size of both figures, pixels.
 pub const SIZE: (u32, u32) = (800, 800);
@@ -77,7 +77,7 @@ pub fn navigation_figure(start_map: &GridMap, r: &NavReport, first: &[Cell], out
     let title = format!(
         "{}: {}, {}",
         start_map.name(),
-        super::events::count(r.replans, "replan"),
+        crate::robot::events::count(r.replans, "replan"),
         if r.reached { "target reached" } else { "target not reached" }
     );
     let mut view =

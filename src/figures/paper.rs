@@ -11,13 +11,13 @@
 
 use plotters::prelude::*;
 
-use super::{
-    Area, ChartLegend, HeatMap, INK, LegendAt, LineChart, MapView, Marker, MarkerShape, PlotError, Polyline, RGBColor,
-    Series, draw_err, draw_heat_map, draw_line_chart, draw_map,
-};
 use crate::aco::{self, Algorithm, Colony, Preset};
 use crate::fuzzy::{self, DEFAULT_K, PathCost, Variable};
 use crate::map::{self, Cell, GridMap};
+use crate::plot::{
+    Area, ChartLegend, HeatMap, INK, LegendAt, LineChart, MapView, Marker, MarkerShape, PlotError, Polyline, RGBColor,
+    Series, draw_err, draw_heat_map, draw_line_chart, draw_map,
+};
 
 /// A drawing function for one figure or panel.
 pub type Draw = Box<dyn Fn(&Area<'_>) -> Result<(), PlotError>>;
@@ -40,7 +40,7 @@ impl PaperFigure {
     /// # Errors
     /// What drawing returns.
     pub fn render(&self) -> Result<Vec<u8>, PlotError> {
-        super::render_png(self.size, |a| (self.draw)(a))
+        crate::plot::render_png(self.size, |a| (self.draw)(a))
     }
 }
 
@@ -212,8 +212,8 @@ pub fn fig8_view(map: &GridMap) -> MapView<'_> {
         format!("{name}: length {:.1}, effort {:.1}, cost {:.2}", c.length, c.effort, c.cost)
     };
     MapView::new("Fig. 8: equal length, different effort — the straighter route costs less", map)
-        .line(Polyline::route(text("Path A", &a), &a, super::BLUE).width(4))
-        .line(Polyline::route(text("Path B", &b), &b, super::ORANGE).width(4))
+        .line(Polyline::route(text("Path A", &a), &a, crate::plot::BLUE).width(4))
+        .line(Polyline::route(text("Path B", &b), &b, crate::plot::ORANGE).width(4))
         .marker(Marker::start(map.start()).size(9))
         .marker(Marker::target(map.target()).size(9))
         .legend(LegendAt::Below)
@@ -296,7 +296,7 @@ fn draw_fig11(area: &Area<'_>, panels: &[Fig11Panel]) -> Result<(), PlotError> {
     let map = free_map();
     let d0 = map::distance(map.start(), map.target());
     let title = "Fig. 11: first-epoch routes on the free 50×50 map (SACOdm, 3 ants, τ0 0.5, ρ 0.2, α 2, seed 1)";
-    let area = area.titled(title, (super::FONT, 24).into_font().color(&INK)).map_err(draw_err)?;
+    let area = area.titled(title, (crate::plot::FONT, 24).into_font().color(&INK)).map_err(draw_err)?;
     let cells = area.split_evenly((2, 2));
     let straight = [map.start(), map.target()];
     for (p, a) in panels.iter().zip(&cells) {
@@ -308,7 +308,7 @@ fn draw_fig11(area: &Area<'_>, panels: &[Fig11Panel]) -> Result<(), PlotError> {
         );
         for (i, (route, ant)) in p.routes.iter().enumerate() {
             let c = ant.cost.map_or(String::new(), |c| format!(": length {:.1}, cost {:.1}", c.length, c.cost));
-            let color = if p.routes.len() == 1 { super::BLUE } else { super::palette(i) };
+            let color = if p.routes.len() == 1 { crate::plot::BLUE } else { crate::plot::palette(i) };
             view = view.line(Polyline::route(format!("ant {}{c}", i + 1), route, color).width(2));
         }
         view = view.marker(Marker::start(map.start())).marker(Marker::target(map.target()));
@@ -326,7 +326,7 @@ pub fn fig12_panels() -> Result<Vec<Draw>, PlotError> {
     let cfg = crate::robot::exp4::Exp4Config::new(SEED);
     let report = crate::robot::exp4::run(&cfg, &std::sync::atomic::AtomicBool::new(false), &mut |_| {})
         .map_err(|e| PlotError::Empty(format!("Experiment 4 (seed {SEED}): {e}")))?;
-    let a: Draw = Box::new(move |area| crate::robot::plots::draw_exp4(area, &report));
+    let a: Draw = Box::new(move |area| super::robot::draw_exp4(area, &report));
     let b = fig12b()?;
     let panel: Draw = Box::new(move |area| draw_map(area, &b.view(&b.map)));
     Ok(vec![a, panel])
@@ -412,11 +412,11 @@ impl Replan {
                 )
                 .width(8),
             )
-            .line(Polyline::route("driven before the obstacle", &self.first[..=self.at], super::ORANGE).width(4))
+            .line(Polyline::route("driven before the obstacle", &self.first[..=self.at], crate::plot::ORANGE).width(4))
             .line(Polyline::route(
                 format!("new plan (cost {:.1} from the robot's cell)", self.costs.1),
                 &self.second,
-                super::BLUE,
+                crate::plot::BLUE,
             ))
             .marker(Marker::new_obstacles(&self.obstacle).label("obstacle that appeared"))
             .marker(Marker::start(map.start()))
@@ -428,7 +428,7 @@ impl Replan {
                     "detour forced by the obstacle",
                     vec![(f64::from(d.0), f64::from(d.1))],
                     MarkerShape::Ring,
-                    super::RED,
+                    crate::plot::RED,
                 )
                 .size(16),
             );
