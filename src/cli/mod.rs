@@ -16,6 +16,7 @@ pub mod limits;
 pub mod merge;
 pub mod navigate;
 pub mod pareto;
+pub mod replan_bench;
 mod run;
 pub mod scen_report;
 pub mod tune;
@@ -64,6 +65,8 @@ pub enum Command {
     Scen(interop::ScenArgs),
     /// Mode II: drive a robot (simulated, serial/Bluetooth SPP or BLE) along the planned route.
     Navigate(navigate::NavigateArgs),
+    /// Replanning measured: the colony, D* Lite and A* driving through a world they discover.
+    ReplanBench(replan_bench::ReplanBenchArgs),
     /// A simulated Boe-Bot on a pseudo-terminal: prints its device path, then speaks the protocol.
     SimRobot(navigate::SimRobotArgs),
     /// The paper's Experiment 4 on the simulated Boe-Bot: an obstacle appears on the route.
@@ -569,6 +572,7 @@ pub fn execute(command: Command, out: &mut dyn Write) -> Result<(), Failure> {
         Command::Convert(a) => interop::convert(a, out),
         Command::Scen(a) => interop::scen(a, out),
         Command::Navigate(a) => navigate::navigate(a, out),
+        Command::ReplanBench(a) => replan_bench::replan_bench(a, out),
         Command::SimRobot(a) => navigate::sim_robot(a, out),
         Command::Exp4(a) => exp4::exp4(a, out),
         Command::Compare(a) => compare::compare(a, out),

@@ -12,6 +12,7 @@
 //! - [`navigator`]: the navigation state machine with replanning.
 //! - [`mission`]: one Mode II mission (a robot, the map, the colony, a cancel flag) from start to report.
 //! - [`exp4`]: the paper's Experiment 4 (an obstacle appears on the route) on the simulated Boe-Bot.
+//! - [`replan`]: replanning measured: the colony, D* Lite and A* driving through a world they discover.
 
 pub mod ble;
 pub mod connect;
@@ -23,5 +24,6 @@ pub mod localize;
 pub mod mission;
 pub mod navigator;
 pub mod protocol;
+pub mod replan;
 pub mod serial;
 pub mod sim;
