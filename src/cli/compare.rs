@@ -92,16 +92,9 @@ pub fn compare(a: CompareArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let total = options.algorithms.len() * (k..a.runs).step_by(n).len();
     let bar = progress_bar(total, a.batch.quiet, "compare");
     let cancel = super::interrupt::on_ctrl_c("compare: Ctrl-C: stopping; the finished runs are reported");
-    let c = compare::compare_beside(
-        &map,
-        &options,
-        a.reference.front_options(),
-        |_, _, alg, r| {
-            bar.set_message(format!("{} seed {}", alg.name(), r.seed));
-            bar.inc(1);
-        },
-        || cancel.load(Ordering::Relaxed),
-    )?;
+    let c = compare::compare_beside(&map, &options, a.reference.front_options(), tick(&bar), || {
+        cancel.load(Ordering::Relaxed)
+    })?;
     bar.finish_and_clear();
     let finished = c.algorithms.iter().map(|r| r.runs).sum::<usize>();
     let cancelled = cancelled_after(&cancel, finished, total, "runs");
@@ -128,6 +121,14 @@ pub fn compare(a: CompareArgs, out: &mut dyn Write) -> Result<(), Failure> {
     cancelled.map_or(Ok(()), Err)
 }
 
+/// The progress bar's step after each finished run: the algorithm and seed, one more done.
+fn tick(bar: &indicatif::ProgressBar) -> impl FnMut(usize, usize, Algorithm, &compare::CompareRun) + '_ {
+    |_, _, alg, r| {
+        bar.set_message(format!("{} seed {}", alg.name(), r.seed));
+        bar.inc(1);
+    }
+}
+
 /// Runs `acotc compare --ablation`: each algorithm's ladder, printed as a table or JSON, and
 /// the rows' mean convergence curves with `--plot`.
 fn ablation(
@@ -140,16 +141,8 @@ fn ablation(
     let rows = options.algorithms.len() * crate::aco::Params::ablation(&crate::aco::Params::default()).len();
     let bar = progress_bar(rows * options.runs, a.batch.quiet, "ablation");
     let cancel = super::interrupt::on_ctrl_c("compare: Ctrl-C: stopping; the finished runs are reported");
-    let c = compare::ablation(
-        map,
-        options,
-        a.reference.front_options(),
-        |_, _, alg, r| {
-            bar.set_message(format!("{} seed {}", alg.name(), r.seed));
-            bar.inc(1);
-        },
-        || cancel.load(Ordering::Relaxed),
-    )?;
+    let c =
+        compare::ablation(map, options, a.reference.front_options(), tick(&bar), || cancel.load(Ordering::Relaxed))?;
     bar.finish_and_clear();
     let finished = c.ablation.iter().map(|r| r.result.runs).sum::<usize>();
     let cancelled = cancelled_after(&cancel, finished, rows * options.runs, "runs");

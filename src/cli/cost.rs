@@ -10,7 +10,7 @@ use anyhow::anyhow;
 use clap::Args;
 use serde_json::json;
 
-use super::run::{BesideBest, write_optimal};
+use super::run::{BesideBest, write_optimal, write_parts};
 use super::{Failure, MapArgs, bad, io, limits, pareto};
 use crate::aco::{Algorithm, Params};
 use crate::experiment::{self, BesideOptimum};
@@ -114,12 +114,7 @@ pub fn cost(a: CostArgs, out: &mut dyn Write) -> Result<(), Failure> {
         pc.k()
     )
     .map_err(io)?;
-    writeln!(
-        out,
-        "  length {:.3}  effort {:.3}  fuzzy weight {:.3}  cost {:.3}",
-        c.length, c.effort, c.fuzzy_weight, c.cost
-    )
-    .map_err(io)?;
+    write_parts(out, &c)?;
     write_optimal(out, opt_len.zip(gap), optimal_ms, opt_cost.as_ref())?;
     beside.write(out, "")?;
     Ok(())

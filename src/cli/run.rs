@@ -242,12 +242,7 @@ fn run_text(
         result.target.1
     )
     .map_err(io)?;
-    writeln!(
-        out,
-        "  length {:.3}  effort {:.3}  fuzzy weight {:.3}  cost {:.3}",
-        c.length, c.effort, c.fuzzy_weight, c.cost
-    )
-    .map_err(io)?;
+    write_parts(out, &c)?;
     if params.clearance > 0.0 {
         writeln!(out, "  clearance term {:.3} (weight {})", c.clearance, params.clearance).map_err(io)?;
         if let (Some(w), Some(g)) = (f.weighted, f.weighted_gap) {
@@ -283,6 +278,16 @@ fn run_text(
         String::new()
     };
     f.beside.write(out, &paper)
+}
+
+/// A route's length, effort, fuzzy weight and cost, on one line (`run` and `cost`).
+pub(super) fn write_parts(out: &mut dyn Write, c: &crate::fuzzy::CostParts) -> Result<(), Failure> {
+    writeln!(
+        out,
+        "  length {:.3}  effort {:.3}  fuzzy weight {:.3}  cost {:.3}",
+        c.length, c.effort, c.fuzzy_weight, c.cost
+    )
+    .map_err(io)
 }
 
 /// A route's cost beside the best cost Y of its ends: the reference (timed; its error when it
