@@ -575,94 +575,9 @@ impl NavPanel {
                 });
                 ui.separator();
                 match s.kind {
-                    LinkKind::Simulated => {
-                        ui.label("An in-process Boe-Bot (differential drive, IR sensors) in the current map.");
-                        ui.horizontal(|ui| {
-                            ui.label("Speed");
-                            ui.add(egui::Slider::new(&mut s.time_scale, 0.5..=20.0).logarithmic(true).suffix("× real time"));
-                        });
-                        fault_menu(ui, &mut s.faults);
-                        ui.label(format!(
-                            "Hidden obstacles: {} (in the robot's world, not on the planner's map). Click the map to place or remove one.",
-                            self.hidden.len()
-                        ));
-                        if ui.add_enabled(!self.hidden.is_empty(), egui::Button::new("Clear hidden obstacles")).clicked() {
-                            self.hidden.clear();
-                        }
-                    }
-                    LinkKind::Serial => {
-                        ui.horizontal(|ui| {
-                            ui.label("Ports found:");
-                            if ui.button("Refresh").clicked() {
-                                self.refresh_ports(ctx);
-                            }
-                        });
-                        match &self.ports {
-                            None => {
-                                ui.weak("listing…");
-                            }
-                            Some(Err(e)) => {
-                                ui.colored_label(ui.visuals().error_fg_color, format!("cannot list ports: {e}"));
-                            }
-                            Some(Ok(v)) if v.is_empty() => {
-                                ui.weak("none (type a path below: /dev/rfcomm0, /dev/pts/N, COM3)");
-                            }
-                            Some(Ok(v)) => {
-                                for p in v {
-                                    let on = s.serial_path == p.path;
-                                    if ui.selectable_label(on, format!("{}  ({})", p.path, p.kind)).clicked() {
-                                        s.serial_path = p.path.clone();
-                                    }
-                                }
-                            }
-                        }
-                        ui.horizontal(|ui| {
-                            let l = ui.label("Port");
-                            ui.add(egui::TextEdit::singleline(&mut s.serial_path).hint_text("/dev/rfcomm0").desired_width(180.0))
-                                .labelled_by(l.id);
-                            egui::ComboBox::from_id_salt("baud").selected_text(format!("{} baud", s.baud)).show_ui(ui, |ui| {
-                                for b in BAUDS {
-                                    ui.selectable_value(&mut s.baud, b, format!("{b} baud"));
-                                }
-                            });
-                        });
-                    }
-                    LinkKind::Ble => {
-                        ui.horizontal(|ui| {
-                            let scanning = self.ble == BleScan::Scanning;
-                            if ui.add_enabled(!scanning, egui::Button::new("Scan")).clicked() {
-                                self.scan_ble(ctx);
-                            }
-                            if scanning {
-                                ui.spinner();
-                                ui.label("scanning…");
-                            }
-                        });
-                        match &self.ble {
-                            BleScan::Idle => {
-                                ui.weak("Press Scan to look for devices (Nordic UART or HM-10 serial).");
-                            }
-                            BleScan::Scanning => {}
-                            BleScan::Failed(e) => {
-                                ui.colored_label(ui.visuals().error_fg_color, e);
-                            }
-                            BleScan::Found(v) if v.is_empty() => {
-                                ui.weak("no devices seen");
-                            }
-                            BleScan::Found(v) => {
-                                for n in v {
-                                    if ui.selectable_label(s.ble_name == *n, n).clicked() {
-                                        s.ble_name = n.clone();
-                                    }
-                                }
-                            }
-                        }
-                        ui.horizontal(|ui| {
-                            let l = ui.label("Device");
-                            ui.add(egui::TextEdit::singleline(&mut s.ble_name).hint_text("device name").desired_width(180.0))
-                                .labelled_by(l.id);
-                        });
-                    }
+                    LinkKind::Simulated => self.simulated_section(ui, s),
+                    LinkKind::Serial => self.serial_section(ctx, ui, s),
+                    LinkKind::Ble => self.ble_section(ctx, ui, s),
                 }
                 ui.separator();
                 ui.horizontal(|ui| {
@@ -684,6 +599,100 @@ impl NavPanel {
             self.chooser_open = false;
         }
         cmd
+    }
+
+    /// The chooser's simulated robot: its speed, faults and hidden obstacles.
+    fn simulated_section(&mut self, ui: &mut egui::Ui, s: &mut NavSettings) {
+        ui.label("An in-process Boe-Bot (differential drive, IR sensors) in the current map.");
+        ui.horizontal(|ui| {
+            ui.label("Speed");
+            ui.add(egui::Slider::new(&mut s.time_scale, 0.5..=20.0).logarithmic(true).suffix("× real time"));
+        });
+        fault_menu(ui, &mut s.faults);
+        ui.label(format!(
+            "Hidden obstacles: {} (in the robot's world, not on the planner's map). Click the map to place or remove one.",
+            self.hidden.len()
+        ));
+        if ui.add_enabled(!self.hidden.is_empty(), egui::Button::new("Clear hidden obstacles")).clicked() {
+            self.hidden.clear();
+        }
+    }
+
+    /// The chooser's serial ports: the ports found, a path and the baud rate.
+    fn serial_section(&mut self, ctx: &egui::Context, ui: &mut egui::Ui, s: &mut NavSettings) {
+        ui.horizontal(|ui| {
+            ui.label("Ports found:");
+            if ui.button("Refresh").clicked() {
+                self.refresh_ports(ctx);
+            }
+        });
+        match &self.ports {
+            None => {
+                ui.weak("listing…");
+            }
+            Some(Err(e)) => {
+                ui.colored_label(ui.visuals().error_fg_color, format!("cannot list ports: {e}"));
+            }
+            Some(Ok(v)) if v.is_empty() => {
+                ui.weak("none (type a path below: /dev/rfcomm0, /dev/pts/N, COM3)");
+            }
+            Some(Ok(v)) => {
+                for p in v {
+                    let on = s.serial_path == p.path;
+                    if ui.selectable_label(on, format!("{}  ({})", p.path, p.kind)).clicked() {
+                        s.serial_path = p.path.clone();
+                    }
+                }
+            }
+        }
+        ui.horizontal(|ui| {
+            let l = ui.label("Port");
+            ui.add(egui::TextEdit::singleline(&mut s.serial_path).hint_text("/dev/rfcomm0").desired_width(180.0))
+                .labelled_by(l.id);
+            egui::ComboBox::from_id_salt("baud").selected_text(format!("{} baud", s.baud)).show_ui(ui, |ui| {
+                for b in BAUDS {
+                    ui.selectable_value(&mut s.baud, b, format!("{b} baud"));
+                }
+            });
+        });
+    }
+
+    /// The chooser's Bluetooth LE devices: a scan and a name.
+    fn ble_section(&mut self, ctx: &egui::Context, ui: &mut egui::Ui, s: &mut NavSettings) {
+        ui.horizontal(|ui| {
+            let scanning = self.ble == BleScan::Scanning;
+            if ui.add_enabled(!scanning, egui::Button::new("Scan")).clicked() {
+                self.scan_ble(ctx);
+            }
+            if scanning {
+                ui.spinner();
+                ui.label("scanning…");
+            }
+        });
+        match &self.ble {
+            BleScan::Idle => {
+                ui.weak("Press Scan to look for devices (Nordic UART or HM-10 serial).");
+            }
+            BleScan::Scanning => {}
+            BleScan::Failed(e) => {
+                ui.colored_label(ui.visuals().error_fg_color, e);
+            }
+            BleScan::Found(v) if v.is_empty() => {
+                ui.weak("no devices seen");
+            }
+            BleScan::Found(v) => {
+                for n in v {
+                    if ui.selectable_label(s.ble_name == *n, n).clicked() {
+                        s.ble_name = n.clone();
+                    }
+                }
+            }
+        }
+        ui.horizontal(|ui| {
+            let l = ui.label("Device");
+            ui.add(egui::TextEdit::singleline(&mut s.ble_name).hint_text("device name").desired_width(180.0))
+                .labelled_by(l.id);
+        });
     }
 
     /// The Robot tab: state, counters, Stop and the log.

@@ -149,6 +149,32 @@ impl BleTransport {
     }
 }
 
+/// Scans for [`SCAN_TIME`] for the device whose local or advertised name is `wanted`.
+async fn find_device(
+    adapter: &btleplug::platform::Adapter,
+    wanted: &str,
+) -> Result<btleplug::platform::Peripheral, LinkError> {
+    use btleplug::api::{Central as _, Peripheral as _};
+    adapter.start_scan(btleplug::api::ScanFilter::default()).await.map_err(unavailable)?;
+    let t0 = std::time::Instant::now();
+    while t0.elapsed() < SCAN_TIME {
+        for p in adapter.peripherals().await.map_err(unavailable)? {
+            if let Ok(Some(props)) = p.properties().await
+                && (props.local_name.as_deref() == Some(wanted) || props.advertisement_name.as_deref() == Some(wanted))
+            {
+                let _ = adapter.stop_scan().await;
+                return Ok(p);
+            }
+        }
+        tokio::time::sleep(Duration::from_millis(250)).await;
+    }
+    let _ = adapter.stop_scan().await;
+    Err(LinkError::BleDevice {
+        name: wanted.to_string(),
+        why: format!("not found in a {} s scan", SCAN_TIME.as_secs()),
+    })
+}
+
 async fn link_task(
     adapter: btleplug::platform::Adapter,
     wanted: String,
@@ -156,27 +182,9 @@ async fn link_task(
     data_tx: Sender<Result<Vec<u8>, String>>,
     mut cmd_rx: tokio::sync::mpsc::UnboundedReceiver<Cmd>,
 ) {
-    use btleplug::api::{Central as _, CharPropFlags, Peripheral as _, WriteType};
+    use btleplug::api::{CharPropFlags, Peripheral as _, WriteType};
     let dev = |why: String| LinkError::BleDevice { name: wanted.clone(), why };
-    let found = async {
-        adapter.start_scan(btleplug::api::ScanFilter::default()).await.map_err(unavailable)?;
-        let t0 = std::time::Instant::now();
-        while t0.elapsed() < SCAN_TIME {
-            for p in adapter.peripherals().await.map_err(unavailable)? {
-                if let Ok(Some(props)) = p.properties().await
-                    && (props.local_name.as_deref() == Some(wanted.as_str())
-                        || props.advertisement_name.as_deref() == Some(wanted.as_str()))
-                {
-                    let _ = adapter.stop_scan().await;
-                    return Ok(p);
-                }
-            }
-            tokio::time::sleep(Duration::from_millis(250)).await;
-        }
-        let _ = adapter.stop_scan().await;
-        Err(dev(format!("not found in a {} s scan", SCAN_TIME.as_secs())))
-    };
-    let p = match found.await {
+    let p = match find_device(&adapter, &wanted).await {
         Ok(p) => p,
         Err(e) => {
             let _ = conn_tx.send(Err(e));
