@@ -615,11 +615,11 @@ pub fn to_json(results: &[(aco::Algorithm, Experiment)]) -> String {
 /// Writes [`to_json`] (a `.json` path) or [`to_csv`] (any other) to `path`.
 ///
 /// # Errors
-/// The I/O error, naming the file.
-pub fn export(results: &[(aco::Algorithm, Experiment)], path: &std::path::Path) -> Result<(), String> {
+/// The I/O error ([`crate::map::MapError::Io`]), naming the file.
+pub fn export(results: &[(aco::Algorithm, Experiment)], path: &std::path::Path) -> Result<(), crate::map::MapError> {
     let json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
     let text = if json { to_json(results) } else { to_csv(results) };
-    crate::map::formats::write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())
+    crate::map::formats::write_atomic(path, text.as_bytes())
 }
 
 /// The statistics of a set of runs against the optimal length (and their cost ratios; the

@@ -192,7 +192,7 @@ proptest! {
             prop_assert_eq!(got.is_some(), want.is_some(), "{}", rule);
             if let (Some(g), Some(w)) = (&got, want) {
                 prop_assert!((g.length - w).abs() < 1e-9, "{}: A* {} vs Dijkstra {}", rule, g.length, w);
-                prop_assert!((cs.route_length(&g.path).map_err(TestCaseError::fail)? - g.length).abs() < 1e-9);
+                prop_assert!((cs.route_length(&g.path).map_err(|e| TestCaseError::fail(e.to_string()))? - g.length).abs() < 1e-9);
             }
             len.push(got.map_or(f64::INFINITY, |o| o.length));
         }

@@ -74,7 +74,7 @@ fn check(cs: &CSpace, s: Cell, t: Cell, cost: &PathCost) -> Result<bool, TestCas
     let front: Front = got.map_err(|e| TestCaseError::fail(e.to_string()))?;
     // Each front point: a valid simple route with the claimed length and effort.
     for p in &front.points {
-        let len = cs.route_length(&p.path).map_err(TestCaseError::fail)?;
+        let len = cs.route_length(&p.path).map_err(|e| TestCaseError::fail(e.to_string()))?;
         prop_assert!((len - p.length).abs() < EPS);
         prop_assert!((fuzzy::effort(&p.path) - p.effort).abs() < EPS);
         prop_assert!(is_simple(&p.path), "front route revisits a cell: {:?}", p.path);

@@ -105,7 +105,7 @@ fn queries(source: &Source, map: &GridMap, seed: u64) -> Result<QuerySet, String
             let scens = formats::scen::load(&path).map_err(|e| e.to_string())?;
             let mut set = QuerySet { maps: vec![(path.clone(), map.clone())], queries: Vec::new() };
             for (i, s) in scens.iter().enumerate() {
-                tune::eval::check_scenario_size(s, &path, map, "the current map")?;
+                tune::eval::check_scenario_size(s, &path, map, "the current map").map_err(|e| e.to_string())?;
                 set.queries.push(Query::from_scenario(0, i, s));
             }
             Ok(set)

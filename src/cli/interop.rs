@@ -292,8 +292,7 @@ pub fn scen(a: ScenArgs, out: &mut dyn Write) -> Result<(), Failure> {
             maps.insert(key.clone(), (path, m, cs));
         }
         let Some((path, map, _)) = maps.get(&key) else { continue };
-        crate::tune::eval::check_scenario_size(s, &a.file, map, &path.display().to_string())
-            .map_err(|e| bad(anyhow!(e)))?;
+        crate::tune::eval::check_scenario_size(s, &a.file, map, &path.display().to_string()).map_err(bad)?;
     }
     let bar = super::batch::progress_bar(chosen.len(), a.quiet || chosen.len() < 2, "scen");
     let reference = a.reference.front_options();

@@ -623,7 +623,7 @@ fn cmd_experiment(a: ExperimentArgs, out: &mut dyn Write) -> Result<(), Failure>
     )?;
     bar.0.finish_and_clear();
     if let Some(p) = &a.csv {
-        experiment::export(&[(params.algorithm, e.clone())], p).map_err(|e| bad(anyhow!(e)))?;
+        experiment::export(&[(params.algorithm, e.clone())], p).map_err(bad)?;
     }
     a.ompl.write(|| crate::ompl::from_experiment(&map, &params, &e, a.aco.seed, a.runs, &started.context()))?;
     let finished = e.runs.len() + e.failures.len();

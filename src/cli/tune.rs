@@ -125,8 +125,7 @@ fn load_queries(a: &TuneArgs, files: &[PathBuf]) -> Result<QuerySet, Failure> {
         }
         let cs = crate::map::CSpace::new(&map);
         for (i, s) in scens.iter().enumerate() {
-            crate::tune::eval::check_scenario_size(s, file, &map, &path.display().to_string())
-                .map_err(|e| bad(anyhow!(e)))?;
+            crate::tune::eval::check_scenario_size(s, file, &map, &path.display().to_string()).map_err(bad)?;
             let optimal = super::interop::rule_optimum(&cs, s);
             set.queries.push(Query { optimal, ..Query::from_scenario(k, i, s) });
         }

@@ -126,6 +126,20 @@ fn envelope(f: &[f64], out: &mut [f64], v: &mut [usize], z: &mut [f64]) {
     }
 }
 
+/// Why [`CSpace::route_length`] refuses a route.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum RouteStepError {
+    /// The route has no cell.
+    #[error("empty route")]
+    Empty,
+    /// Its first cell is not free in the C-space.
+    #[error("route starts on blocked cell {0:?}")]
+    BlockedStart(Cell),
+    /// A step is not a move of the movement rule through free cells.
+    #[error("illegal step {0:?} -> {1:?}")]
+    IllegalStep(Cell, Cell),
+}
+
 impl CSpace {
     /// Inflates the map's obstacles (and its border) by the map's robot radius; the moves follow
     /// the map's movement rule.
@@ -267,15 +281,15 @@ impl CSpace {
     /// Validates a route: non-empty, every step a feasible move. Returns its length.
     ///
     /// # Errors
-    /// A message naming the first bad cell or step.
-    pub fn route_length(&self, route: &[Cell]) -> Result<f64, String> {
-        let first = route.first().ok_or("empty route")?;
-        if !self.is_free(*first) {
-            return Err(format!("route starts on blocked cell {first:?}"));
+    /// A [`RouteStepError`] naming the first bad cell or step.
+    pub fn route_length(&self, route: &[Cell]) -> Result<f64, RouteStepError> {
+        let first = *route.first().ok_or(RouteStepError::Empty)?;
+        if !self.is_free(first) {
+            return Err(RouteStepError::BlockedStart(first));
         }
         for w in route.windows(2) {
             if !self.step_ok(w[0], w[1]) {
-                return Err(format!("illegal step {:?} -> {:?}", w[0], w[1]));
+                return Err(RouteStepError::IllegalStep(w[0], w[1]));
             }
         }
         Ok(super::route_length(route))

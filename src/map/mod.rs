@@ -11,7 +11,7 @@ mod measure;
 mod moves;
 
 pub use clearance::{ClearanceLayer, DEFAULT_DECAY_CELLS};
-pub use cspace::{Blocked, CSpace, DIRS, SQRT2, step_len};
+pub use cspace::{Blocked, CSpace, DIRS, RouteStepError, SQRT2, step_len};
 pub use endpoints::{Endpoint, EndpointMove, fix_endpoints, nearest_free};
 pub use grid::{
     Cell, DEFAULT_CELL_CM, DEFAULT_SIDE, GridMap, MAX_CELL_CM, MAX_SIDE, MIN_CELL_CM, MIN_SIDE, default_endpoints,

@@ -22,19 +22,19 @@ pub enum LinkSpec {
 }
 
 impl std::str::FromStr for LinkSpec {
-    type Err = String;
+    type Err = serial::SpecError;
     /// Parses `serial:PATH[@BAUD]` or `ble:NAME`.
-    fn from_str(spec: &str) -> Result<Self, String> {
+    fn from_str(spec: &str) -> Result<Self, serial::SpecError> {
         if let Some(rest) = spec.strip_prefix("serial:") {
             let (path, baud) = serial::parse_spec(rest)?;
             Ok(LinkSpec::Serial { path, baud })
         } else if let Some(name) = spec.strip_prefix("ble:") {
             if name.trim().is_empty() {
-                return Err("no device name after 'ble:'".into());
+                return Err(serial::SpecError::NoName);
             }
             Ok(LinkSpec::Ble { name: name.trim().to_string() })
         } else {
-            Err(format!("'{spec}': expected serial:PATH[@BAUD] or ble:NAME"))
+            Err(serial::SpecError::Unknown(spec.to_string()))
         }
     }
 }

@@ -54,22 +54,51 @@ pub fn list_ports() -> Result<Vec<PortInfo>, LinkError> {
 /// Parses `PATH[@BAUD]`.
 ///
 /// # Errors
-/// A message naming the bad baud rate.
-pub fn parse_spec(spec: &str) -> Result<(String, u32), String> {
+/// A [`SpecError`] naming the bad baud rate or the missing path.
+pub fn parse_spec(spec: &str) -> Result<(String, u32), SpecError> {
     match spec.rsplit_once('@') {
         Some((p, b)) => {
             let baud = b
                 .parse::<u32>()
                 .ok()
                 .filter(|&b| b > 0)
-                .ok_or_else(|| format!("baud rate '{b}' in '{spec}' is not a positive number"))?;
+                .ok_or_else(|| SpecError::Baud { baud: b.to_string(), spec: spec.to_string() })?;
             if p.is_empty() {
-                return Err(format!("no device path in '{spec}'"));
+                return Err(SpecError::NoPath(spec.to_string()));
             }
             Ok((p.to_string(), baud))
         }
-        None if spec.is_empty() => Err("no device path after 'serial:'".into()),
+        None if spec.is_empty() => Err(SpecError::NoPath(String::new())),
         None => Ok((spec.to_string(), DEFAULT_BAUD)),
+    }
+}
+
+/// Why a link spec (`serial:PATH[@BAUD]`, `ble:NAME`) does not parse.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum SpecError {
+    /// The baud rate is not a positive number.
+    #[error("baud rate '{baud}' in '{spec}' is not a positive number")]
+    Baud {
+        /// The text after `@`.
+        baud: String,
+        /// The whole spec.
+        spec: String,
+    },
+    /// No device path (`serial:` alone, or `serial:@9600`).
+    #[error("no device path in 'serial:{0}'")]
+    NoPath(String),
+    /// No device name after `ble:`.
+    #[error("no device name after 'ble:'")]
+    NoName,
+    /// Neither `serial:` nor `ble:`.
+    #[error("'{0}': expected serial:PATH[@BAUD] or ble:NAME")]
+    Unknown(String),
+}
+
+impl crate::error::Kind for SpecError {
+    /// A bad spec is bad input (a link that does not open is a link failure).
+    fn kind(&self) -> crate::error::ErrorKind {
+        crate::error::ErrorKind::BadInput
     }
 }
 

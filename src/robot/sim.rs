@@ -75,36 +75,51 @@ pub struct SimConfig {
     pub progress: bool,
 }
 
+/// Why a [`SimConfig`] is refused.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SimConfigError {
+    /// A number outside its range.
+    #[error("{field} {value}: accepted {range}")]
+    Range {
+        /// The setting.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// The accepted range, as text.
+        range: String,
+    },
+    /// The start is off the world or on an obstacle.
+    #[error("the robot's start ({},{}) is off the world map or on an obstacle", .0.0, .0.1)]
+    Start(Cell),
+}
+
 impl SimConfig {
     /// Checks every number and the start cell.
     ///
     /// # Errors
-    /// A message naming the field, its value and the accepted range.
-    pub fn validate(&self) -> Result<(), String> {
-        let check = |name: &str, v: f64, ok: bool, range: &str| {
-            if ok { Ok(()) } else { Err(format!("{name} {v}: accepted {range}")) }
+    /// A [`SimConfigError`] naming the field, its value and the accepted range, or the start.
+    pub fn validate(&self) -> Result<(), SimConfigError> {
+        let check = |field: &'static str, value: f64, ok: bool, range: String| {
+            if ok { Ok(()) } else { Err(SimConfigError::Range { field, value, range }) }
         };
         let t = self.time_scale;
-        check("time scale", t, t > 0.0 && t <= MAX_TIME_SCALE, &format!("(0, {MAX_TIME_SCALE}]"))?;
+        check("time scale", t, t > 0.0 && t <= MAX_TIME_SCALE, format!("(0, {MAX_TIME_SCALE}]"))?;
         let r = self.sensor_range_cm;
-        check("sensor range", r, r > 0.0 && r <= MAX_SENSOR_RANGE_CM, &format!("(0, {MAX_SENSOR_RANGE_CM}] cm"))?;
+        check("sensor range", r, r > 0.0 && r <= MAX_SENSOR_RANGE_CM, format!("(0, {MAX_SENSOR_RANGE_CM}] cm"))?;
         let b = self.body_radius_cm;
-        check("body radius", b, (0.0..=MAX_BODY_RADIUS_CM).contains(&b), &format!("[0, {MAX_BODY_RADIUS_CM}] cm"))?;
-        check("noise", self.noise, (0.0..=1.0).contains(&self.noise), "[0, 1]")?;
+        check("body radius", b, (0.0..=MAX_BODY_RADIUS_CM).contains(&b), format!("[0, {MAX_BODY_RADIUS_CM}] cm"))?;
+        check("noise", self.noise, (0.0..=1.0).contains(&self.noise), "[0, 1]".into())?;
         let f = &self.faults;
-        check("fault rate", f.rate, (0.0..=1.0).contains(&f.rate), "[0, 1]")?;
+        check("fault rate", f.rate, (0.0..=1.0).contains(&f.rate), "[0, 1]".into())?;
         let d = f.duration_s;
         check(
             "fault duration",
             d,
             (0.0..=MAX_FAULT_DURATION_S).contains(&d),
-            &format!("[0, {MAX_FAULT_DURATION_S}] s"),
+            format!("[0, {MAX_FAULT_DURATION_S}] s"),
         )?;
         if !self.world.contains(self.start) || self.world.is_obstacle(self.start) {
-            return Err(format!(
-                "the robot's start ({},{}) is off the world map or on an obstacle",
-                self.start.0, self.start.1
-            ));
+            return Err(SimConfigError::Start(self.start));
         }
         Ok(())
     }

@@ -43,19 +43,22 @@ impl Query {
 /// in the message, e.g. its path or "the current map").
 ///
 /// # Errors
-/// "FILE, line N: the scenario is for a W × H map, but WHAT is w × h".
-pub fn check_scenario_size(s: &Scenario, file: &Path, grid: &GridMap, what: &str) -> Result<(), String> {
+/// A [`crate::map::MapError::Parse`] naming the scenario file and line: "the scenario is for a
+/// W × H map, but WHAT is w × h".
+pub fn check_scenario_size(s: &Scenario, file: &Path, grid: &GridMap, what: &str) -> Result<(), crate::map::MapError> {
     if (s.width, s.height) == (grid.width(), grid.height()) {
         return Ok(());
     }
-    Err(format!(
-        "{}, line {}: the scenario is for a {} × {} map, but {what} is {} × {}",
-        file.display(),
+    Err(crate::map::MapError::parse(
+        file,
         s.line,
-        s.width,
-        s.height,
-        grid.width(),
-        grid.height()
+        format!(
+            "the scenario is for a {} × {} map, but {what} is {} × {}",
+            s.width,
+            s.height,
+            grid.width(),
+            grid.height()
+        ),
     ))
 }
 
@@ -146,7 +149,7 @@ fn valid_route(map: &GridMap, path: &[Cell], length: f64) -> Result<(), String> 
     if path.first() != Some(&map.start()) || path.last() != Some(&map.target()) {
         return Err(format!("it does not run from {:?} to {:?}", map.start(), map.target()));
     }
-    let walked = crate::map::CSpace::new(map).route_length(path)?;
+    let walked = crate::map::CSpace::new(map).route_length(path).map_err(|e| e.to_string())?;
     if (walked - length).abs() > 1e-6 * walked.max(1.0) {
         return Err(format!("reported length {length} but the route is {walked} long"));
     }
