@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::aco::{Params, Preset};
+use crate::aco::{Algorithm, Params, Preset};
 use crate::baseline;
 use crate::experiment::{self, Summary};
 use crate::map::{CSpace, GridMap, MapError, Moves, formats};
@@ -41,8 +41,39 @@ pub struct BenchRow {
     pub time_ratio_to_astar: f64,
     /// Mean ant steps per run.
     pub mean_steps: f64,
+    /// Ant steps per second of run time (all runs' steps over all runs' time), in millions.
+    pub steps_per_s_m: f64,
     /// The movement rule of the runs and of A*.
     pub moves: Moves,
+}
+
+/// One row of the walk-speed table: a pure colony's ant steps per second beside the same colony
+/// walking without heading persistence (the walk of the paper's presets and of the colonies
+/// before the pure settings), both measured in the same call on the same map and seeds.
+#[derive(Clone, Debug, Serialize)]
+pub struct WalkSpeedRow {
+    /// The colony's label (`MMAS (pure)` …).
+    pub colony: String,
+    /// The map file's stem.
+    pub map: String,
+    /// Seeded runs of each.
+    pub runs: usize,
+    /// The pure colony's ant steps per second, in millions.
+    pub pure_steps_per_s_m: f64,
+    /// The same settings without heading persistence, in millions of steps per second.
+    pub plain_steps_per_s_m: f64,
+    /// `pure_steps_per_s_m / plain_steps_per_s_m`: ≥ 1 when the pure walk is at least as fast
+    /// per ant step.
+    pub ratio: f64,
+}
+
+/// The whole `bench` result: the paper's experiments and the walk's speed.
+#[derive(Clone, Debug, Serialize)]
+pub struct Bench {
+    /// The paper's experiments beside A*.
+    pub experiments: Vec<BenchRow>,
+    /// Ant steps per second of the pure colonies against the walk without heading persistence.
+    pub walk_speed: Vec<WalkSpeedRow>,
 }
 
 /// The experiments, their maps and the paper's figures.
@@ -55,6 +86,13 @@ pub fn cases() -> Vec<(Preset, &'static str, PaperFigures)> {
         (Preset::Exp3b, "cluttered50.json", f(12.14, 127.3, None)),
         (Preset::Exp3c, "cluttered50.json", f(12.08, 127.3, None)),
     ]
+}
+
+/// Ant steps per second (millions) over a batch: all runs' steps over all runs' time.
+fn steps_per_s_m(e: &experiment::Experiment) -> f64 {
+    let steps: f64 = e.runs.iter().map(|r| r.total_steps as f64).sum();
+    let ms: f64 = e.runs.iter().map(|r| r.elapsed_ms).sum();
+    if ms > 0.0 { steps / ms / 1e3 } else { 0.0 }
 }
 
 fn astar_ms(map: &GridMap) -> f64 {
@@ -96,6 +134,7 @@ pub fn paper_benchmarks(
             let e = experiment::run_experiment(&map, &params, 1, runs, &mut ())?;
             let steps = e.runs.iter().map(|r| r.total_steps as f64).sum::<f64>() / e.runs.len().max(1) as f64;
             rows.push(BenchRow {
+                steps_per_s_m: steps_per_s_m(&e),
                 experiment: name,
                 map: file.trim_end_matches(".json").to_string(),
                 paper,
@@ -110,15 +149,74 @@ pub fn paper_benchmarks(
     Ok(rows)
 }
 
+/// The walk's speed: each algorithm's pure colony (`Params::pure`) against the same settings
+/// without heading persistence, `runs` seeds each, on the two maps of the paper's experiments.
+///
+/// # Errors
+/// A map that does not load, or one the planner cannot run on.
+pub fn walk_speed(
+    maps: &Path,
+    runs: usize,
+    moves: Option<Moves>,
+    log: &mut dyn FnMut(&str),
+) -> Result<Vec<WalkSpeedRow>, anyhow::Error> {
+    let mut rows = Vec::new();
+    for file in ["free50.json", "cluttered50.json"] {
+        let mut map = formats::load(&maps.join(file)).map_err(|e: MapError| anyhow::anyhow!(e))?;
+        if let Some(rule) = moves {
+            map.set_moves(rule);
+        }
+        for algorithm in Algorithm::ALL {
+            let pure = Params::pure(algorithm);
+            let plain = Params { persistence: 0.0, ..pure.clone() };
+            log(&format!("walk speed: {} on {file}: {runs} runs each", pure.label()));
+            // Interleaved seed by seed, so a change in the machine's speed hits both alike.
+            let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+            for seed in 1..=runs as u64 {
+                for (params, acc) in [(&pure, &mut a), (&plain, &mut b)] {
+                    let e = experiment::run_experiment_beside(&map, params, seed, 1, 1, None, &mut ())?;
+                    acc[0] += e.runs.iter().map(|r| r.total_steps as f64).sum::<f64>();
+                    acc[1] += e.runs.iter().map(|r| r.elapsed_ms).sum::<f64>();
+                }
+            }
+            let rate = |acc: [f64; 2]| if acc[1] > 0.0 { acc[0] / acc[1] / 1e3 } else { 0.0 };
+            let (a, b) = (rate(a), rate(b));
+            rows.push(WalkSpeedRow {
+                colony: pure.label(),
+                map: file.trim_end_matches(".json").to_string(),
+                runs,
+                pure_steps_per_s_m: a,
+                plain_steps_per_s_m: b,
+                ratio: if b > 0.0 { a / b } else { 0.0 },
+            });
+        }
+    }
+    Ok(rows)
+}
+
+/// The walk-speed rows as a Markdown table.
+pub fn walk_speed_table(rows: &[WalkSpeedRow]) -> String {
+    let mut s = String::from(
+        "| colony | map | runs | ant steps/s, pure (M) | without heading persistence (M) | pure / without |\n|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        s += &format!(
+            "| {} | {} | {} | {:.2} | {:.2} | {:.2} |\n",
+            r.colony, r.map, r.runs, r.pure_steps_per_s_m, r.plain_steps_per_s_m, r.ratio
+        );
+    }
+    s
+}
+
 /// The rows as a Markdown table, with the speed-up of SACOdm (Exp. 2) over SACO (Exp. 1).
 pub fn markdown_table(rows: &[BenchRow]) -> String {
     let mut s = String::from(
-        "| experiment | map | paper time s | our time ms (mean ± std) | A* ms | ACO / A* time | mean ant steps | paper cost | our cost mean (min) | length mean / median (optimum) | best found | optimum found |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| experiment | map | paper time s | our time ms (mean ± std) | A* ms | ACO / A* time | mean ant steps | ant steps/s (M) | paper cost | our cost mean (min) | length mean / median (optimum) | best found | optimum found |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         let m = &r.summary;
         s += &format!(
-            "| {} | {} | {:.2} | {:.3} ± {:.3} | {:.4} | {:.1} | {:.0} | {:.2} | {:.2} ({:.2}) | {:.2} / {:.2} ({:.2}) | {}/{}{} | {}/{} |\n",
+            "| {} | {} | {:.2} | {:.3} ± {:.3} | {:.4} | {:.1} | {:.0} | {:.2} | {:.2} | {:.2} ({:.2}) | {:.2} / {:.2} ({:.2}) | {}/{}{} | {}/{} |\n",
             r.experiment,
             r.map,
             r.paper.time_s,
@@ -127,6 +225,7 @@ pub fn markdown_table(rows: &[BenchRow]) -> String {
             r.astar_ms,
             r.time_ratio_to_astar,
             r.mean_steps,
+            r.steps_per_s_m,
             r.paper.cost,
             m.cost.mean,
             m.cost.min,

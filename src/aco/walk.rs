@@ -42,10 +42,12 @@ impl Colony {
         let mut cur = s;
         let mut steps = 0usize;
         let mut weights = [0.0f64; 8];
-        // Heading persistence: the factor of a move that turns `t` eighths of a circle from the last one.
-        let turn = turn_factors(self.params.persistence);
+        // Heading persistence: row `h` holds each move's factor after a move in direction `h`
+        // (row 8: no heading yet, or a step back out of a dead end), so the inner loop multiplies
+        // by a table entry instead of branching.
+        let turn = turn_table(self.params.persistence);
         let persist = self.params.persistence > 0.0;
-        let mut heading: Option<usize> = None;
+        let mut heading = NO_HEADING;
         let acs = self.params.algorithm == Algorithm::Acs;
         let mut result = Walk { reached: false, cancelled: false, escaped: false, steps: 0 };
         let escape_at = match self.params.escape_after {
@@ -90,11 +92,13 @@ impl Colony {
                 if (gamma > 0 || result.escaped) && self.mark[j] == self.stamp {
                     continue;
                 }
-                let w = self.heur[8 * cur + d] * self.tau_alpha[j] * heading.map_or(1.0, |h| turn[turn_steps(h, d)]);
+                let w = self.heur[8 * cur + d] * self.tau_alpha[j] * turn[heading][d];
                 *wd = if w > 0.0 && w.is_finite() { w } else { f64::MIN_POSITIVE };
                 total += *wd;
                 count += 1;
             }
+            // The move taken (`NO_HEADING` for a step back out of a dead end).
+            let mut taken = NO_HEADING;
             let next = if count == 0 {
                 if path.len() >= 2 {
                     // Dead end (§3 step 4): step back to the predecessor.
@@ -117,6 +121,7 @@ impl Colony {
                         d = e;
                     }
                 }
+                taken = d;
                 (cur as isize + self.offsets[d]) as usize
             } else {
                 let mut u = rng.random::<f64>() * total;
@@ -131,13 +136,19 @@ impl Colony {
                     }
                 }
                 let d = pick.expect("count > 0 means some weight is positive");
+                taken = d;
                 (cur as isize + self.offsets[d]) as usize
             };
+            if persist {
+                heading = if taken == NO_HEADING {
+                    // A step back keeps its direction as the heading, as every other move does.
+                    self.offsets.iter().position(|&o| cur as isize + o == next as isize).unwrap_or(NO_HEADING)
+                } else {
+                    taken
+                };
+            }
             // Memory (§4): the node just left is marked as an obstacle; once γ nodes are marked,
             // the marks are released before a new one is made.
-            if persist {
-                heading = self.offsets.iter().position(|&o| cur as isize + o == next as isize);
-            }
             if result.escaped {
                 self.mark[next] = self.stamp;
             } else if gamma > 0 {
@@ -271,6 +282,16 @@ impl Colony {
         }
         p
     }
+}
+
+/// The row of [`turn_table`] for an ant without a heading.
+const NO_HEADING: usize = 8;
+
+/// Row `h` < 8: each move's persistence factor after a move in direction `h`
+/// (`turn_factors[turn_steps(h, d)]`); row 8: all 1 (no heading yet).
+fn turn_table(persistence: f64) -> [[f64; 8]; 9] {
+    let turn = turn_factors(persistence);
+    std::array::from_fn(|h| std::array::from_fn(|d| if h == NO_HEADING { 1.0 } else { turn[turn_steps(h, d)] }))
 }
 
 /// `exp(−persistence · t)` for a move that turns `t` ∈ 0..=4 eighths of a circle from the ant's

@@ -57,7 +57,7 @@ pub enum Command {
     Pareto(pareto::ParetoArgs),
     /// Check any route (JSON, CSV or standard input) against the map and score it as `run` does.
     Cost(cost::CostArgs),
-    /// Time the paper's experiments against the optimal planner on the shipped maps.
+    /// Time the paper's experiments against the optimal planner on the shipped maps, and the pure colonies' ant steps per second.
     Bench(BenchArgs),
     /// Convert a map between formats, chosen by the file extensions.
     Convert(interop::ConvertArgs),
@@ -701,16 +701,25 @@ pub fn learning_text(l: &experiment::LearningSummary, n: usize) -> String {
 }
 
 fn cmd_bench(a: BenchArgs, out: &mut dyn Write) -> Result<(), Failure> {
-    let rows = crate::paper_timing::paper_benchmarks(&a.maps, a.runs, a.moves, &mut |msg: &str| {
+    let mut log = |msg: &str| {
         if !a.quiet {
             eprintln!("{msg}");
         }
-    })
-    .map_err(bad)?;
+    };
+    let experiments = crate::paper_timing::paper_benchmarks(&a.maps, a.runs, a.moves, &mut log).map_err(bad)?;
+    let walk_speed = crate::paper_timing::walk_speed(&a.maps, a.runs, a.moves, &mut log).map_err(bad)?;
     if a.json {
-        writeln!(out, "{}", serde_json::to_string(&rows).map_err(|e| bad(anyhow!(e)))?).map_err(io)?;
+        let bench = crate::paper_timing::Bench { experiments, walk_speed };
+        writeln!(out, "{}", serde_json::to_string(&bench).map_err(|e| bad(anyhow!(e)))?).map_err(io)?;
     } else {
-        write!(out, "{}", crate::paper_timing::markdown_table(&rows)).map_err(io)?;
+        write!(out, "{}", crate::paper_timing::markdown_table(&experiments)).map_err(io)?;
+        write!(
+            out,
+            "\nThe walk's speed (pure colonies, seeds 1–{}):\n\n{}",
+            a.runs,
+            crate::paper_timing::walk_speed_table(&walk_speed)
+        )
+        .map_err(io)?;
     }
     Ok(())
 }
