@@ -107,6 +107,57 @@ pub enum ParamsFileError {
         /// The file.
         path: PathBuf,
         /// What is wrong, naming the field.
+        why: ParamsTextError,
+    },
+}
+
+/// What is wrong with a parameter file's text ([`ParamsFile::parse`], [`parse_params`]); each
+/// names the field, or the line and column of a JSON syntax error.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParamsTextError {
+    /// Not JSON at all.
+    #[error("not JSON: {0}")]
+    NotJson(String),
+    /// A field (or the whole text, `field` empty) is not the JSON type it must be.
+    #[error("{}", if field.is_empty() { format!("expected {expected}") } else { format!("field `{field}` is {found}, expected {expected}") })]
+    WrongType {
+        /// The field's path (`params`, `version` …); empty for the top level.
+        field: String,
+        /// What it holds.
+        found: String,
+        /// What it must hold.
+        expected: String,
+    },
+    /// A field this format does not have.
+    #[error("unknown field `{field}` (known: {})", known.join(", "))]
+    UnknownField {
+        /// The field's path.
+        field: String,
+        /// The fields that are allowed there.
+        known: Vec<String>,
+    },
+    /// A required field is missing.
+    #[error("missing field `{field}`{}", hint.as_ref().map_or(String::new(), |h| format!(" ({h})")))]
+    MissingField {
+        /// The field's path.
+        field: String,
+        /// What it should hold, when that helps.
+        hint: Option<String>,
+    },
+    /// A version this build does not read.
+    #[error("field `version` is {found}; this acotc reads version {reads}")]
+    Version {
+        /// The file's version.
+        found: u64,
+        /// The version this build reads.
+        reads: u32,
+    },
+    /// A field's value is rejected (wrong type inside, out of range, inconsistent).
+    #[error("field `{field}`: {why}")]
+    BadValue {
+        /// The field's path (`params.ants`, `params`, `provenance`).
+        field: String,
+        /// Why.
         why: String,
     },
 }
@@ -142,33 +193,42 @@ impl ParamsFile {
     /// Parses and checks file text.
     ///
     /// # Errors
-    /// A message naming the field (or the line and column of a JSON syntax error).
-    pub fn parse(text: &str) -> Result<Self, String> {
-        let v: Value = serde_json::from_str(text).map_err(|e| format!("not JSON: {e}"))?;
-        let Value::Object(top) = v else { return Err("expected a JSON object".into()) };
+    /// [`ParamsTextError`], naming the field (or the line and column of a JSON syntax error).
+    pub fn parse(text: &str) -> Result<Self, ParamsTextError> {
+        use ParamsTextError as E;
+        let v: Value = serde_json::from_str(text).map_err(|e| E::NotJson(e.to_string()))?;
+        let Value::Object(top) = v else {
+            return Err(E::WrongType { field: String::new(), found: v.to_string(), expected: "a JSON object".into() });
+        };
         const TOP: [&str; 4] = ["format", "version", "params", "provenance"];
         if let Some(k) = top.keys().find(|k| !TOP.contains(&k.as_str())) {
-            return Err(format!("unknown field `{k}` (known: {})", TOP.join(", ")));
+            return Err(E::UnknownField { field: k.clone(), known: TOP.map(String::from).to_vec() });
         }
+        let wrong = |field: &str, found: &Value, expected: String| E::WrongType {
+            field: field.into(),
+            found: found.to_string(),
+            expected,
+        };
         match top.get("format") {
             Some(Value::String(f)) if f == FORMAT => {}
-            Some(f) => return Err(format!("field `format` is {f}, expected \"{FORMAT}\"")),
-            None => return Err(format!("missing field `format` (\"{FORMAT}\")")),
+            Some(f) => return Err(wrong("format", f, format!("\"{FORMAT}\""))),
+            None => return Err(E::MissingField { field: "format".into(), hint: Some(format!("\"{FORMAT}\"")) }),
         }
         let version = match top.get("version") {
-            Some(Value::Number(n)) => {
-                n.as_u64().ok_or_else(|| format!("field `version` is {n}, expected {VERSION}"))?
-            }
-            Some(other) => return Err(format!("field `version` is {other}, expected {VERSION}")),
-            None => return Err("missing field `version`".into()),
+            Some(n @ Value::Number(num)) => num.as_u64().ok_or_else(|| wrong("version", n, VERSION.to_string()))?,
+            Some(other) => return Err(wrong("version", other, VERSION.to_string())),
+            None => return Err(E::MissingField { field: "version".into(), hint: None }),
         };
         if version != u64::from(VERSION) {
-            return Err(format!("field `version` is {version}; this acotc reads version {VERSION}"));
+            return Err(E::Version { found: version, reads: VERSION });
         }
-        let params = parse_params(top.get("params").ok_or("missing field `params`")?)?;
+        let params = parse_params(top.get("params").ok_or(E::MissingField { field: "params".into(), hint: None })?)?;
         let provenance = match top.get("provenance") {
             None | Some(Value::Null) => None,
-            Some(p) => Some(Provenance::deserialize(p).map_err(|e| format!("field `provenance`: {e}"))?),
+            Some(p) => Some(
+                Provenance::deserialize(p)
+                    .map_err(|e| E::BadValue { field: "provenance".into(), why: e.to_string() })?,
+            ),
         };
         Ok(Self { format: FORMAT.to_string(), version: VERSION, params, provenance })
     }
@@ -185,19 +245,23 @@ pub fn param_names() -> Vec<String> {
 /// Parses the `params` object strictly: unknown fields and bad values name the field.
 ///
 /// # Errors
-/// A message naming `params.FIELD`.
-pub fn parse_params(v: &Value) -> Result<Params, String> {
-    let Value::Object(m) = v else { return Err(format!("field `params` is {v}, expected an object")) };
+/// [`ParamsTextError`] naming `params.FIELD`.
+pub fn parse_params(v: &Value) -> Result<Params, ParamsTextError> {
+    use ParamsTextError as E;
+    let Value::Object(m) = v else {
+        return Err(E::WrongType { field: "params".into(), found: v.to_string(), expected: "an object".into() });
+    };
     let known = param_names();
     if let Some(k) = m.keys().find(|k| !known.contains(k)) {
-        return Err(format!("unknown field `params.{k}` (known: {})", known.join(", ")));
+        return Err(E::UnknownField { field: format!("params.{k}"), known });
     }
+    let bad = |field: String, why: String| E::BadValue { field, why };
     // Each field alone first, so a wrong type names its field.
     for (k, x) in m {
         let one = serde_json::json!({ k.clone(): x.clone() });
-        Params::deserialize(&one).map_err(|e| format!("field `params.{k}`: {e}"))?;
+        Params::deserialize(&one).map_err(|e| bad(format!("params.{k}"), e.to_string()))?;
     }
-    let p = Params::deserialize(v).map_err(|e| format!("field `params`: {e}"))?;
-    p.validate().map_err(|e| format!("field `params`: {e}"))?;
+    let p = Params::deserialize(v).map_err(|e| bad("params".into(), e.to_string()))?;
+    p.validate().map_err(|e| bad("params".into(), e.to_string()))?;
     Ok(p)
 }
