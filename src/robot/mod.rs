@@ -9,6 +9,7 @@
 //! - [`events`]: navigation events and outcomes, described in words.
 //! - [`faults`]: the link faults the simulated robot injects.
 //! - [`localize`]: correcting the pose estimate from IR readings against the known map.
+//! - [`mcl`]: Monte Carlo localisation, a particle filter over the pose (standalone, not wired in yet).
 //! - [`navigator`]: the navigation state machine with replanning.
 //! - [`mission`]: one Mode II mission (a robot, the map, the colony, a cancel flag) from start to report.
 //! - [`exp4`]: the paper's Experiment 4 (an obstacle appears on the route) on the simulated Boe-Bot.
@@ -21,6 +22,7 @@ pub mod exp4;
 pub mod faults;
 pub mod link;
 pub mod localize;
+pub mod mcl;
 pub mod mission;
 pub mod navigator;
 pub mod protocol;
