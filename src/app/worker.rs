@@ -261,8 +261,50 @@ pub fn spawn_batch(ctx: egui::Context, job: BatchJob, tx: Sender<Msg>, cancel: A
     });
 }
 
-/// Starts a comparison of colonies on its own thread (which runs `options.jobs` threads of its
-/// own), reporting every finished run as progress.
+/// Which comparison a worker runs ([`spawn_comparison`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ComparisonJob {
+    /// The colonies side by side ([`compare::compare`]), reported as [`Msg::CompareDone`].
+    Colonies,
+    /// The ablation ladders ([`compare::ablation`]), reported as [`Msg::AblationDone`].
+    Ablation,
+}
+
+/// Starts `job` over `options`' algorithms on its own thread (which runs `options.jobs` threads
+/// of its own), reporting every finished run as progress and the result when it ends (possibly
+/// cancelled: then it holds the finished runs).
+pub fn spawn_comparison(
+    ctx: egui::Context,
+    map: GridMap,
+    options: CompareOptions,
+    job: ComparisonJob,
+    tx: Sender<Msg>,
+    cancel: Arc<AtomicBool>,
+    generation: u64,
+) {
+    std::thread::spawn(move || {
+        let on_run = |done: usize, total: usize, _: Algorithm, _: &compare::CompareRun| {
+            let _ = tx.send(Msg::ExpProgress(generation, done, total));
+            ctx.request_repaint();
+        };
+        let cancelled = || cancel.load(Ordering::Relaxed);
+        let msg = match job {
+            ComparisonJob::Colonies => {
+                let result = compare::compare(&map, &options, on_run, cancelled);
+                Msg::CompareDone(generation, Box::new(result.map_err(|e| e.to_string())))
+            }
+            ComparisonJob::Ablation => {
+                let reference = crate::pareto::FrontOptions { max_labels: experiment::REFERENCE_MAX_LABELS };
+                let result = compare::ablation(&map, &options, Some(reference), on_run, cancelled);
+                Msg::AblationDone(generation, Box::new(result.map_err(|e| e.to_string())))
+            }
+        };
+        let _ = tx.send(msg);
+        ctx.request_repaint();
+    });
+}
+
+/// Starts a comparison of colonies on its own thread ([`ComparisonJob::Colonies`]).
 pub fn spawn_compare(
     ctx: egui::Context,
     map: GridMap,
@@ -271,19 +313,11 @@ pub fn spawn_compare(
     cancel: Arc<AtomicBool>,
     generation: u64,
 ) {
-    std::thread::spawn(move || {
-        let on_run = |done: usize, total: usize, _: Algorithm, _: &compare::CompareRun| {
-            let _ = tx.send(Msg::ExpProgress(generation, done, total));
-            ctx.request_repaint();
-        };
-        let result = compare::compare(&map, &options, on_run, || cancel.load(Ordering::Relaxed));
-        let _ = tx.send(Msg::CompareDone(generation, Box::new(result.map_err(|e| e.to_string()))));
-        ctx.request_repaint();
-    });
+    spawn_comparison(ctx, map, options, ComparisonJob::Colonies, tx, cancel, generation);
 }
 
-/// Starts the ablation ladders of `options`' algorithms ([`compare::ablation`]) on its own
-/// thread, reporting every finished run as progress.
+/// Starts the ablation ladders of `options`' algorithms on its own thread
+/// ([`ComparisonJob::Ablation`]).
 pub fn spawn_ablation(
     ctx: egui::Context,
     map: GridMap,
@@ -292,16 +326,7 @@ pub fn spawn_ablation(
     cancel: Arc<AtomicBool>,
     generation: u64,
 ) {
-    std::thread::spawn(move || {
-        let on_run = |done: usize, total: usize, _: Algorithm, _: &compare::CompareRun| {
-            let _ = tx.send(Msg::ExpProgress(generation, done, total));
-            ctx.request_repaint();
-        };
-        let reference = crate::pareto::FrontOptions { max_labels: experiment::REFERENCE_MAX_LABELS };
-        let result = compare::ablation(&map, &options, Some(reference), on_run, || cancel.load(Ordering::Relaxed));
-        let _ = tx.send(Msg::AblationDone(generation, Box::new(result.map_err(|e| e.to_string()))));
-        ctx.request_repaint();
-    });
+    spawn_comparison(ctx, map, options, ComparisonJob::Ablation, tx, cancel, generation);
 }
 
 #[cfg(test)]
