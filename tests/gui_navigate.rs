@@ -25,7 +25,7 @@ fn robot_cell(app: &App) -> Option<acotc::map::Cell> {
 /// Steps until `done` holds, at most `limit` of real time; the timeout names `what` and shows the
 /// navigation log.
 fn wait_until(h: &mut Harness<'static, App>, limit: Duration, what: &str, done: impl Fn(&App) -> bool) {
-    let explain = |a: &App| format!(" waiting for {what}; log:\n{}", a.robot().log.join("\n"));
+    let explain = |a: &App| format!(" waiting for {what}; log:\n{}", a.robot().log().join("\n"));
     gui_common::wait_explained(h, limit, explain, done);
 }
 
@@ -45,13 +45,13 @@ fn navigate_with_the_simulated_robot_and_see_it_arrive() {
     let mut h = harness(20.0);
     open_chooser_and_connect(&mut h);
     wait_until(&mut h, Duration::from_secs(90), "the navigation to end", |a| a.robot().outcome().is_some());
-    assert_eq!(h.state().robot().outcome(), Some(&Outcome::Reached), "log:\n{}", h.state().robot().log.join("\n"));
+    assert_eq!(h.state().robot().outcome(), Some(&Outcome::Reached), "log:\n{}", h.state().robot().log().join("\n"));
     h.get_by_label("arrived");
     assert!(!h.state().robot().routes().is_empty());
     let target = h.state().document().map().target();
     let at = robot_cell(h.state()).expect("the robot reported its pose");
     assert!((at.0 - target.0).abs() <= 1 && (at.1 - target.1).abs() <= 1, "robot at {at:?}, target {target:?}");
-    assert!(h.state().robot().log.iter().any(|l| l.contains("connected to")));
+    assert!(h.state().robot().log().iter().any(|l| l.contains("connected to")));
 }
 
 #[test]
@@ -75,14 +75,14 @@ fn an_obstacle_dropped_during_navigation_forces_a_replan() {
     h.drop_at(p);
     h.step();
     assert!(
-        h.state().robot().log.iter().any(|l| l.contains("obstacle dropped")),
+        h.state().robot().log().iter().any(|l| l.contains("obstacle dropped")),
         "the click did not reach the robot's world; log:\n{}",
-        h.state().robot().log.join("\n")
+        h.state().robot().log().join("\n")
     );
     wait_until(&mut h, Duration::from_secs(60), "a replan", |a| {
         a.robot().replans() >= 1 || a.robot().outcome().is_some()
     });
-    assert!(h.state().robot().replans() >= 1, "no replan; log:\n{}", h.state().robot().log.join("\n"));
+    assert!(h.state().robot().replans() >= 1, "no replan; log:\n{}", h.state().robot().log().join("\n"));
     h.get_by_label_contains("Replans: 1");
     assert!(h.state().robot().routes().len() >= 2);
     // Stop: the robot is told to halt and the navigation ends (or it already arrived).
@@ -114,7 +114,41 @@ fn a_fault_chosen_in_the_chooser_reaches_the_simulated_robot_and_the_host_recove
     h.get_by_label("Connect and navigate").click();
     h.step();
     wait_until(&mut h, Duration::from_secs(120), "the navigation to end", |a| a.robot().outcome().is_some());
-    let log = h.state().robot().log.join("\n");
+    let log = h.state().robot().log().join("\n");
     assert!(log.contains("the robot reset"), "the simulated robot reset after 2 waypoints; log:\n{log}");
     assert_eq!(h.state().robot().outcome(), Some(&Outcome::Reached), "log:\n{log}");
+}
+
+#[test]
+fn the_chooser_places_and_clears_hidden_obstacles_and_lists_the_ports() {
+    let mut h = harness(20.0);
+    h.state_mut().state_mut().editor.brush = 1;
+    h.get_by_label("Navigate…").click();
+    h.run_ok();
+    h.get_by_label("Simulated").click();
+    h.run_ok();
+    // With the chooser open a click on the map hides an obstacle from the planner (not an edit).
+    let version = h.state().document().version();
+    let p = h.state().canvas().cell_center((2, 40));
+    h.hover_at(p);
+    h.step();
+    h.drag_at(p);
+    h.step();
+    h.drop_at(p);
+    h.step();
+    assert_eq!(h.state().robot().hidden(), &[(2, 40)]);
+    assert_eq!(h.state().document().version(), version, "the map is not edited");
+    h.get_by_label_contains("Hidden obstacles: 1");
+    h.get_by_label("Clear hidden obstacles").click();
+    h.run_ok();
+    assert!(h.state().robot().hidden().is_empty());
+    h.get_by_label_contains("Hidden obstacles: 0");
+    // The serial section lists the ports on a worker, again on Refresh.
+    h.get_by_label("Serial port").click();
+    h.run_ok();
+    gui_common::wait_until(&mut h, Duration::from_secs(20), |a| a.robot().ports().is_some());
+    h.get_by_label("Refresh").click();
+    h.run_ok();
+    assert!(h.query_by_label("Connect and navigate").is_some(), "the chooser stays open");
+    assert!(!h.state().robot().active(), "nothing started");
 }

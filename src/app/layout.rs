@@ -9,7 +9,7 @@ use super::editor::EditorPanel;
 use super::experiments::ExperimentsPanel;
 use super::files::{self, FilesPanel};
 use super::fuzzy_panel::{FrontView, FuzzyPanel};
-use super::navigate::{NavCommand, NavOverlay};
+use super::navigate::{ChooserState, NavCommand, NavOverlay};
 use super::plots::ConvergencePanel;
 use super::run_panel::{RunPanel, RunPanelState};
 use super::status::{Confirm, StatusView, confirm_dialog};
@@ -115,7 +115,7 @@ impl App {
                     cmds.extend(r.panels.experiments.ui(ui, &mut s.batch, r.batch.state()));
                 });
             }
-            Tab::Robot => cmds.extend(r.nav.ui(ui).map(Command::Nav)),
+            Tab::Robot => cmds.extend(r.nav_panel.ui(ui, &r.nav).map(Command::Nav)),
         }
     }
 
@@ -142,10 +142,10 @@ impl App {
             nav: Some(NavOverlay {
                 cell_cm: doc.map().cell_size_cm(),
                 robot_radius: doc.map().robot_radius(),
-                run: r.nav.run.as_ref(),
-                hidden: &r.nav.hidden,
+                run: r.nav.run(),
+                hidden: r.nav.hidden(),
             }),
-            nav_clicks: r.nav.wants_clicks(),
+            nav_clicks: r.nav.wants_clicks(r.nav_panel.is_open()),
         };
         cmds.extend(r.canvas.ui(ui, &scene));
     }
@@ -218,7 +218,8 @@ impl eframe::App for App {
                 .show(ui, |ui| self.analysis(ui, &mut cmds));
         }
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.central(ui, &mut cmds));
-        cmds.extend(self.runtime.nav.chooser(&ctx, &mut self.state.nav).map(Command::Nav));
+        let (r, settings) = (&mut self.runtime, &mut self.state.nav);
+        cmds.extend(r.nav_panel.chooser(&ctx, ChooserState { settings, nav: &r.nav }).map(Command::Nav));
         if self.runtime.tune.open
             && let Some(super::tune::TuneAction::Apply(p)) = self.runtime.tune.window(&ctx, self.runtime.doc.map())
         {

@@ -5,8 +5,9 @@
 //! the window is open ([`Runtime`]). That is split by responsibility: the map [`Document`] (map,
 //! C-space, undo/redo, unsaved changes, saving), the [`PlanningSession`] (run, stop, step, replay,
 //! animation), the [`ReferenceSession`] (the exact Pareto front and best cost of the current task,
-//! kept up to date on a worker thread), the [`BatchSession`] (comparisons of colonies and experiment batches), the robot's
-//! [`NavPanel`], the [`Canvas`] and the [`StatusBar`]. Panels draw themselves and return a
+//! kept up to date on a worker thread), the [`BatchSession`] (comparisons of colonies and experiment batches), the
+//! [`NavSession`] (Mode II: the navigation on a worker thread and what it reported) with its [`NavPanel`] (the
+//! chooser and the Robot tab), the [`Canvas`] and the [`StatusBar`]. Panels draw themselves and return a
 //! [`Command`]; keyboard input ([`input`]) and start-up hooks ([`startup`]) produce the same
 //! commands, which the app routes to those parts after layout.
 
@@ -21,6 +22,7 @@ mod fuzzy_panel;
 pub mod input;
 mod layout;
 mod legend;
+mod nav_session;
 mod navigate;
 mod palette;
 mod persisted;
@@ -41,7 +43,8 @@ pub use commands::{BatchCommand, Command, EditCommand, FileCommand, Layer, PlanC
 pub use document::Document;
 pub use editor::{EditorSettings, History};
 pub use experiments::{BatchSettings, BatchState};
-pub use navigate::{LinkKind, NavCommand, NavPanel, NavRun, NavSettings};
+pub use nav_session::{LinkKind, NavRun, NavSession, NavSettings};
+pub use navigate::{NavCommand, NavPanel};
 pub use persisted::{Persisted, Tab};
 pub use planning::PlanningSession;
 pub use reference::{Reference, ReferenceSession, Status as ReferenceStatus, TaskKey};
@@ -72,7 +75,8 @@ pub struct Runtime {
     planning: PlanningSession,
     reference: ReferenceSession,
     batch: BatchSession,
-    nav: NavPanel,
+    nav: NavSession,
+    nav_panel: NavPanel,
     tune: tune::TunePanel,
     canvas: Canvas,
     panels: Panels,
@@ -143,7 +147,8 @@ impl App {
             planning: PlanningSession::default(),
             reference: ReferenceSession::default(),
             batch: BatchSession::default(),
-            nav: NavPanel::default(),
+            nav: NavSession::default(),
+            nav_panel: NavPanel::default(),
             tune: tune::TunePanel::default(),
             canvas: Canvas::default(),
             panels: Panels::default(),
@@ -193,7 +198,7 @@ impl App {
     }
 
     /// The robot link and navigation.
-    pub fn robot(&self) -> &NavPanel {
+    pub fn robot(&self) -> &NavSession {
         &self.runtime.nav
     }
 
@@ -474,15 +479,13 @@ impl App {
         let (s, r) = (&mut self.state, &mut self.runtime);
         match cmd {
             NavCommand::Open => {
-                if r.nav.ports.is_none() {
-                    r.nav.refresh_ports(&r.ctx);
-                }
-                r.nav.chooser_open = true;
+                r.nav.list_ports_once(&r.ctx);
+                r.nav_panel.open();
                 s.tab = Tab::Robot;
                 s.show_analysis = true;
             }
             NavCommand::Start => {
-                r.nav.chooser_open = false;
+                r.nav_panel.close();
                 r.nav.start(&r.ctx, r.doc.map(), &s.params, s.seed, &s.nav);
                 s.tab = Tab::Robot;
                 s.show_analysis = true;
@@ -490,17 +493,17 @@ impl App {
             }
             NavCommand::Stop => r.nav.stop(),
             NavCommand::KeepObstacles => {
-                let cells = r.nav.run.as_ref().map(|n| n.reported.clone()).unwrap_or_default();
+                let cells = r.nav.reported().to_vec();
                 self.edit(EditCommand::AddObstacles(cells));
             }
             NavCommand::Click(cells) => {
-                r.nav.click(&cells, r.doc.map());
+                r.nav.click(&cells, r.doc.map(), r.nav_panel.is_open());
             }
-            NavCommand::Simulate { time_scale } => {
-                s.nav.kind = LinkKind::Simulated;
-                s.nav.time_scale = time_scale;
-            }
+            NavCommand::Simulate { time_scale } => s.nav.simulate(time_scale),
             NavCommand::HideOnShortestRoute => r.nav.hide_on_shortest_route(r.doc.map()),
+            NavCommand::RefreshPorts => r.nav.refresh_ports(&r.ctx),
+            NavCommand::ScanBle => r.nav.scan_ble(&r.ctx),
+            NavCommand::ClearHidden => r.nav.clear_hidden(),
         }
     }
 
