@@ -22,16 +22,18 @@
 mod colony;
 mod local;
 mod params;
+mod scratch;
+mod state;
 mod update;
 mod walk;
 
-pub use colony::{Colony, TAU_FLOOR};
 pub use params::{
     ABLATION_SMOOTH_WINDOW, Algorithm, CONVERGED_SHARE, Convergence, DETOUR_SIGMA, DistanceForm, HELPER_NAMES,
     MAX_ESCAPE_SCALE, MAX_LOCAL_SEARCH, MAX_PERSISTENCE, MAX_SMOOTH_WINDOW, MIN_PATIENCE, Objective, PURE_ACS_Q0,
     PURE_ACS_TAU0, PURE_ANTS, PURE_BETA, PURE_EPOCHS, PURE_ESCAPE_SCALE, PURE_MMAS_RESTART, PURE_PERSISTENCE, Params,
     Preset, RECOMMENDED_CORRIDOR, RECOMMENDED_PERSISTENCE,
 };
+pub use state::{Colony, TAU_FLOOR};
 
 use rand::Rng;
 use serde::{Deserialize, Serialize};

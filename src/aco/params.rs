@@ -588,6 +588,9 @@ pub const MAX_PERSISTENCE: f64 = 10.0;
 /// The farthest look-ahead [`Params::smooth_window`] accepts.
 pub const MAX_SMOOTH_WINDOW: usize = 1000;
 
+/// How far ahead (in route nodes) the route shortcut looks by default.
+pub const SHORTCUT_WINDOW: usize = 48;
+
 /// The look-ahead of the straightening row of [`Params::ablation`]: a window-bounded
 /// straightening that sees no farther than a dozen steps of the route.
 pub const ABLATION_SMOOTH_WINDOW: usize = 12;
@@ -674,7 +677,7 @@ impl Preset {
             escape_after: 0,
             keep_routes: false,
             smooth: false,
-            smooth_window: super::colony::SHORTCUT_WINDOW,
+            smooth_window: SHORTCUT_WINDOW,
             beta_decay: 0.0,
             q0: 0.9,
             local_rho: 0.1,

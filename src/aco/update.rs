@@ -11,7 +11,7 @@
 //! - ACS (Dorigo & Gambardella 1997): the local update happens while walking (`walk.rs`); after
 //!   the epoch only the nodes of the best-so-far route change, `τ ← (1 − ρ) τ + ρ · Q · ξ0 / f_best`.
 
-use super::colony::{Colony, TAU_FLOOR};
+use super::state::{Colony, TAU_FLOOR};
 use crate::fuzzy::CostParts;
 
 /// The MMAS bounds and restart bookkeeping of one run.
@@ -91,13 +91,13 @@ impl Colony {
         let (keep, a) = (1.0 - self.params.rho, self.params.alpha);
         for (t, ta) in self.tau.iter_mut().zip(self.tau_alpha.iter_mut()) {
             *t = (*t * keep).clamp(tau_min, tau_max);
-            *ta = super::colony::tau_pow(*t, a);
+            *ta = super::state::tau_pow(*t, a);
         }
         let delta = q / cost;
         for &i in route {
             let t = &mut self.tau[i as usize];
             *t = (*t + delta).clamp(tau_min, tau_max);
-            self.tau_alpha[i as usize] = super::colony::tau_pow(*t, a);
+            self.tau_alpha[i as usize] = super::state::tau_pow(*t, a);
         }
     }
 

@@ -3,8 +3,8 @@
 
 use rand::{Rng, RngExt};
 
-use super::colony::Colony;
 use super::params::{DETOUR_SIGMA, DistanceForm};
+use super::state::Colony;
 use super::{Algorithm, Observer};
 use crate::map::{DIRS, step_len};
 
@@ -48,15 +48,8 @@ impl Colony {
         let turn = turn_table(self.params.persistence);
         let persist = self.params.persistence > 0.0;
         let mut heading = NO_HEADING;
-        let acs = self.params.algorithm == Algorithm::Acs;
         let mut result = Walk { reached: false, cancelled: false, escaped: false, steps: 0 };
-        let escape_at = match self.params.escape_after {
-            0 if self.params.effective_beta() > 0.0 => {
-                (self.params.escape_scale * (self.map.width() + self.map.height())).min(budget / 2)
-            }
-            0 => budget / 2,
-            n => n.min(budget),
-        };
+        let escape_at = self.escape_step(budget);
         while cur != t {
             if steps >= budget {
                 break;
@@ -77,26 +70,11 @@ impl Colony {
                 break;
             }
             steps += 1;
-            let m = self.cs.moves(cur);
             if self.heur_version[cur] != self.version {
                 self.fill_heuristic(cur);
             }
-            let mut total = 0.0;
-            let mut count = 0;
-            for (d, wd) in weights.iter_mut().enumerate() {
-                *wd = 0.0;
-                if m & (1 << d) == 0 {
-                    continue;
-                }
-                let j = (cur as isize + self.offsets[d]) as usize;
-                if (gamma > 0 || result.escaped) && self.mark[j] == self.stamp {
-                    continue;
-                }
-                let w = self.heur[8 * cur + d] * self.tau_alpha[j] * turn[heading][d];
-                *wd = if w > 0.0 && w.is_finite() { w } else { f64::MIN_POSITIVE };
-                total += *wd;
-                count += 1;
-            }
+            let marked_only = gamma > 0 || result.escaped;
+            let (total, count) = self.move_weights(cur, marked_only, &turn[heading], &mut weights);
             // The move taken (`NO_HEADING` for a step back out of a dead end).
             let mut taken = NO_HEADING;
             let next = if count == 0 {
@@ -113,31 +91,9 @@ impl Colony {
                     marks = 0;
                     continue;
                 }
-            } else if acs && rng.random::<f64>() < self.params.q0 {
-                // ACS: the pseudo-random-proportional rule's greedy branch.
-                let mut d = 0;
-                for (e, &we) in weights.iter().enumerate() {
-                    if we > weights[d] {
-                        d = e;
-                    }
-                }
-                taken = d;
-                (cur as isize + self.offsets[d]) as usize
             } else {
-                let mut u = rng.random::<f64>() * total;
-                let mut pick = None;
-                for (d, &wd) in weights.iter().enumerate() {
-                    if wd > 0.0 {
-                        pick = Some(d);
-                        if u < wd {
-                            break;
-                        }
-                        u -= wd;
-                    }
-                }
-                let d = pick.expect("count > 0 means some weight is positive");
-                taken = d;
-                (cur as isize + self.offsets[d]) as usize
+                taken = self.choose_move(&weights, total, rng);
+                (cur as isize + self.offsets[taken]) as usize
             };
             if persist {
                 heading = if taken == NO_HEADING {
@@ -159,24 +115,7 @@ impl Colony {
                 self.mark[cur] = self.stamp;
                 marks += 1;
             }
-            if acs {
-                // ACS local update: the node entered loses some pheromone towards τ0.
-                let xi = self.params.local_rho;
-                let t = (1.0 - xi) * self.tau[next] + xi * self.params.tau0;
-                self.tau[next] = t;
-                self.tau_alpha[next] = super::colony::tau_pow(t, self.params.alpha);
-            }
-            // Cycle removal: coming back to a node of the route erases the loop.
-            let pos = self.in_path[next];
-            if pos != 0 {
-                for &i in &path[pos as usize..] {
-                    self.in_path[i as usize] = 0;
-                }
-                path.truncate(pos as usize);
-            } else {
-                path.push(next as u32);
-                self.in_path[next] = path.len() as u32;
-            }
+            self.enter(&mut path, next);
             cur = next;
         }
         result.reached = cur == t && !result.cancelled;
@@ -186,6 +125,96 @@ impl Colony {
         }
         self.paths[k] = path;
         result
+    }
+
+    /// The step at which a walk turns into the stagnation escape's depth-first search (see
+    /// [`crate::aco::Params::escape_after`]).
+    fn escape_step(&self, budget: usize) -> usize {
+        match self.params.escape_after {
+            0 if self.params.effective_beta() > 0.0 => {
+                (self.params.escape_scale * (self.map.width() + self.map.height())).min(budget / 2)
+            }
+            0 => budget / 2,
+            n => n.min(budget),
+        }
+    }
+
+    /// The transition rule's weights `τ_j^α η_ij · turn_d` of the eight moves out of `cur` into
+    /// `weights` (0 for a move the C-space forbids, or onto a node the memory marks when
+    /// `marked_only`); returns their sum and how many are positive.
+    #[inline(always)]
+    fn move_weights(&self, cur: usize, marked_only: bool, turn: &[f64; 8], weights: &mut [f64; 8]) -> (f64, usize) {
+        let m = self.cs.moves(cur);
+        let mut total = 0.0;
+        let mut count = 0;
+        for (d, wd) in weights.iter_mut().enumerate() {
+            *wd = 0.0;
+            if m & (1 << d) == 0 {
+                continue;
+            }
+            let j = (cur as isize + self.offsets[d]) as usize;
+            if marked_only && self.mark[j] == self.stamp {
+                continue;
+            }
+            let w = self.heur[8 * cur + d] * self.tau_alpha[j] * turn[d];
+            *wd = if w > 0.0 && w.is_finite() { w } else { f64::MIN_POSITIVE };
+            total += *wd;
+            count += 1;
+        }
+        (total, count)
+    }
+
+    /// The move an ant takes given the weights (`total` their sum, some positive): ACS's
+    /// pseudo-random-proportional rule takes the heaviest with probability q0; otherwise a move
+    /// is drawn in proportion to its weight.
+    #[inline(always)]
+    fn choose_move<R: Rng + ?Sized>(&self, weights: &[f64; 8], total: f64, rng: &mut R) -> usize {
+        if self.params.algorithm == Algorithm::Acs && rng.random::<f64>() < self.params.q0 {
+            // ACS: the pseudo-random-proportional rule's greedy branch.
+            let mut d = 0;
+            for (e, &we) in weights.iter().enumerate() {
+                if we > weights[d] {
+                    d = e;
+                }
+            }
+            return d;
+        }
+        let mut u = rng.random::<f64>() * total;
+        let mut pick = None;
+        for (d, &wd) in weights.iter().enumerate() {
+            if wd > 0.0 {
+                pick = Some(d);
+                if u < wd {
+                    break;
+                }
+                u -= wd;
+            }
+        }
+        pick.expect("count > 0 means some weight is positive")
+    }
+
+    /// The ant enters node `next`: ACS's local update lowers its pheromone towards τ0, and the
+    /// route grows by it or, when the route already holds it, loses the loop back to it (cycle
+    /// removal).
+    #[inline(always)]
+    fn enter(&mut self, path: &mut Vec<u32>, next: usize) {
+        if self.params.algorithm == Algorithm::Acs {
+            // ACS local update: the node entered loses some pheromone towards τ0.
+            let xi = self.params.local_rho;
+            let t = (1.0 - xi) * self.tau[next] + xi * self.params.tau0;
+            self.tau[next] = t;
+            self.tau_alpha[next] = super::state::tau_pow(t, self.params.alpha);
+        }
+        let pos = self.in_path[next];
+        if pos != 0 {
+            for &i in &path[pos as usize..] {
+                self.in_path[i as usize] = 0;
+            }
+            path.truncate(pos as usize);
+        } else {
+            path.push(next as u32);
+            self.in_path[next] = path.len() as u32;
+        }
     }
 
     /// Computes `η` for the eight moves out of cell `i` (see [`DistanceForm`]).
