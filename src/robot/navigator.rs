@@ -494,135 +494,19 @@ impl Navigator {
 
     /// The reply to one new request, and whether the navigation ends with it (`true`: at once;
     /// `false`: once the robot confirms the reply).
-    fn respond(
-        &mut self,
-        msg: &FromRobot,
-        cancel: &AtomicBool,
-        on_event: &mut dyn FnMut(&NavEvent),
-    ) -> (ToRobot, Option<(Outcome, bool)>) {
+    fn respond(&mut self, msg: &FromRobot, cancel: &AtomicBool, on_event: &mut dyn FnMut(&NavEvent)) -> Reply {
         // The readings of one stop are complete at the robot's next pose report (it is standing
         // still, so that pose is where it took them).
         if self.replan_needed
             && let FromRobot::Pose { x_cm, y_cm, heading_deg, .. } = msg
+            && let Some(end) = self.replan_at_stop([f64::from(*x_cm), f64::from(*y_cm)], *heading_deg, cancel, on_event)
         {
-            self.replan_needed = false;
-            self.waiting_resumes = 0;
-            self.heading = f64::from(*heading_deg);
-            let corrected = self.correct_pose([f64::from(*x_cm), f64::from(*y_cm)], on_event);
-            let mut cells = std::mem::take(&mut self.new_obstacles);
-            let stale = cells.is_empty() && !corrected;
-            if stale && self.stale_reports >= 1 {
-                // Back off from a squeeze: the second stop in a row for known obstacles with the
-                // pose as good as the readings tell. The route cells beside what it saw are too
-                // tight for this robot's drift; plan without them.
-                let (from, target) = (self.plan_from(), self.colony.map().target());
-                let seen = &self.seen_known;
-                let tight: Vec<Cell> = self
-                    .route_cells
-                    .iter()
-                    .copied()
-                    .filter(|&c| c != from && c != target)
-                    .filter(|c| seen.iter().any(|k| (k.0 - c.0).abs() <= 1 && (k.1 - c.1).abs() <= 1))
-                    .collect();
-                self.report.tight_cells.extend(&tight);
-                cells = tight;
-            }
-            let blocked = self.colony.add_obstacles(&cells).len();
-            self.filed.extend(cells.iter().map(|&c| (c, self.stops, 1)));
-            self.stops += 1;
-            self.report.replans += 1;
-            self.stale_reports = if stale { self.stale_reports + 1 } else { 0 };
-            if self.stale_reports >= STALE_LIMIT {
-                let why = format!(
-                    "the robot stopped {STALE_LIMIT} times in a row for obstacles the map already holds (is its pose estimate off?)"
-                );
-                let (o, _) = self.stop_robot(Outcome::NoRoute(why));
-                return (self.next_pending(), Some((o, false)));
-            }
-            if self.stale_reports >= 2 {
-                self.free_robot_cell(on_event);
-            }
-            // Stopped again for what the map holds: back off, away from it, before going on.
-            let backoff = if stale { self.backoff_from(1 + self.stale_reports as i32 / 2) } else { None };
-            let from = backoff.unwrap_or_else(|| self.plan_from());
-            self.emit(on_event, NavEvent::Replanning { from, blocked });
-            if self.report.replans > self.cfg.max_replans {
-                let (o, _) = self.stop_robot(Outcome::NoRoute(format!(
-                    "gave up after {}",
-                    super::events::count(self.cfg.max_replans, "replan")
-                )));
-                return (self.next_pending(), Some((o, false)));
-            }
-            if let Err(why) = self.plan_or_forget(from, cancel, on_event) {
-                let (o, _) = self.stop_robot(Outcome::NoRoute(format!("after the reported obstacles: {why}")));
-                return (self.next_pending(), Some((o, false)));
-            }
+            return end;
         }
         match msg {
-            FromRobot::Hello { version, name } => {
-                if *version != VERSION {
-                    let why = format!("the robot speaks protocol version {version}, this host speaks {VERSION}");
-                    return (ToRobot::Error { code: 3 }, Some((Outcome::LinkFailure(why), true)));
-                }
-                if self.welcomed {
-                    self.emit(on_event, NavEvent::RobotReset);
-                    self.report.recoveries += 1;
-                    self.pending.clear();
-                    self.readings.clear();
-                    let [x, y] = self.pose.map_or_else(
-                        || self.centre_cm(self.colony.map().start()),
-                        |[x, y]| [x.round() as i32, y.round() as i32],
-                    );
-                    self.pending.push_back(ToRobot::SetPose {
-                        x_cm: x,
-                        y_cm: y,
-                        heading_deg: self.heading.round() as i32,
-                    });
-                    let from = self.plan_from();
-                    if let Err(why) = self.plan_or_forget(from, cancel, on_event) {
-                        let (o, _) = self.stop_robot(Outcome::NoRoute(why));
-                        self.pending.push_front(ToRobot::Welcome { version: VERSION });
-                        return (self.next_pending(), Some((o, false)));
-                    }
-                } else {
-                    self.welcomed = true;
-                    let link = self.link_name.clone();
-                    self.emit(on_event, NavEvent::Connected { link, robot: name.clone(), version: *version });
-                    let [x, y] = self.centre_cm(self.colony.map().start());
-                    self.pending.push_front(ToRobot::SetPose { x_cm: x, y_cm: y, heading_deg: 0 });
-                }
-                (ToRobot::Welcome { version: VERSION }, None)
-            }
+            FromRobot::Hello { version, name } => self.on_hello(*version, name, cancel, on_event),
             FromRobot::Pose { x_cm, y_cm, heading_deg, state } => {
-                let (x, y) = (f64::from(*x_cm), f64::from(*y_cm));
-                if self.welcomed && !self.pending.iter().any(|m| matches!(m, ToRobot::SetPose { .. })) {
-                    self.heading = f64::from(*heading_deg);
-                    self.record_pose(x, y);
-                }
-                self.emit(on_event, NavEvent::Pose { x_cm: x, y_cm: y, heading_deg: self.heading, state: *state });
-                let queued = self
-                    .pending
-                    .iter()
-                    .any(|m| matches!(m, ToRobot::Go { .. } | ToRobot::Route { .. } | ToRobot::Stop));
-                if self.route_active && *state != RobotState::Following && !queued {
-                    if *state == RobotState::Waiting {
-                        self.waiting_resumes += 1;
-                        if self.waiting_resumes > WAIT_RESUME_LIMIT {
-                            // It keeps stopping for something it does not report: replan from
-                            // here at its next pose report, as after a stop for known obstacles.
-                            self.replan_needed = true;
-                            return (self.next_pending(), None);
-                        }
-                    }
-                    let why = match state {
-                        RobotState::Halted => "it lost the heartbeat",
-                        RobotState::Waiting => "it waits in front of an obstacle",
-                        _ => "it was idle",
-                    };
-                    self.emit(on_event, NavEvent::Resumed { why: why.into() });
-                    return (ToRobot::Go { route: self.route_id }, None);
-                }
-                (self.next_pending(), None)
+                self.on_pose(f64::from(*x_cm), f64::from(*y_cm), *heading_deg, *state, on_event)
             }
             FromRobot::Next { route, index } => {
                 if *route == self.route_id
@@ -646,35 +530,193 @@ impl Navigator {
                 self.pending.retain(|m| !matches!(m, ToRobot::Go { .. }));
                 (ToRobot::Ok, None)
             }
-            FromRobot::Done { route } => {
-                if *route != self.route_id {
-                    return (self.next_pending(), None);
-                }
-                self.route_active = false;
-                let target = self.centre_cm(self.colony.map().target());
-                let near = self.pose.is_some_and(|[x, y]| {
-                    (x - f64::from(target[0])).hypot(y - f64::from(target[1])) <= self.cell_cm() + 1.0
-                });
-                if near {
-                    (ToRobot::Ok, Some((Outcome::Reached, true)))
-                } else {
-                    let from = self.plan_from();
-                    match self.plan_or_forget(from, cancel, on_event) {
-                        Ok(()) => (self.next_pending(), None),
-                        Err(why) => {
-                            let (o, _) = self.stop_robot(Outcome::NoRoute(why));
-                            (self.next_pending(), Some((o, false)))
-                        }
-                    }
-                }
-            }
+            FromRobot::Done { route } => self.on_done(*route, cancel, on_event),
             FromRobot::Error { code } => {
                 self.emit(on_event, NavEvent::RobotError { code: *code });
                 (self.next_pending(), None)
             }
         }
     }
+
+    /// The robot stopped for obstacles and reported its pose `at` (cm) there: correct the pose
+    /// from the stop's readings, file the new obstacles (or, on the second stop in a row for
+    /// known ones, the tight route cells beside them), and replan. `Some` reply when the
+    /// navigation ends here.
+    fn replan_at_stop(
+        &mut self,
+        at: [f64; 2],
+        heading_deg: i32,
+        cancel: &AtomicBool,
+        on_event: &mut dyn FnMut(&NavEvent),
+    ) -> Option<Reply> {
+        self.replan_needed = false;
+        self.waiting_resumes = 0;
+        self.heading = f64::from(heading_deg);
+        let corrected = self.correct_pose(at, on_event);
+        let mut cells = std::mem::take(&mut self.new_obstacles);
+        let stale = cells.is_empty() && !corrected;
+        if stale && self.stale_reports >= 1 {
+            // Back off from a squeeze: the second stop in a row for known obstacles with the
+            // pose as good as the readings tell. The route cells beside what it saw are too
+            // tight for this robot's drift; plan without them.
+            let tight = self.tight_route_cells();
+            self.report.tight_cells.extend(&tight);
+            cells = tight;
+        }
+        let blocked = self.colony.add_obstacles(&cells).len();
+        self.filed.extend(cells.iter().map(|&c| (c, self.stops, 1)));
+        self.stops += 1;
+        self.report.replans += 1;
+        self.stale_reports = if stale { self.stale_reports + 1 } else { 0 };
+        if self.stale_reports >= STALE_LIMIT {
+            let why = format!(
+                "the robot stopped {STALE_LIMIT} times in a row for obstacles the map already holds (is its pose estimate off?)"
+            );
+            return Some(self.end_without_route(why));
+        }
+        if self.stale_reports >= 2 {
+            self.free_robot_cell(on_event);
+        }
+        // Stopped again for what the map holds: back off, away from it, before going on.
+        let backoff = if stale { self.backoff_from(1 + self.stale_reports as i32 / 2) } else { None };
+        let from = backoff.unwrap_or_else(|| self.plan_from());
+        self.emit(on_event, NavEvent::Replanning { from, blocked });
+        if self.report.replans > self.cfg.max_replans {
+            return Some(
+                self.end_without_route(format!(
+                    "gave up after {}",
+                    super::events::count(self.cfg.max_replans, "replan")
+                )),
+            );
+        }
+        if let Err(why) = self.plan_or_forget(from, cancel, on_event) {
+            return Some(self.end_without_route(format!("after the reported obstacles: {why}")));
+        }
+        None
+    }
+
+    /// The route's cells (but where the plan starts and the target) next to a known obstacle the
+    /// robot saw at this stop.
+    fn tight_route_cells(&self) -> Vec<Cell> {
+        let (from, target) = (self.plan_from(), self.colony.map().target());
+        let seen = &self.seen_known;
+        self.route_cells
+            .iter()
+            .copied()
+            .filter(|&c| c != from && c != target)
+            .filter(|c| seen.iter().any(|k| (k.0 - c.0).abs() <= 1 && (k.1 - c.1).abs() <= 1))
+            .collect()
+    }
+
+    /// Stops the robot and ends the navigation without a route, once the robot confirms.
+    fn end_without_route(&mut self, why: String) -> Reply {
+        let (o, _) = self.stop_robot(Outcome::NoRoute(why));
+        (self.next_pending(), Some((o, false)))
+    }
+
+    /// `HELLO`: the first one is welcomed and the robot's pose set to the start; a later one
+    /// means the robot reset, so its pose is restored and the route planned again from there.
+    fn on_hello(
+        &mut self,
+        version: u16,
+        name: &str,
+        cancel: &AtomicBool,
+        on_event: &mut dyn FnMut(&NavEvent),
+    ) -> Reply {
+        if version != VERSION {
+            let why = format!("the robot speaks protocol version {version}, this host speaks {VERSION}");
+            return (ToRobot::Error { code: 3 }, Some((Outcome::LinkFailure(why), true)));
+        }
+        if self.welcomed {
+            self.emit(on_event, NavEvent::RobotReset);
+            self.report.recoveries += 1;
+            self.pending.clear();
+            self.readings.clear();
+            let [x, y] = self.pose.map_or_else(
+                || self.centre_cm(self.colony.map().start()),
+                |[x, y]| [x.round() as i32, y.round() as i32],
+            );
+            self.pending.push_back(ToRobot::SetPose { x_cm: x, y_cm: y, heading_deg: self.heading.round() as i32 });
+            let from = self.plan_from();
+            if let Err(why) = self.plan_or_forget(from, cancel, on_event) {
+                let (o, _) = self.stop_robot(Outcome::NoRoute(why));
+                self.pending.push_front(ToRobot::Welcome { version: VERSION });
+                return (self.next_pending(), Some((o, false)));
+            }
+        } else {
+            self.welcomed = true;
+            let link = self.link_name.clone();
+            self.emit(on_event, NavEvent::Connected { link, robot: name.to_string(), version });
+            let [x, y] = self.centre_cm(self.colony.map().start());
+            self.pending.push_front(ToRobot::SetPose { x_cm: x, y_cm: y, heading_deg: 0 });
+        }
+        (ToRobot::Welcome { version: VERSION }, None)
+    }
+
+    /// `POSE`: recorded (unless a pose of ours is still on its way); a robot that should follow
+    /// the route but does not is told to go on, and one that keeps waiting for something it does
+    /// not report gets a replan at its next pose report.
+    fn on_pose(
+        &mut self,
+        x: f64,
+        y: f64,
+        heading_deg: i32,
+        state: RobotState,
+        on_event: &mut dyn FnMut(&NavEvent),
+    ) -> Reply {
+        if self.welcomed && !self.pending.iter().any(|m| matches!(m, ToRobot::SetPose { .. })) {
+            self.heading = f64::from(heading_deg);
+            self.record_pose(x, y);
+        }
+        self.emit(on_event, NavEvent::Pose { x_cm: x, y_cm: y, heading_deg: self.heading, state });
+        let queued =
+            self.pending.iter().any(|m| matches!(m, ToRobot::Go { .. } | ToRobot::Route { .. } | ToRobot::Stop));
+        if self.route_active && state != RobotState::Following && !queued {
+            if state == RobotState::Waiting {
+                self.waiting_resumes += 1;
+                if self.waiting_resumes > WAIT_RESUME_LIMIT {
+                    // It keeps stopping for something it does not report: replan from
+                    // here at its next pose report, as after a stop for known obstacles.
+                    self.replan_needed = true;
+                    return (self.next_pending(), None);
+                }
+            }
+            let why = match state {
+                RobotState::Halted => "it lost the heartbeat",
+                RobotState::Waiting => "it waits in front of an obstacle",
+                _ => "it was idle",
+            };
+            self.emit(on_event, NavEvent::Resumed { why: why.into() });
+            return (ToRobot::Go { route: self.route_id }, None);
+        }
+        (self.next_pending(), None)
+    }
+
+    /// `DONE`: the robot finished route `route`; arrived when it is within a cell of the
+    /// target, else planned again from where it is.
+    fn on_done(&mut self, route: u8, cancel: &AtomicBool, on_event: &mut dyn FnMut(&NavEvent)) -> Reply {
+        if route != self.route_id {
+            return (self.next_pending(), None);
+        }
+        self.route_active = false;
+        let target = self.centre_cm(self.colony.map().target());
+        let near = self
+            .pose
+            .is_some_and(|[x, y]| (x - f64::from(target[0])).hypot(y - f64::from(target[1])) <= self.cell_cm() + 1.0);
+        if near {
+            return (ToRobot::Ok, Some((Outcome::Reached, true)));
+        }
+        let from = self.plan_from();
+        match self.plan_or_forget(from, cancel, on_event) {
+            Ok(()) => (self.next_pending(), None),
+            Err(why) => self.end_without_route(why),
+        }
+    }
 }
+
+/// A reply to the robot, and whether the navigation ends with it (`true`: at once; `false`: once
+/// the robot confirms the reply).
+type Reply = (ToRobot, Option<(Outcome, bool)>);
 
 impl crate::error::Kind for NavError {
     fn kind(&self) -> crate::error::ErrorKind {
