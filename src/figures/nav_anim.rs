@@ -10,12 +10,10 @@
 //! pooled into blocks of cells, one pixel each) and encodes them with the `gif` crate on a fixed
 //! palette. Nothing here touches a file.
 
-use std::collections::HashMap;
-
 use plotters::prelude::*;
 
 use crate::map::{CSpace, Cell, GridMap};
-use crate::plot::anim::{MAX_CELL_PX, MAX_MAP_PX};
+use crate::plot::anim::{GifPalette, MAX_CELL_PX, MAX_MAP_PX, encode_gif};
 use crate::plot::draw_marker_px;
 use crate::plot::{Area, FONT, INFLATED, INK, Key, MarkerShape, OBSTACLE, PlotError, draw_err, draw_legend};
 use crate::robot::events::{NavEvent, count};
@@ -252,28 +250,10 @@ impl NavRecorder {
         }
         crate::plot::ensure_font()?;
         let (w, h) = self.size();
-        let (Ok(w16), Ok(h16)) = (u16::try_from(w), u16::try_from(h)) else {
-            return Err(PlotError::Draw(format!("{w}×{h} pixels are too many for a GIF")));
-        };
-        let palette = Palette::new();
-        let mut bytes = Vec::new();
-        {
-            let enc_err = |e: gif::EncodingError| PlotError::Encode(format!("GIF: {e}"));
-            let mut enc = gif::Encoder::new(&mut bytes, w16, h16, &palette.flat).map_err(enc_err)?;
-            enc.set_repeat(gif::Repeat::Infinite).map_err(enc_err)?;
-            let mut rgb = vec![255u8; w * h * 3];
-            let mut cache = HashMap::new();
-            for (n, f) in self.frames.iter().enumerate() {
-                rgb.fill(255);
-                self.draw_frame(&mut rgb, (w, h), f, (n, self.frames.len()))?;
-                let indices: Vec<u8> =
-                    rgb.chunks_exact(3).map(|p| palette.index(&mut cache, [p[0], p[1], p[2]])).collect();
-                let mut frame = gif::Frame::from_indexed_pixels(w16, h16, indices, None);
-                frame.delay = if n + 1 == self.frames.len() { 300 } else { self.opts.delay_cs.max(1) };
-                enc.write_frame(&frame).map_err(enc_err)?;
-            }
-        }
-        Ok(bytes)
+        let palette = GifPalette::new(palette_colours());
+        let count = self.frames.len();
+        let delay = |n: usize| if n + 1 == count { 300 } else { self.opts.delay_cs.max(1) };
+        encode_gif((w, h), &palette, count, delay, |rgb, n| self.draw_frame(rgb, (w, h), &self.frames[n], (n, count)))
     }
 
     /// A point in cm of the map frame as a pixel of the frame.
@@ -388,59 +368,40 @@ impl NavRecorder {
     }
 }
 
-/// The fixed palette of every frame: the map's and the paths' colours, their blends over the free
-/// cells, and greys for the text's anti-aliasing.
-struct Palette {
-    colors: Vec<[u8; 3]>,
-    flat: Vec<u8>,
-}
-
-impl Palette {
-    fn new() -> Self {
-        let fixed = [
-            WHITE,
-            crate::plot::FREE,
-            OBSTACLE,
-            INFLATED,
-            INK,
-            REPORTED,
-            HIDDEN,
-            ROUTE,
-            EST,
-            TRUTH,
-            crate::plot::GREEN,
-            crate::plot::RED,
-        ];
-        let mut colors: Vec<[u8; 3]> = fixed.iter().map(|c| [c.0, c.1, c.2]).collect();
-        for t in [0.25, 0.5, 0.75] {
-            let mix = |a: RGBColor, b: RGBColor| {
-                let m = |x: u8, y: u8| (f64::from(x) * t + f64::from(y) * (1.0 - t)).round() as u8;
-                [m(a.0, b.0), m(a.1, b.1), m(a.2, b.2)]
-            };
-            for line in [ROUTE, EST, TRUTH, crate::plot::GREEN, crate::plot::RED, INK] {
-                colors.extend([mix(line, crate::plot::FREE), mix(line, WHITE), mix(line, INFLATED), mix(line, HIDDEN)]);
-            }
+/// The colours of every frame: the map's and the paths' colours and their blends over the free
+/// cells (the rest of the palette is greys, [`GifPalette::new`]).
+fn palette_colours() -> Vec<[u8; 3]> {
+    let fixed = [
+        WHITE,
+        crate::plot::FREE,
+        OBSTACLE,
+        INFLATED,
+        INK,
+        REPORTED,
+        HIDDEN,
+        ROUTE,
+        EST,
+        TRUTH,
+        crate::plot::GREEN,
+        crate::plot::RED,
+    ];
+    let mut colors: Vec<[u8; 3]> = fixed.iter().map(|c| [c.0, c.1, c.2]).collect();
+    for t in [0.25, 0.5, 0.75] {
+        let mix = |a: RGBColor, b: RGBColor| {
+            let m = |x: u8, y: u8| (f64::from(x) * t + f64::from(y) * (1.0 - t)).round() as u8;
+            [m(a.0, b.0), m(a.1, b.1), m(a.2, b.2)]
+        };
+        for line in [ROUTE, EST, TRUTH, crate::plot::GREEN, crate::plot::RED, INK] {
+            colors.extend([mix(line, crate::plot::FREE), mix(line, WHITE), mix(line, INFLATED), mix(line, HIDDEN)]);
         }
-        let used = colors.len();
-        while colors.len() < 256 {
-            let g = (255 * (colors.len() - used) / (255 - used).max(1)) as u8;
-            colors.push([g, g, g]);
-        }
-        let flat = colors.iter().flatten().copied().collect();
-        Self { colors, flat }
     }
-
-    /// The nearest palette entry to `c`, remembered in `cache`.
-    fn index(&self, cache: &mut HashMap<[u8; 3], u8>, c: [u8; 3]) -> u8 {
-        *cache.entry(c).or_insert_with(|| {
-            let d = |p: &[u8; 3]| (0..3).map(|k| (i32::from(p[k]) - i32::from(c[k])).pow(2)).sum::<i32>();
-            self.colors.iter().enumerate().min_by_key(|(_, p)| d(p)).map_or(0, |(i, _)| i as u8)
-        })
-    }
+    colors
 }
 
 #[cfg(test)]
 mod tests {
+    use std::collections::HashMap;
+
     use super::*;
     use crate::robot::events::Outcome;
 
@@ -561,7 +522,7 @@ mod tests {
 
     #[test]
     fn palette_holds_its_own_colours() {
-        let p = Palette::new();
+        let p = GifPalette::new(palette_colours());
         assert_eq!(p.colors.len(), 256);
         let mut cache = HashMap::new();
         assert_eq!(p.colors[p.index(&mut cache, [REPORTED.0, REPORTED.1, REPORTED.2]) as usize], [240, 120, 0]);

@@ -161,29 +161,10 @@ impl Recorder {
         let (bw, bh) = self.blocks();
         let (mw, mh) = (bw * self.px, bh * self.px);
         let (w, h) = (mw + LEGEND_W, (mh + TITLE_H).max(TITLE_H + 190));
-        let (w16, h16) = (u16::try_from(w), u16::try_from(h));
-        let (Ok(w16), Ok(h16)) = (w16, h16) else {
-            return Err(PlotError::Draw(format!("{w}×{h} pixels are too many for a GIF")));
-        };
-        let palette = Palette::new();
-        let mut bytes = Vec::new();
-        {
-            let enc_err = |e: gif::EncodingError| PlotError::Encode(format!("GIF: {e}"));
-            let mut enc = gif::Encoder::new(&mut bytes, w16, h16, &palette.flat).map_err(enc_err)?;
-            enc.set_repeat(gif::Repeat::Infinite).map_err(enc_err)?;
-            let mut rgb = vec![255u8; w * h * 3];
-            let mut cache = HashMap::new();
-            for (n, f) in frames.iter().enumerate() {
-                rgb.fill(255);
-                self.draw_frame(&mut rgb, (w, h), f, (n, frames.len()))?;
-                let indices: Vec<u8> =
-                    rgb.chunks_exact(3).map(|p| palette.index(&mut cache, [p[0], p[1], p[2]])).collect();
-                let mut frame = gif::Frame::from_indexed_pixels(w16, h16, indices, None);
-                frame.delay = if n + 1 == frames.len() { 200 } else { self.delay_cs };
-                enc.write_frame(&frame).map_err(enc_err)?;
-            }
-        }
-        Ok(bytes)
+        let palette = GifPalette::new(palette_colours());
+        let count = frames.len();
+        let delay = |n: usize| if n + 1 == count { 200 } else { self.delay_cs };
+        encode_gif((w, h), &palette, count, delay, |rgb, n| self.draw_frame(rgb, (w, h), frames[n], (n, count)))
     }
 
     /// Draws frame `f` on the RGB buffer `rgb` of `size` pixels.
@@ -267,33 +248,42 @@ const ANT: RGBColor = RGBColor(20, 70, 200);
 /// The best route so far.
 const BEST: RGBColor = RGBColor(0, 170, 80);
 
-/// The fixed palette of every frame: the heat levels, the map's and the routes' colours, and greys
-/// for the text's anti-aliasing.
-struct Palette {
-    colors: Vec<[u8; 3]>,
+/// The colours of every frame: the heat levels, the map's and the routes' colours and their blends
+/// (the rest of the palette is greys, [`GifPalette::new`]).
+fn palette_colours() -> Vec<[u8; 3]> {
+    let mut colors: Vec<[u8; 3]> = (0..HEAT_LEVELS)
+        .map(|l| {
+            let c = heat(l as f64 / (HEAT_LEVELS - 1) as f64);
+            [c.0, c.1, c.2]
+        })
+        .collect();
+    let fixed = [WHITE, super::FREE, OBSTACLE, INFLATED, INK, ANT, BEST, super::GREEN, super::RED];
+    colors.extend(fixed.iter().map(|c| [c.0, c.1, c.2]));
+    // Blends of the routes over the free cells.
+    for t in [0.3, 0.55, 0.8] {
+        let mix = |a: RGBColor, b: RGBColor| {
+            let m = |x: u8, y: u8| (f64::from(x) * t + f64::from(y) * (1.0 - t)).round() as u8;
+            [m(a.0, b.0), m(a.1, b.1), m(a.2, b.2)]
+        };
+        colors.extend([mix(ANT, super::FREE), mix(ANT, heat(0.3)), mix(ANT, heat(0.8)), mix(BEST, super::FREE)]);
+    }
+    colors
+}
+
+/// A fixed GIF palette of 256 entries: an animation's own colours, then greys for the text's
+/// anti-aliasing. Shared by the colony's animation and the navigation's (`figures::nav_anim`).
+pub(crate) struct GifPalette {
+    pub(crate) colors: Vec<[u8; 3]>,
     flat: Vec<u8>,
 }
 
-impl Palette {
-    fn new() -> Self {
-        let mut colors: Vec<[u8; 3]> = (0..HEAT_LEVELS)
-            .map(|l| {
-                let c = heat(l as f64 / (HEAT_LEVELS - 1) as f64);
-                [c.0, c.1, c.2]
-            })
-            .collect();
-        let fixed = [WHITE, super::FREE, OBSTACLE, INFLATED, INK, ANT, BEST, super::GREEN, super::RED];
-        colors.extend(fixed.iter().map(|c| [c.0, c.1, c.2]));
-        // Blends of the routes over the free cells, and greys.
-        for t in [0.3, 0.55, 0.8] {
-            let mix = |a: RGBColor, b: RGBColor| {
-                let m = |x: u8, y: u8| (f64::from(x) * t + f64::from(y) * (1.0 - t)).round() as u8;
-                [m(a.0, b.0), m(a.1, b.1), m(a.2, b.2)]
-            };
-            colors.extend([mix(ANT, super::FREE), mix(ANT, heat(0.3)), mix(ANT, heat(0.8)), mix(BEST, super::FREE)]);
-        }
+impl GifPalette {
+    /// `colors` (at most 256, the rest dropped), then greys from black to white.
+    pub(crate) fn new(mut colors: Vec<[u8; 3]>) -> Self {
+        colors.truncate(256);
+        let used = colors.len();
         while colors.len() < 256 {
-            let g = (255 * (colors.len() - HEAT_LEVELS - 21) / (256 - HEAT_LEVELS - 21).max(1)) as u8;
+            let g = (255 * (colors.len() - used) / (255 - used).max(1)) as u8;
             colors.push([g, g, g]);
         }
         let flat = colors.iter().flatten().copied().collect();
@@ -301,12 +291,47 @@ impl Palette {
     }
 
     /// The nearest palette entry to `c`, remembered in `cache`.
-    fn index(&self, cache: &mut HashMap<[u8; 3], u8>, c: [u8; 3]) -> u8 {
+    pub(crate) fn index(&self, cache: &mut HashMap<[u8; 3], u8>, c: [u8; 3]) -> u8 {
         *cache.entry(c).or_insert_with(|| {
             let d = |p: &[u8; 3]| (0..3).map(|k| (i32::from(p[k]) - i32::from(c[k])).pow(2)).sum::<i32>();
             self.colors.iter().enumerate().min_by_key(|(_, p)| d(p)).map_or(0, |(i, _)| i as u8)
         })
     }
+}
+
+/// Encodes `frames` frames of `size` pixels as a looping GIF on `palette`: `draw(rgb, n)` paints
+/// frame `n` on a white RGB buffer, `delay_cs(n)` is its delay in hundredths of a second.
+///
+/// # Errors
+/// [`PlotError::Draw`] for a frame too large for a GIF or a failed drawing, [`PlotError::Encode`].
+pub(crate) fn encode_gif(
+    size: (usize, usize),
+    palette: &GifPalette,
+    frames: usize,
+    delay_cs: impl Fn(usize) -> u16,
+    mut draw: impl FnMut(&mut [u8], usize) -> Result<(), PlotError>,
+) -> Result<Vec<u8>, PlotError> {
+    let (w, h) = size;
+    let (Ok(w16), Ok(h16)) = (u16::try_from(w), u16::try_from(h)) else {
+        return Err(PlotError::Draw(format!("{w}×{h} pixels are too many for a GIF")));
+    };
+    let mut bytes = Vec::new();
+    {
+        let enc_err = |e: gif::EncodingError| PlotError::Encode(format!("GIF: {e}"));
+        let mut enc = gif::Encoder::new(&mut bytes, w16, h16, &palette.flat).map_err(enc_err)?;
+        enc.set_repeat(gif::Repeat::Infinite).map_err(enc_err)?;
+        let mut rgb = vec![255u8; w * h * 3];
+        let mut cache = HashMap::new();
+        for n in 0..frames {
+            rgb.fill(255);
+            draw(&mut rgb, n)?;
+            let indices: Vec<u8> = rgb.chunks_exact(3).map(|p| palette.index(&mut cache, [p[0], p[1], p[2]])).collect();
+            let mut frame = gif::Frame::from_indexed_pixels(w16, h16, indices, None);
+            frame.delay = delay_cs(n);
+            enc.write_frame(&frame).map_err(enc_err)?;
+        }
+    }
+    Ok(bytes)
 }
 
 impl Observer for Recorder {
@@ -356,7 +381,7 @@ mod tests {
 
     #[test]
     fn palette_holds_its_own_colours() {
-        let p = Palette::new();
+        let p = GifPalette::new(palette_colours());
         assert_eq!(p.colors.len(), 256);
         let mut cache = HashMap::new();
         assert_eq!(p.colors[p.index(&mut cache, [OBSTACLE.0, OBSTACLE.1, OBSTACLE.2]) as usize], [48, 52, 64]);
