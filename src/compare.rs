@@ -168,6 +168,20 @@ pub struct AlgorithmResult {
 /// The comparison.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Comparison {
+    /// The query and its references.
+    #[serde(flatten)]
+    pub query: Query,
+    /// Runs asked per algorithm (over all shards).
+    pub runs_per_algorithm: usize,
+    /// The parameters as run, one set per algorithm in the order of `algorithms`.
+    pub params: Vec<Params>,
+    /// One result per algorithm, in the order asked.
+    pub algorithms: Vec<AlgorithmResult>,
+}
+
+/// What a comparison or an ablation ran on: the query, its references and the seeds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Query {
     /// Map name.
     pub map: String,
     /// Start cell.
@@ -184,14 +198,8 @@ pub struct Comparison {
     /// Why there is no `cost_reference` (e.g. the label budget), when it was asked for.
     #[serde(default)]
     pub cost_reference_error: Option<String>,
-    /// First seed.
+    /// First seed (every colony, every row, runs with the same seeds).
     pub seed: u64,
-    /// Runs asked per algorithm (over all shards).
-    pub runs_per_algorithm: usize,
-    /// The parameters as run, one set per algorithm in the order of `algorithms`.
-    pub params: Vec<Params>,
-    /// One result per algorithm, in the order asked.
-    pub algorithms: Vec<AlgorithmResult>,
     /// The map's movement rule the runs followed.
     #[serde(default)]
     pub moves: crate::map::Moves,
@@ -209,7 +217,7 @@ impl Comparison {
     pub fn to_csv(&self) -> String {
         let mut s = format!("{CSV_COLUMNS}\n");
         for a in &self.algorithms {
-            csv_rows(&mut s, a, "", self.moves);
+            csv_rows(&mut s, a, "", self.query.moves);
         }
         s
     }
@@ -416,17 +424,19 @@ pub fn compare_beside(
         .map(|((a, rows), p)| AlgorithmResult { label: p.label(), pure: p.is_pure(), ..summarise(a.name(), rows) })
         .collect();
     Ok(Comparison {
-        map: map.name().to_string(),
-        start: map.start(),
-        target: map.target(),
-        optimal_length: optimal.length,
-        cost_reference: references.first().cloned().flatten(),
-        cost_reference_error,
-        seed: options.seed,
+        query: Query {
+            map: map.name().to_string(),
+            start: map.start(),
+            target: map.target(),
+            optimal_length: optimal.length,
+            cost_reference: references.first().cloned().flatten(),
+            cost_reference_error,
+            seed: options.seed,
+            moves: map.moves(),
+        },
         runs_per_algorithm: options.runs,
         params: used,
         algorithms,
-        moves: map.moves(),
     })
 }
 
@@ -445,31 +455,15 @@ pub struct AblationRow {
 /// the last row the colony with every helper of the recommended settings.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Ablation {
-    /// Map name.
-    pub map: String,
-    /// Start cell.
-    pub start: Cell,
-    /// Target cell.
-    pub target: Cell,
-    /// The optimal length under the same rules.
-    pub optimal_length: f64,
-    /// The best cost of the query, beside which the cost ratios are measured.
-    #[serde(default)]
-    pub cost_reference: Option<BestCost>,
-    /// Why there is no `cost_reference`, when it was asked for.
-    #[serde(default)]
-    pub cost_reference_error: Option<String>,
-    /// First seed (every row runs with the same seeds).
-    pub seed: u64,
+    /// The query and its references.
+    #[serde(flatten)]
+    pub query: Query,
     /// Runs per row.
     pub runs_per_row: usize,
     /// The parameters as run, one set per row in the order of `ablation`.
     pub params: Vec<Params>,
     /// Every algorithm's rows, algorithm after algorithm, each ladder in its order.
     pub ablation: Vec<AblationRow>,
-    /// The map's movement rule the runs followed.
-    #[serde(default)]
-    pub moves: crate::map::Moves,
 }
 
 impl Ablation {
@@ -477,7 +471,7 @@ impl Ablation {
     pub fn to_csv(&self) -> String {
         let mut s = format!("{CSV_COLUMNS}\n");
         for row in &self.ablation {
-            csv_rows(&mut s, &row.result, &row.row, self.moves);
+            csv_rows(&mut s, &row.result, &row.row, self.query.moves);
         }
         s
     }
@@ -517,19 +511,7 @@ pub fn ablation(
     let c = compare_beside(map, &ladder, reference, on_run, cancelled)?;
     let ablation =
         names.iter().zip(c.algorithms).map(|(n, result)| AblationRow { row: n.to_string(), result }).collect();
-    Ok(Ablation {
-        map: c.map,
-        start: c.start,
-        target: c.target,
-        optimal_length: c.optimal_length,
-        cost_reference: c.cost_reference,
-        cost_reference_error: c.cost_reference_error,
-        seed: c.seed,
-        runs_per_row: c.runs_per_algorithm,
-        params: c.params,
-        ablation,
-        moves: c.moves,
-    })
+    Ok(Ablation { query: c.query, runs_per_row: c.runs_per_algorithm, params: c.params, ablation })
 }
 
 /// One run; `None` when it was cancelled.

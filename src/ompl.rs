@@ -408,10 +408,8 @@ pub fn from_experiment(map: &GridMap, params: &Params, e: &Experiment, seed: u64
 /// runs and their best-so-far costs per epoch.
 #[must_use]
 pub fn from_comparison(map: &GridMap, c: &Comparison, ctx: &Context) -> Log {
-    let best = c.cost_reference.as_ref().map(|b| b.best_cost);
     let rows: Vec<&AlgorithmResult> = c.algorithms.iter().collect();
-    let query = Query { optimal_length: c.optimal_length, best_cost: best, seed: c.seed, runs: c.runs_per_algorithm };
-    colonies_log(map, &query, &c.params, &rows, ctx)
+    colonies_log(map, &Query::of(&c.query, c.runs_per_algorithm), &c.params, &rows, ctx)
 }
 
 /// What a batch of colonies shares: the query's optimum and best cost, the first seed, the runs asked.
@@ -420,6 +418,18 @@ struct Query {
     best_cost: Option<f64>,
     seed: u64,
     runs: usize,
+}
+
+impl Query {
+    /// A comparison's or an ablation's query with its `runs` per colony or per row.
+    fn of(q: &crate::compare::Query, runs: usize) -> Self {
+        Query {
+            optimal_length: q.optimal_length,
+            best_cost: q.cost_reference.as_ref().map(|b| b.best_cost),
+            seed: q.seed,
+            runs,
+        }
+    }
 }
 
 /// One planner per colony (`params[i]` ran `results[i]`).
@@ -760,8 +770,6 @@ pub fn save_db(log: &Log, path: &Path) -> Result<i64, OmplError> {
 /// row's colony label), as [`from_comparison`].
 #[must_use]
 pub fn from_ablation(map: &GridMap, a: &crate::compare::Ablation, ctx: &Context) -> Log {
-    let best = a.cost_reference.as_ref().map(|b| b.best_cost);
     let rows: Vec<&AlgorithmResult> = a.ablation.iter().map(|r| &r.result).collect();
-    let query = Query { optimal_length: a.optimal_length, best_cost: best, seed: a.seed, runs: a.runs_per_row };
-    colonies_log(map, &query, &a.params, &rows, ctx)
+    colonies_log(map, &Query::of(&a.query, a.runs_per_row), &a.params, &rows, ctx)
 }

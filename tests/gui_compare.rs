@@ -63,7 +63,7 @@ fn two_ticked_algorithms_give_two_table_rows_and_two_curves() {
     assert!(h.query_by_label("Pairs: which colony is better").is_some() && h.query_by_label("Holm p").is_some());
     assert_eq!(labels(&h, "length ratio") + labels(&h, "cost ratio"), c.pairs(0.05).len());
     assert_eq!(h.query_all_by_label_contains("95 % interval of the mean length ratio [").count(), 2);
-    let best = c.cost_reference.as_ref().expect("a free 16 × 16 map has a best cost");
+    let best = c.query.cost_reference.as_ref().expect("a free 16 × 16 map has a best cost");
     for a in &c.algorithms {
         let worst = a.worst_cost_ratio.expect("every run has a cost ratio");
         assert!(worst >= best.lower_bound / best.best_cost - 1e-9, "{}: {worst}", a.algorithm);

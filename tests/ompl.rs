@@ -358,29 +358,16 @@ fn bad_files_are_named_and_left_alone() {
     std::fs::write(&not_db, "not a database, just some notes that are long enough to read\n".repeat(20))
         .expect("written");
     let before = std::fs::read(&not_db).expect("read");
-    let out = acotc(&[
-        "experiment",
-        &root("maps/free50.json"),
-        "--runs",
-        "1",
-        "--quiet",
-        "--db",
-        not_db.to_str().expect("utf-8"),
-    ]);
+    let one_run_into = |flag: &str, file: &Path| {
+        acotc(&["experiment", &root("maps/free50.json"), "--runs", "1", "--quiet", flag, file.to_str().expect("utf-8")])
+    };
+    let out = one_run_into("--db", &not_db);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("notes.sqlite"), "{err}");
     assert_eq!(std::fs::read(&not_db).expect("read"), before);
     let nowhere = dir.path().join("missing").join("bench.log");
-    let out = acotc(&[
-        "experiment",
-        &root("maps/free50.json"),
-        "--runs",
-        "1",
-        "--quiet",
-        "--ompl-log",
-        nowhere.to_str().expect("utf-8"),
-    ]);
+    let out = one_run_into("--ompl-log", &nowhere);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("bench.log"));
 }

@@ -280,11 +280,7 @@ impl ExperimentsPanel {
     fn comparison_table(ui: &mut egui::Ui, c: &Comparison) {
         let pure = c.algorithms.iter().all(|a| a.pure);
         ui.strong(if pure { "Pure colonies (ants alone)" } else { "Hybrid colonies (with helpers)" });
-        ui.label(format!(
-            "{}: {} runs per algorithm from seed {}; shortest route {:.2} cells",
-            c.map, c.runs_per_algorithm, c.seed, c.optimal_length
-        ));
-        best_cost_line(ui, c.cost_reference.as_ref(), c.cost_reference_error.as_deref());
+        query_header(ui, &c.query, c.runs_per_algorithm, "algorithm");
         egui::Grid::new("comparison").striped(true).num_columns(10).show(ui, |ui| {
             ui.strong("Colony");
             ui.strong("Success").on_hover_text("Runs that found a route");
@@ -364,11 +360,7 @@ impl ExperimentsPanel {
 
     fn ablation_table(ui: &mut egui::Ui, c: &Ablation) {
         ui.strong("Ablation: the ants alone, then one helper added per row");
-        ui.label(format!(
-            "{}: {} runs per row from seed {}; shortest route {:.2} cells",
-            c.map, c.runs_per_row, c.seed, c.optimal_length
-        ));
-        best_cost_line(ui, c.cost_reference.as_ref(), c.cost_reference_error.as_deref());
+        query_header(ui, &c.query, c.runs_per_row, "row");
         egui::Grid::new("ablation").striped(true).num_columns(11).show(ui, |ui| {
             ui.strong("Row");
             ui.strong("Colony");
@@ -547,6 +539,15 @@ fn ratio_text(v: Option<f64>) -> String {
 /// "exact", or the bound below every route.
 fn bound_text(b: &crate::experiment::BestCost) -> String {
     if b.exact { "exact".into() } else { format!("every route ≥ {:.3}", b.lower_bound) }
+}
+
+/// The query's line above a table (`runs` per `per`: "algorithm" or "row") and its best cost.
+fn query_header(ui: &mut egui::Ui, q: &crate::compare::Query, runs: usize, per: &str) {
+    ui.label(format!(
+        "{}: {runs} runs per {per} from seed {}; shortest route {:.2} cells",
+        q.map, q.seed, q.optimal_length
+    ));
+    best_cost_line(ui, q.cost_reference.as_ref(), q.cost_reference_error.as_deref());
 }
 
 /// The query's best cost beside the table, or why there is none.

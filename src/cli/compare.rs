@@ -154,7 +154,7 @@ fn ablation(
     }
     a.ompl.write(|| crate::ompl::from_ablation(map, &c, &started.context()))?;
     if let Some(p) = &a.plot {
-        let title = format!("{}: mean best-so-far cost per epoch, helper by helper", c.map);
+        let title = format!("{}: mean best-so-far cost per epoch, helper by helper", c.query.map);
         let curves: Vec<(String, &[Option<f64>])> = c
             .ablation
             .iter()
@@ -316,9 +316,7 @@ pub fn table(c: &Comparison) -> String {
 fn table_rows(c: &Comparison) -> String {
     let name = colony_name;
     let width = c.algorithms.iter().map(|r| name(r).chars().count()).max().unwrap_or(0).max(8);
-    let best = (c.cost_reference.as_ref(), c.cost_reference_error.as_deref());
-    let map = format!("{}, {}", c.map, c.moves.label());
-    let mut s = query_line(&map, (c.start, c.target), c.optimal_length, best, (c.seed, c.runs_per_algorithm));
+    let mut s = query_header(&c.query, c.runs_per_algorithm);
     s += &header(width);
     for r in &c.algorithms {
         s += &figures_row(&name(r), width, r);
@@ -326,13 +324,19 @@ fn table_rows(c: &Comparison) -> String {
     s + LEGEND
 }
 
+/// The query's line above a table: the map and its movement rule, the ends, the optimum, the best
+/// cost, the seeds and `runs` (per colony or per row).
+fn query_header(q: &compare::Query, runs: usize) -> String {
+    let best = (q.cost_reference.as_ref(), q.cost_reference_error.as_deref());
+    let map = format!("{}, {}", q.map, q.moves.label());
+    query_line(&map, (q.start, q.target), q.optimal_length, best, (q.seed, runs))
+}
+
 /// The ablation as a text table: per algorithm its label at the ants alone and at the last row,
 /// then one line per row of the ladder.
 pub fn ablation_table(c: &compare::Ablation) -> String {
     let width = c.ablation.iter().map(|r| r.row.chars().count() + 2).max().unwrap_or(0).max(8);
-    let best = (c.cost_reference.as_ref(), c.cost_reference_error.as_deref());
-    let map = format!("{}, {}", c.map, c.moves.label());
-    let mut s = query_line(&map, (c.start, c.target), c.optimal_length, best, (c.seed, c.runs_per_row));
+    let mut s = query_header(&c.query, c.runs_per_row);
     s += &header(width);
     let mut last = "";
     for (i, r) in c.ablation.iter().enumerate() {
@@ -358,7 +362,7 @@ pub fn ablation_table(c: &compare::Ablation) -> String {
 pub fn plot_curves(c: &Comparison, path: &Path) -> anyhow::Result<()> {
     let curves: Vec<(String, &[Option<f64>])> =
         c.algorithms.iter().map(|a| (colony_name(a), a.mean_best_so_far.as_slice())).collect();
-    plot_series(format!("{}: mean best-so-far cost per epoch", c.map), &curves, path)
+    plot_series(format!("{}: mean best-so-far cost per epoch", c.query.map), &curves, path)
 }
 
 /// Curve `i` of `n` drawn apart from the others, so that one lying on another still shows: every
