@@ -43,6 +43,9 @@ pub const MAX_FIELD_POINTS: usize = 1 << 26;
 const FIELD_STEP_CM: f64 = 0.01;
 /// A squared distance that stands for "no source".
 const FAR: f64 = 1e30;
+/// How far beyond the IR range a report can lie, cm: the simulator keeps a point 0.6 cm inside
+/// the cell it hit, and the point and the pose it is seen from are each rounded to whole cm.
+pub const RANGE_SLACK_CM: f64 = 2.0;
 /// Tries to find a free pose for a particle before it keeps the one it has.
 const TRIES: usize = 4;
 
@@ -153,7 +156,7 @@ pub struct SensorModel {
     /// Weight of the uniform random reading.
     pub z_rand: f64,
     /// Readings farther from the robot's centre are ignored, cm (the IR range plus the body's
-    /// radius).
+    /// radius plus [`RANGE_SLACK_CM`]).
     pub max_range_cm: f64,
     /// Side of the likelihood field's grid, cm (the map's cells are split evenly into pieces at
     /// most this long).
@@ -169,7 +172,7 @@ impl SensorModel {
             sigma_cm: 1.0,
             z_hit: 0.9,
             z_rand: 0.1,
-            max_range_cm: sensor_range_cm + body_radius_cm,
+            max_range_cm: sensor_range_cm + body_radius_cm + RANGE_SLACK_CM,
             resolution_cm: 0.5,
         }
     }
@@ -196,6 +199,9 @@ pub struct Recovery {
     pub near_radius_cm: f64,
     /// Standard deviation of their heading about the estimate's, rad.
     pub near_heading_rad: f64,
+    /// Batches of fewer readings leave the averages alone and inject nothing (one or two
+    /// readings say too little to tell a lost filter from a reading that fits less well).
+    pub min_readings: usize,
 }
 
 impl Default for Recovery {
@@ -203,11 +209,12 @@ impl Default for Recovery {
         Self {
             alpha_slow: 0.05,
             alpha_fast: 0.5,
-            ratio: 0.5,
-            max_fraction: 0.3,
+            ratio: 1.0,
+            max_fraction: 0.2,
             near_fraction: 0.9,
             near_radius_cm: 25.0,
             near_heading_rad: 0.1,
+            min_readings: 3,
         }
     }
 }
@@ -619,6 +626,14 @@ fn sample_with(pose: Pose, step: OdometryStep, (s1, st, s2): (f64, f64, f64), rn
     Pose { x: pose.x + t * a.cos(), y: pose.y + t * a.sin(), theta: wrap(a + r2) }
 }
 
+/// The log-likelihood of a batch of readings (`local`, robot frame, cm) seen from `pose`: the
+/// sum of the table's values at the field distances of their end points.
+#[inline]
+fn log_likelihood(field: &Field, table: &[f64], pose: Pose, local: &[(f64, f64)]) -> f64 {
+    let (s, c) = pose.theta.sin_cos();
+    local.iter().map(|&(rx, ry)| table[usize::from(field.at(pose.x + c * rx - s * ry, pose.y + s * rx + c * ry))]).sum()
+}
+
 /// The particle filter.
 #[derive(Clone, Debug)]
 pub struct Mcl {
@@ -819,10 +834,19 @@ impl Mcl {
         Ok(())
     }
 
-    /// Weighs the particles by a batch of readings (the likelihood field), updates the
-    /// recovery's averages, and resamples when the effective sample size dropped below
-    /// [`MclConfig::resample_below`] of the particles or the recovery asks for random ones.
+    /// Weighs the particles by a batch of readings (the likelihood field) and resamples when the
+    /// effective sample size dropped below [`MclConfig::resample_below`] of the particles.
     /// Readings beyond the maximum range are ignored; with none left nothing changes.
+    ///
+    /// The recovery (augmented MCL) comes first, as in Thrun's Table 8.3 where the random
+    /// particles are drawn before the measurement weighs them: the batch's likelihood under the
+    /// particles as they are updates `w_slow` and `w_fast`; when they ask for random particles the
+    /// particles are resampled with that fraction replaced by random ones, and then every
+    /// particle, drawn or random, is weighed by the batch on the same footing.
+    ///
+    /// Feed each batch once: readings taken again from the same pose are not independent of the
+    /// first ones (the simulator's are exactly the same), and weighing them twice makes the filter
+    /// surer than it is.
     ///
     /// # Errors
     /// [`MclError::NotFinite`] when a reading holds a non-finite number or a negative range.
@@ -840,43 +864,33 @@ impl Mcl {
         if local.is_empty() {
             return Ok(Correction { n_eff: self.n_eff(), ..Correction::default() });
         }
-        let likelihood = self.weigh(&local);
-        let inject = self.recovery_fraction(likelihood);
-        let n_eff = self.n_eff();
-        let resample = n_eff < self.config.resample_below * self.particles.len() as f64 || inject > 0.0;
-        let injected = if resample { self.resample_injecting(inject) } else { 0 };
-        Ok(Correction { used: local.len(), likelihood, n_eff, resampled: resample, injected })
-    }
-
-    /// Multiplies the weights by the likelihood of the readings (`local`: in the robot's frame,
-    /// cm) and normalises them; returns the per-reading likelihood averaged by the prior weights.
-    fn weigh(&mut self, local: &[(f64, f64)]) -> f64 {
-        let field = &self.field;
-        let table = &self.table;
         self.scratch.clear();
         for p in &self.particles {
-            let (s, c) = p.pose.theta.sin_cos();
-            let (px, py) = (p.pose.x, p.pose.y);
-            let ll: f64 = local
-                .iter()
-                .map(|&(rx, ry)| table[usize::from(field.at(px + c * rx - s * ry, py + s * rx + c * ry))])
-                .sum();
-            self.scratch.push(ll);
+            self.scratch.push(log_likelihood(&self.field, &self.table, p.pose, &local));
         }
         let n = local.len() as f64;
-        let mut avg = 0.0;
-        let mut top = f64::NEG_INFINITY;
-        for (p, ll) in self.particles.iter().zip(&self.scratch) {
-            avg += p.weight * (ll / n).exp();
-            top = top.max(p.weight.ln() + ll);
-        }
+        let likelihood: f64 = self.particles.iter().zip(&self.scratch).map(|(p, ll)| p.weight * (ll / n).exp()).sum();
+        let inject =
+            if local.len() >= self.config.recovery.min_readings { self.recovery_fraction(likelihood) } else { 0.0 };
+        let injected = if inject > 0.0 { self.resample_injecting(inject, &local) } else { 0 };
+        let top = self
+            .particles
+            .iter()
+            .zip(&self.scratch)
+            .map(|(p, ll)| p.weight.ln() + ll)
+            .fold(f64::NEG_INFINITY, f64::max);
         let mut sum = 0.0;
         for (p, ll) in self.particles.iter_mut().zip(&self.scratch) {
             p.weight = (p.weight.ln() + ll - top).exp();
             sum += p.weight;
         }
         self.normalise(sum);
-        avg
+        let n_eff = self.n_eff();
+        let resample = n_eff < self.config.resample_below * self.particles.len() as f64;
+        if resample {
+            self.resample();
+        }
+        Ok(Correction { used: local.len(), likelihood, n_eff, resampled: resample || injected > 0, injected })
     }
 
     fn normalise(&mut self, sum: f64) {
@@ -887,7 +901,7 @@ impl Mcl {
     }
 
     /// Updates `w_slow` and `w_fast` with a batch's likelihood; the fraction of random particles
-    /// the next resampling injects.
+    /// to inject.
     fn recovery_fraction(&mut self, likelihood: f64) -> f64 {
         let r = self.config.recovery;
         let slow = match self.w_slow {
@@ -912,21 +926,36 @@ impl Mcl {
         1.0 / self.particles.iter().map(|p| p.weight * p.weight).sum::<f64>()
     }
 
-    /// Low-variance resampling (Table 4.4) without injection: the particles drawn in proportion
-    /// to their weights with one random offset, then equally weighted.
+    /// Low-variance resampling (Table 4.4): the particles drawn in proportion to their weights
+    /// with one random offset, then equally weighted.
     pub fn resample(&mut self) {
-        self.resample_injecting(0.0);
+        let n = self.particles.len();
+        let step = 1.0 / n as f64;
+        let mut r = self.rng.random::<f64>() * step;
+        let (mut i, mut c) = (0, self.particles[0].weight);
+        self.spare.clear();
+        for _ in 0..n {
+            while r > c && i + 1 < n {
+                i += 1;
+                c += self.particles[i].weight;
+            }
+            r += step;
+            self.spare.push(Particle { pose: self.particles[i].pose, weight: step });
+        }
+        std::mem::swap(&mut self.particles, &mut self.spare);
     }
 
     /// Low-variance resampling that replaces each drawn particle by a random one with
-    /// probability `inject`; returns how many were replaced.
-    fn resample_injecting(&mut self, inject: f64) -> usize {
+    /// probability `inject`, keeping each particle's log-likelihood of the batch `local` in
+    /// `scratch` (a random one's computed afresh); returns how many were replaced.
+    fn resample_injecting(&mut self, inject: f64, local: &[(f64, f64)]) -> usize {
         let n = self.particles.len();
         let step = 1.0 / n as f64;
         let est = self.estimate();
         let mut r = self.rng.random::<f64>() * step;
         let (mut i, mut c) = (0, self.particles[0].weight);
         self.spare.clear();
+        let mut lls = Vec::with_capacity(n);
         let mut injected = 0;
         for _ in 0..n {
             while r > c && i + 1 < n {
@@ -934,15 +963,18 @@ impl Mcl {
                 c += self.particles[i].weight;
             }
             r += step;
-            let pose = if inject > 0.0 && self.rng.random::<f64>() < inject {
+            if self.rng.random::<f64>() < inject {
                 injected += 1;
-                self.random_pose_near(est.pose)
+                let pose = self.random_pose_near(est.pose);
+                lls.push(log_likelihood(&self.field, &self.table, pose, local));
+                self.spare.push(Particle { pose, weight: step });
             } else {
-                self.particles[i].pose
-            };
-            self.spare.push(Particle { pose, weight: step });
+                lls.push(self.scratch[i]);
+                self.spare.push(Particle { pose: self.particles[i].pose, weight: step });
+            }
         }
         std::mem::swap(&mut self.particles, &mut self.spare);
+        self.scratch = lls;
         injected
     }
 

@@ -12,13 +12,13 @@ use crate::robot::protocol::{FromRobot, RobotState};
 
 impl SimRobot {
     /// The grace of a contact: grazing a cell by this much (rounding) is not a collision, cm.
-    pub(super) fn grace(&self) -> f64 {
+    pub fn grace(&self) -> f64 {
         (self.cfg.world.cell_size_cm() / 10.0).min(0.4)
     }
 
     /// True when (x, y) lies in an obstacle cell of the world, more than a few mm inside it (so
     /// that grazing a cell's corner or edge by rounding is not a collision).
-    pub(super) fn world_blocked(&self, x: f64, y: f64) -> bool {
+    pub fn world_blocked(&self, x: f64, y: f64) -> bool {
         self.nearest_obstacle(x, y, 0.0).is_some_and(|(_, d, _)| d < -self.grace())
     }
 
