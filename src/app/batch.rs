@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
 
 use super::experiments::{self, BatchSettings, BatchState};
-use super::worker::{self, BatchJob, Msg};
+use super::worker::{self, BatchJob, ComparisonJob, Msg};
 use crate::aco::{Algorithm, Params};
 use crate::compare::{Ablation, CompareOptions, Comparison};
 use crate::experiment::Experiment;
@@ -82,7 +82,7 @@ impl BatchSession {
             shard: (0, 1),
         };
         self.begin(runs * algorithms.len(), algorithms);
-        worker::spawn_compare(ctx.clone(), map.clone(), options, self.tx.clone(), self.cancel.clone(), self.generation);
+        self.spawn(ctx, map, options, ComparisonJob::Colonies);
     }
 
     /// Starts the ablation ladder ([`Params::ablation`]) of each of `settings.algorithms`, from
@@ -105,14 +105,13 @@ impl BatchSession {
         };
         let rows = Params::ablation(params).len();
         self.begin(runs * rows * algorithms.len(), algorithms);
-        worker::spawn_ablation(
-            ctx.clone(),
-            map.clone(),
-            options,
-            self.tx.clone(),
-            self.cancel.clone(),
-            self.generation,
-        );
+        self.spawn(ctx, map, options, ComparisonJob::Ablation);
+    }
+
+    /// Hands `job` to a worker thread, which reports to this session under its generation.
+    fn spawn(&self, ctx: &egui::Context, map: &GridMap, options: CompareOptions, job: ComparisonJob) {
+        let (tx, cancel) = (self.tx.clone(), self.cancel.clone());
+        worker::spawn_comparison(ctx.clone(), map.clone(), options, job, tx, cancel, self.generation);
     }
 
     /// The ablation of the last job, if it was one (with the finished runs when cancelled).

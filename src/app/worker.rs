@@ -304,31 +304,6 @@ pub fn spawn_comparison(
     });
 }
 
-/// Starts a comparison of colonies on its own thread ([`ComparisonJob::Colonies`]).
-pub fn spawn_compare(
-    ctx: egui::Context,
-    map: GridMap,
-    options: CompareOptions,
-    tx: Sender<Msg>,
-    cancel: Arc<AtomicBool>,
-    generation: u64,
-) {
-    spawn_comparison(ctx, map, options, ComparisonJob::Colonies, tx, cancel, generation);
-}
-
-/// Starts the ablation ladders of `options`' algorithms on its own thread
-/// ([`ComparisonJob::Ablation`]).
-pub fn spawn_ablation(
-    ctx: egui::Context,
-    map: GridMap,
-    options: CompareOptions,
-    tx: Sender<Msg>,
-    cancel: Arc<AtomicBool>,
-    generation: u64,
-) {
-    spawn_comparison(ctx, map, options, ComparisonJob::Ablation, tx, cancel, generation);
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -11,7 +11,7 @@ use serialport::SerialPort as _;
 
 use super::{AcoArgs, Failure, MapArgs, bad, io, limits, link_failure, parse_cell};
 use crate::error::Kind;
-use crate::figures::nav_anim::{NavAnimOptions, NavRecorder};
+use crate::figures::nav_anim::{NavAnimOptions, NavRecorder, default_options};
 use crate::map::{Cell, GridMap};
 use crate::robot::connect::LinkSpec;
 use crate::robot::events::count;
@@ -223,7 +223,7 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
     // Ctrl-C: the navigator answers the robot's next request with STOP, waits for it to confirm,
     // and the command exits 130; a second Ctrl-C exits at once.
     let cancel = super::interrupt::on_ctrl_c("navigate: Ctrl-C: telling the robot to stop");
-    let opts = NavAnimOptions { every: a.gif_every, ..NavAnimOptions::default() };
+    let opts = NavAnimOptions { every: a.gif_every, ..default_options() };
     let mut gif = a.gif.as_ref().map(|_| NavRecorder::new(&map, gif_world.as_ref(), &opts));
     let cell_cm = map.cell_size_cm();
     let t0 = Instant::now();

@@ -13,13 +13,13 @@
 use plotters::prelude::*;
 
 use crate::map::{CSpace, Cell, GridMap};
-use crate::plot::anim::{GifPalette, MAX_CELL_PX, MAX_MAP_PX, encode_gif};
+use crate::plot::anim::{AnimOptions, GifPalette, MAX_CELL_PX, MAX_MAP_PX, encode_gif};
 use crate::plot::draw_marker_px;
 use crate::plot::{Area, FONT, INFLATED, INK, Key, MarkerShape, OBSTACLE, PlotError, draw_err, draw_legend};
 use crate::robot::events::{NavEvent, count};
 use crate::robot::protocol::RobotState;
 
-/// The most frames of an animation by default ([`NavAnimOptions::max_frames`]).
+/// The most frames of a navigation's animation by default ([`AnimOptions::max_frames`]).
 pub const DEFAULT_MAX_FRAMES: usize = 150;
 /// Width of the legend column in pixels.
 pub const LEGEND_W: usize = 200;
@@ -39,21 +39,15 @@ const EST: RGBColor = RGBColor(20, 70, 200);
 /// The true path (the simulator's).
 const TRUTH: RGBColor = RGBColor(150, 40, 160);
 
-/// How an animation is recorded.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct NavAnimOptions {
-    /// A frame every this many events of interest (at least 1); the end always has one.
-    pub every: usize,
-    /// The most frames: when the navigation gives more, the frames kept are spaced further apart.
-    pub max_frames: usize,
-    /// Delay between frames in hundredths of a second.
-    pub delay_cs: u16,
-}
+/// How a navigation's animation is recorded: [`AnimOptions`], its `every` counted in events of
+/// interest (poses, plans, obstacles) and the end always framed; by default
+/// [`default_options`].
+pub type NavAnimOptions = AnimOptions;
 
-impl Default for NavAnimOptions {
-    fn default() -> Self {
-        Self { every: 1, max_frames: DEFAULT_MAX_FRAMES, delay_cs: 25 }
-    }
+/// The navigation's default options: every event of interest, at most [`DEFAULT_MAX_FRAMES`]
+/// frames, a quarter of a second apart.
+pub fn default_options() -> NavAnimOptions {
+    AnimOptions { every: 1, max_frames: DEFAULT_MAX_FRAMES, delay_cs: 25 }
 }
 
 /// One recorded moment: lengths of the recorder's logs at that time.
@@ -452,7 +446,7 @@ mod tests {
     #[test]
     fn a_frame_per_event_of_interest_and_the_end() {
         let map = small_map();
-        let r = record(&map, None, &NavAnimOptions::default(), 3);
+        let r = record(&map, None, &default_options(), 3);
         // The plan, 3 waypoints, the obstacle, the replan, the end.
         assert_eq!(r.frame_count(), 7);
         let bytes = r.gif().expect("a GIF");
@@ -464,7 +458,7 @@ mod tests {
         // The idle robot's first pose (the origin, before it is told its pose) is left out.
         assert_eq!((r.est.len(), r.truth.len()), (3, 3));
         assert_eq!(r.est[0], [4.0, 4.0]);
-        let every2 = record(&map, None, &NavAnimOptions { every: 2, ..NavAnimOptions::default() }, 3);
+        let every2 = record(&map, None, &NavAnimOptions { every: 2, ..default_options() }, 3);
         // Events of interest 1, 3, 5 of 6, and the end.
         assert_eq!(every2.frame_count(), 4);
     }
@@ -472,7 +466,7 @@ mod tests {
     #[test]
     fn frames_are_capped_and_the_end_kept() {
         let map = small_map();
-        let opts = NavAnimOptions { max_frames: 10, ..NavAnimOptions::default() };
+        let opts = NavAnimOptions { max_frames: 10, ..default_options() };
         let r = record(&map, None, &opts, 100);
         assert!((5..=10).contains(&r.frame_count()), "{} frames", r.frame_count());
         assert_eq!(r.frames.last().map(|f| f.what.as_str()), Some("the robot reached the target"));
@@ -486,7 +480,7 @@ mod tests {
         let mut world = map.clone();
         world.set_obstacle((5, 5), true);
         world.set_obstacle((6, 2), true);
-        let r = record(&map, Some(&world), &NavAnimOptions::default(), 1);
+        let r = record(&map, Some(&world), &default_options(), 1);
         let (w, h) = r.size();
         let pixel = |rgb: &[u8], c: Cell| {
             let (x, y) = (c.0 as usize * r.px + r.px / 2, c.1 as usize * r.px + 1 + TITLE_H);
@@ -509,14 +503,14 @@ mod tests {
         let mut map = GridMap::new(1030, 700).expect("a map");
         map.set_start((1, 1));
         map.set_target((1000, 600));
-        let r = NavRecorder::new(&map, None, &NavAnimOptions::default());
+        let r = NavRecorder::new(&map, None, &default_options());
         assert_eq!(r.block, 3);
         assert_eq!(r.size(), (344 + LEGEND_W, 234 + TITLE_H));
     }
 
     #[test]
     fn nothing_recorded_is_an_error() {
-        let r = NavRecorder::new(&small_map(), None, &NavAnimOptions::default());
+        let r = NavRecorder::new(&small_map(), None, &default_options());
         assert!(matches!(r.gif(), Err(PlotError::Empty(_))));
     }
 
