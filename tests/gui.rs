@@ -9,7 +9,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
 
 mod gui_common;
-use gui_common::{harness, wait_until};
+use gui_common::{harness, press_release, wait_until};
 
 fn label_text(h: &Harness<'static, App>, prefix: &str) -> String {
     let node = h.get_by_label_contains(prefix).accesskit_node();
@@ -26,15 +26,6 @@ fn free_run(map: &GridMap, n: i32) -> (Cell, Cell) {
         }
     }
     panic!("no free run on the map");
-}
-
-fn press_release(h: &mut Harness<'static, App>, p: Pos2) {
-    h.hover_at(p);
-    h.step();
-    h.drag_at(p);
-    h.step();
-    h.drop_at(p);
-    h.step();
 }
 
 #[test]

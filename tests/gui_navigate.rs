@@ -9,6 +9,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
 mod gui_common;
+use gui_common::press_release;
 
 fn harness(time_scale: f64) -> Harness<'static, App> {
     let mut state = Persisted::default();
@@ -68,12 +69,7 @@ fn an_obstacle_dropped_during_navigation_forces_a_replan() {
     let here = route.iter().position(|&c| (c.0 - robot.0).abs() <= 1 && (c.1 - robot.1).abs() <= 1).unwrap_or(0);
     let ahead = route[(here + 12).min(route.len() - 4)];
     let p = h.state().canvas().cell_center(ahead);
-    h.hover_at(p);
-    h.step();
-    h.drag_at(p);
-    h.step();
-    h.drop_at(p);
-    h.step();
+    press_release(&mut h, p);
     assert!(
         h.state().robot().log().iter().any(|l| l.contains("obstacle dropped")),
         "the click did not reach the robot's world; log:\n{}",
@@ -130,12 +126,7 @@ fn the_chooser_places_and_clears_hidden_obstacles_and_lists_the_ports() {
     // With the chooser open a click on the map hides an obstacle from the planner (not an edit).
     let version = h.state().document().version();
     let p = h.state().canvas().cell_center((2, 40));
-    h.hover_at(p);
-    h.step();
-    h.drag_at(p);
-    h.step();
-    h.drop_at(p);
-    h.step();
+    press_release(&mut h, p);
     assert_eq!(h.state().robot().hidden(), &[(2, 40)]);
     assert_eq!(h.state().document().version(), version, "the map is not edited");
     h.get_by_label_contains("Hidden obstacles: 1");

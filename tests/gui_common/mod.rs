@@ -43,3 +43,14 @@ pub fn wait_explained(
     h.step();
     h.step();
 }
+
+/// Presses and releases the pointer at `p` (a click the canvas sees as a one-cell drag), a frame
+/// after each step.
+pub fn press_release(h: &mut Harness<'static, App>, p: egui::Pos2) {
+    h.hover_at(p);
+    h.step();
+    h.drag_at(p);
+    h.step();
+    h.drop_at(p);
+    h.step();
+}
