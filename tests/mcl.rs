@@ -374,7 +374,7 @@ fn small_map(bits: u64) -> GridMap {
     let mut m = GridMap::new(12, 12).expect("valid size");
     for i in 0..64 {
         if bits >> i & 1 == 1 {
-            m.set_obstacle((2 + (i % 8) as i32, 2 + (i / 8) as i32), true);
+            m.set_obstacle((2 + (i % 8), 2 + (i / 8)), true);
         }
     }
     m
@@ -390,9 +390,7 @@ proptest! {
         steps in prop::collection::vec(((-6.0f64..6.0), (-6.0f64..6.0), (-4.0f64..4.0), prop::collection::vec((0.0f64..20.0, -4.0f64..4.0), 0..14)), 1..12),
     ) {
         let map = small_map(bits & 0x0000_ffff_0000_ffff);
-        let mut cfg = MclConfig::default();
-        cfg.particles = 200;
-        cfg.seed = seed;
+        let cfg = MclConfig { particles: 200, seed, ..MclConfig::default() };
         let mut f = Mcl::new(&map, cfg, Pose { x: 4.0, y: 4.0, theta: 0.0 }).expect("a filter");
         let mut odo = Pose::default();
         for (dx, dy, dth, rs) in steps {

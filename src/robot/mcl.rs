@@ -1144,10 +1144,9 @@ mod tests {
     fn bad_settings_and_inputs_are_errors_not_panics() {
         let map = open_map();
         let start = Pose { x: 20.0, y: 20.0, theta: 0.0 };
-        let mut c = MclConfig::default();
-        c.particles = 0;
+        let c = MclConfig { particles: 0, ..MclConfig::default() };
         assert!(matches!(Mcl::new(&map, c, start), Err(MclError::Range { field: "particles", .. })));
-        c = MclConfig::default();
+        let mut c = MclConfig::default();
         c.sensor.sigma_cm = f64::NAN;
         assert!(matches!(Mcl::new(&map, c, start), Err(MclError::Range { field: "sigma_cm", .. })));
         let bad = Pose { x: f64::NAN, ..start };
