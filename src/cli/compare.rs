@@ -316,7 +316,7 @@ pub fn table(c: &Comparison) -> String {
 fn table_rows(c: &Comparison) -> String {
     let name = colony_name;
     let width = c.algorithms.iter().map(|r| name(r).chars().count()).max().unwrap_or(0).max(8);
-    let mut s = query_header(&c.query, c.runs_per_algorithm);
+    let mut s = query_header(&c.query, c.runs_per_algorithm, c.algorithms.iter().map(|r| r.runs));
     s += &header(width);
     for r in &c.algorithms {
         s += &figures_row(&name(r), width, r);
@@ -325,18 +325,27 @@ fn table_rows(c: &Comparison) -> String {
 }
 
 /// The query's line above a table: the map and its movement rule, the ends, the optimum, the best
-/// cost, the seeds and `runs` (per colony or per row).
-fn query_header(q: &compare::Query, runs: usize) -> String {
+/// cost and the seeds of `runs` (per colony or per row); when a row `finished` fewer (a batch
+/// stopped early), the seeds that did run.
+fn query_header(q: &compare::Query, runs: usize, finished: impl Iterator<Item = usize>) -> String {
     let best = (q.cost_reference.as_ref(), q.cost_reference_error.as_deref());
     let map = format!("{}, {}", q.map, q.moves.label());
-    query_line(&map, (q.start, q.target), q.optimal_length, best, (q.seed, runs))
+    let done = finished.max().unwrap_or(0).min(runs);
+    let mut s = query_line(&map, (q.start, q.target), q.optimal_length, best, (q.seed, done.max(1)));
+    if done < runs {
+        s.insert_str(
+            s.len() - 1,
+            &format!(" (stopped early: at most {done} of the {runs} runs asked per row finished)"),
+        );
+    }
+    s
 }
 
 /// The ablation as a text table: per algorithm its label at the ants alone and at the last row,
 /// then one line per row of the ladder.
 pub fn ablation_table(c: &compare::Ablation) -> String {
     let width = c.ablation.iter().map(|r| r.row.chars().count() + 2).max().unwrap_or(0).max(8);
-    let mut s = query_header(&c.query, c.runs_per_row);
+    let mut s = query_header(&c.query, c.runs_per_row, c.ablation.iter().map(|r| r.result.runs));
     s += &header(width);
     let mut last = "";
     for (i, r) in c.ablation.iter().enumerate() {
