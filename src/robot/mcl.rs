@@ -1166,6 +1166,21 @@ mod tests {
     }
 
     #[test]
+    fn global_localisation_spreads_over_the_free_space() {
+        let mut map = open_map();
+        for y in 0..20 {
+            map.set_obstacle((10, y), true);
+        }
+        let f = Mcl::global(&map, MclConfig::default()).expect("a filter");
+        assert_eq!(f.particles().len(), DEFAULT_PARTICLES);
+        assert!(f.particles().iter().all(|p| !f.is_blocked(p.pose.x, p.pose.y)));
+        // Both halves get particles, and the spread is the room's.
+        let left = f.particles().iter().filter(|p| p.pose.x < 40.0).count();
+        assert!((350..650).contains(&left), "{left}");
+        assert!(f.estimate().spread_cm() > 20.0);
+    }
+
+    #[test]
     fn wrap_stays_in_the_half_open_circle() {
         for a in [-7.0, -PI, -1.0, 0.0, 1.0, PI, 4.0, 100.0] {
             let w = wrap(a);
