@@ -95,6 +95,15 @@ fn steps_per_s_m(e: &experiment::Experiment) -> f64 {
     if ms > 0.0 { steps / ms / 1e3 } else { 0.0 }
 }
 
+/// A shipped map, under `moves` instead of its own rule when given.
+fn load_map(maps: &Path, file: &str, moves: Option<Moves>) -> Result<GridMap, anyhow::Error> {
+    let mut map = formats::load(&maps.join(file)).map_err(|e: MapError| anyhow::anyhow!(e))?;
+    if let Some(rule) = moves {
+        map.set_moves(rule);
+    }
+    Ok(map)
+}
+
 fn astar_ms(map: &GridMap) -> f64 {
     let cs = CSpace::new(map);
     let reps = 200;
@@ -122,10 +131,7 @@ pub fn paper_benchmarks(
 ) -> Result<Vec<BenchRow>, anyhow::Error> {
     let mut rows = Vec::new();
     for (preset, file, paper) in cases() {
-        let mut map = formats::load(&maps.join(file)).map_err(|e: MapError| anyhow::anyhow!(e))?;
-        if let Some(rule) = moves {
-            map.set_moves(rule);
-        }
+        let map = load_map(maps, file, moves)?;
         for smooth in [false, true] {
             let params = Params { smooth, ..preset.params() };
             let name = format!("{}{}", preset.name(), if smooth { "+smooth" } else { "" });
@@ -162,10 +168,7 @@ pub fn walk_speed(
 ) -> Result<Vec<WalkSpeedRow>, anyhow::Error> {
     let mut rows = Vec::new();
     for file in ["free50.json", "cluttered50.json"] {
-        let mut map = formats::load(&maps.join(file)).map_err(|e: MapError| anyhow::anyhow!(e))?;
-        if let Some(rule) = moves {
-            map.set_moves(rule);
-        }
+        let map = load_map(maps, file, moves)?;
         for algorithm in Algorithm::ALL {
             let pure = Params::pure(algorithm);
             let plain = Params { persistence: 0.0, ..pure.clone() };
