@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::protocol::RobotState;
+use super::protocol::{RobotState, SideReadings};
 use crate::map::Cell;
 
 /// Something that happened during a navigation.
@@ -43,6 +43,9 @@ pub enum NavEvent {
         /// The robot's state.
         state: RobotState,
     },
+    /// The side sensors' ranges while driving (`SIDE`, protocol version 2), as frequent as the
+    /// pose reports and, like them, kept out of [`super::navigator::NavReport::events`].
+    Side(SideReadings),
     /// A waypoint reached.
     Reached {
         /// Its index.
@@ -150,7 +153,7 @@ impl NavEvent {
             NavEvent::Connected { link, robot, version } => {
                 format!("connected to {robot} over {link} (protocol v{version})")
             }
-            NavEvent::Pose { .. } => return None,
+            NavEvent::Pose { .. } | NavEvent::Side(_) => return None,
             NavEvent::Reached { index } => format!("waypoint {index} reached"),
             NavEvent::Obstacle { cell, new } => {
                 format!("obstacle reported at ({}, {}){}", cell.0, cell.1, if *new { "" } else { " (already known)" })

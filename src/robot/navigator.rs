@@ -21,7 +21,7 @@ use serde::Serialize;
 
 pub use super::events::{NavEvent, Outcome, TimedEvent};
 use super::link::{LinkError, RobotLink};
-use super::protocol::{Frame, FromRobot, RobotState, ToRobot, VERSION};
+use super::protocol::{Frame, FromRobot, MIN_VERSION, RobotState, SideReadings, ToRobot, VERSION};
 use crate::aco::{Colony, Observer, Params, PlanError};
 use crate::experiment::SeededRng;
 use crate::map::{Cell, GridMap};
@@ -104,6 +104,8 @@ pub struct NavReport {
     pub rejected_lines: u64,
     /// Requests the robot repeated (answered from the reply cache).
     pub repeated_requests: u64,
+    /// Side readings received (`SIDE`, protocol version 2; 0 from a version 1 robot).
+    pub side_readings: u64,
     /// Route re-sends after a robot reset.
     pub recoveries: usize,
     /// Pose corrections from the robot's readings against the map.
@@ -173,6 +175,10 @@ pub struct Navigator {
     pose: Option<[f64; 2]>,
     heading: f64,
     welcomed: bool,
+    /// The protocol version the robot was welcomed with (its own, [`MIN_VERSION`]..=[`VERSION`]).
+    protocol: u16,
+    /// The latest side readings (`SIDE`), for a localiser; the navigation does not act on them.
+    side: Option<SideReadings>,
     stale_reports: usize,
     /// Times in a row the robot was found waiting in front of an obstacle without reporting one
     /// (a lost `OBST` line, or a firmware that stops short): after [`WAIT_RESUME_LIMIT`] resumes
@@ -220,6 +226,8 @@ impl Navigator {
             pose: None,
             heading: 0.0,
             welcomed: false,
+            protocol: MIN_VERSION,
+            side: None,
             stale_reports: 0,
             waiting_resumes: 0,
             route_cells: Vec::new(),
@@ -243,6 +251,7 @@ impl Navigator {
                 events: Vec::new(),
                 rejected_lines: 0,
                 repeated_requests: 0,
+                side_readings: 0,
                 recoveries: 0,
                 pose_corrections: 0,
                 forgotten: 0,
@@ -256,6 +265,17 @@ impl Navigator {
     /// The planner's map as it is now (with reported obstacles).
     pub fn map(&self) -> &GridMap {
         self.colony.map()
+    }
+
+    /// The latest side readings the robot sent (`SIDE`, protocol version 2), if any.
+    pub fn side_readings(&self) -> Option<&SideReadings> {
+        self.side.as_ref()
+    }
+
+    /// The protocol version the robot was welcomed with ([`MIN_VERSION`] before the handshake):
+    /// from [`super::protocol::SIDE_VERSION`] on, it sends side readings while it drives.
+    pub fn protocol(&self) -> u16 {
+        self.protocol
     }
 
     fn cell_cm(&self) -> f64 {
@@ -273,7 +293,7 @@ impl Navigator {
 
     fn emit(&mut self, on_event: &mut dyn FnMut(&NavEvent), e: NavEvent) {
         on_event(&e);
-        if !matches!(e, NavEvent::Pose { .. }) {
+        if !matches!(e, NavEvent::Pose { .. } | NavEvent::Side(_)) {
             self.report.events.push(TimedEvent { t_s: self.t0.elapsed().as_secs_f64(), event: e });
         }
     }
@@ -531,6 +551,7 @@ impl Navigator {
                 (ToRobot::Ok, None)
             }
             FromRobot::Done { route } => self.on_done(*route, cancel, on_event),
+            FromRobot::Side(side) => self.on_side(*side, on_event),
             FromRobot::Error { code } => {
                 self.emit(on_event, NavEvent::RobotError { code: *code });
                 (self.next_pending(), None)
@@ -623,10 +644,14 @@ impl Navigator {
         cancel: &AtomicBool,
         on_event: &mut dyn FnMut(&NavEvent),
     ) -> Reply {
-        if version != VERSION {
-            let why = format!("the robot speaks protocol version {version}, this host speaks {VERSION}");
+        if !(MIN_VERSION..=VERSION).contains(&version) {
+            let why = format!(
+                "the robot speaks protocol version {version}, this host speaks versions {MIN_VERSION} to {VERSION}"
+            );
             return (ToRobot::Error { code: 3 }, Some((Outcome::LinkFailure(why), true)));
         }
+        // Welcomed with its own version: a version 1 robot hears exactly what it did before.
+        self.protocol = version;
         if self.welcomed {
             self.emit(on_event, NavEvent::RobotReset);
             self.report.recoveries += 1;
@@ -640,7 +665,7 @@ impl Navigator {
             let from = self.plan_from();
             if let Err(why) = self.plan_or_forget(from, cancel, on_event) {
                 let (o, _) = self.stop_robot(Outcome::NoRoute(why));
-                self.pending.push_front(ToRobot::Welcome { version: VERSION });
+                self.pending.push_front(ToRobot::Welcome { version });
                 return (self.next_pending(), Some((o, false)));
             }
         } else {
@@ -650,7 +675,16 @@ impl Navigator {
             let [x, y] = self.centre_cm(self.colony.map().start());
             self.pending.push_front(ToRobot::SetPose { x_cm: x, y_cm: y, heading_deg: 0 });
         }
-        (ToRobot::Welcome { version: VERSION }, None)
+        (ToRobot::Welcome { version }, None)
+    }
+
+    /// `SIDE`: the latest side readings are kept (and counted) for a localiser; the reply is the
+    /// one any request gets. The navigation never fails or replans because of them.
+    fn on_side(&mut self, side: SideReadings, on_event: &mut dyn FnMut(&NavEvent)) -> Reply {
+        self.side = Some(side);
+        self.report.side_readings += 1;
+        self.emit(on_event, NavEvent::Side(side));
+        (self.next_pending(), None)
     }
 
     /// `POSE`: recorded (unless a pose of ours is still on its way); a robot that should follow

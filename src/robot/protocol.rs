@@ -24,8 +24,19 @@ use std::marker::PhantomData;
 
 use serde::{Deserialize, Serialize};
 
-/// Protocol version sent in the handshake.
-pub const VERSION: u16 = 1;
+/// The newest protocol version, the one this build's simulated robot announces in `HELLO` and
+/// the highest the host welcomes. Version 2 adds [`FromRobot::Side`]; everything else is
+/// version 1 unchanged.
+pub const VERSION: u16 = 2;
+/// The oldest protocol version the host still welcomes (a robot that never sends `SIDE`).
+pub const MIN_VERSION: u16 = 1;
+/// The first version whose robots send [`FromRobot::Side`] (once welcomed with it).
+pub const SIDE_VERSION: u16 = 2;
+/// A robot welcomed with version [`SIDE_VERSION`] or later sends [`FromRobot::Side`] this often
+/// (ms) while it drives (state Following), and never while it stands.
+pub const SIDE_MS: u64 = 500;
+/// Longest side range on the wire, cm (a PING))) sees about 3 m, plus its offset from the centre).
+pub const MAX_SIDE_CM: u16 = 500;
 /// Longest accepted line, `$` to `\n` inclusive (short enough for a BS2 `SERIN … STR` buffer).
 pub const MAX_LINE: usize = 64;
 /// The robot sends a request at least this often (ms); the host's replies are its heartbeat.
@@ -39,7 +50,8 @@ pub const MAX_NAME: usize = 12;
 
 /// Every keyword of the protocol, in both directions.
 pub const KEYWORDS: &[&str] = &[
-    "HELLO", "POSE", "NEXT", "REACHED", "OBST", "DONE", "ERR", "WELCOME", "OK", "ROUTE", "WP", "GO", "STOP", "SETPOSE",
+    "HELLO", "POSE", "NEXT", "REACHED", "OBST", "DONE", "ERR", "SIDE", "WELCOME", "OK", "ROUTE", "WP", "GO", "STOP",
+    "SETPOSE",
 ];
 
 /// Errors of the protocol module.
@@ -112,6 +124,24 @@ impl RobotState {
     }
 }
 
+/// What the side sensors saw, with the odometry pose they saw it from: the payload of
+/// [`FromRobot::Side`]. Ranges are whole cm from the robot's centre (its pose point) along the
+/// heading ±90°; `None` (`-1` on the wire) is nothing within the sensor's range.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SideReadings {
+    /// x of the odometry pose, cm.
+    pub x_cm: i32,
+    /// y of the odometry pose, cm.
+    pub y_cm: i32,
+    /// Heading of the odometry pose, degrees, 0..360.
+    pub heading_deg: i32,
+    /// Range to the left (heading − 90°: towards −y at heading 0, since +90° is +y), cm, at most
+    /// [`MAX_SIDE_CM`].
+    pub left_cm: Option<u16>,
+    /// Range to the right (heading + 90°), cm, at most [`MAX_SIDE_CM`].
+    pub right_cm: Option<u16>,
+}
+
 /// Requests, robot → host. Coordinates are whole cm in the map frame (origin at the top-left
 /// corner of cell (0,0), x along columns, y along rows); headings whole degrees, 0 = +x, 90 = +y.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -169,6 +199,9 @@ pub enum FromRobot {
         /// Error code.
         code: u8,
     },
+    /// `SIDE,x,y,heading,left,right` (version 2): the side sensors' ranges, every [`SIDE_MS`]
+    /// while driving. Informative only: the host records it and answers as to any request.
+    Side(SideReadings),
 }
 
 /// Replies, host → robot, each answering one request.
@@ -280,6 +313,7 @@ impl Message for FromRobot {
             FromRobot::Obstacle { .. } => "OBST",
             FromRobot::Done { .. } => "DONE",
             FromRobot::Error { .. } => "ERR",
+            FromRobot::Side(_) => "SIDE",
         }
     }
     fn fields(&self) -> Vec<String> {
@@ -295,6 +329,16 @@ impl Message for FromRobot {
             FromRobot::Obstacle { x_cm, y_cm } => vec![x_cm.to_string(), y_cm.to_string()],
             FromRobot::Done { route } => vec![route.to_string()],
             FromRobot::Error { code } => vec![code.to_string()],
+            FromRobot::Side(s) => {
+                let range = |r: Option<u16>| r.map_or_else(|| "-1".to_string(), |r| r.to_string());
+                vec![
+                    s.x_cm.to_string(),
+                    s.y_cm.to_string(),
+                    s.heading_deg.to_string(),
+                    range(s.left_cm),
+                    range(s.right_cm),
+                ]
+            }
         }
     }
     fn parse(k: &str, f: &[&str]) -> Result<Self, ProtocolError> {
@@ -342,9 +386,41 @@ impl Message for FromRobot {
                 want(k, f, 1)?;
                 FromRobot::Error { code: num(k, f[0])? }
             }
+            "SIDE" => {
+                want(k, f, 5)?;
+                let heading_deg = num(k, f[2])?;
+                if !(0..360).contains(&heading_deg) {
+                    return Err(ProtocolError::BadField {
+                        keyword: k.into(),
+                        why: format!("heading {heading_deg} not in 0..360"),
+                    });
+                }
+                FromRobot::Side(SideReadings {
+                    x_cm: num(k, f[0])?,
+                    y_cm: num(k, f[1])?,
+                    heading_deg,
+                    left_cm: side_range(k, f[3])?,
+                    right_cm: side_range(k, f[4])?,
+                })
+            }
             other => return Err(ProtocolError::UnknownKeyword(other.to_string())),
         })
     }
+}
+
+/// A side range on the wire: `-1` (nothing within range) or whole cm in 0..=[`MAX_SIDE_CM`].
+fn side_range(k: &str, s: &str) -> Result<Option<u16>, ProtocolError> {
+    if s == "-1" {
+        return Ok(None);
+    }
+    let r: u16 = num(k, s)?;
+    if r > MAX_SIDE_CM {
+        return Err(ProtocolError::BadField {
+            keyword: k.into(),
+            why: format!("side range {r} above {MAX_SIDE_CM} cm"),
+        });
+    }
+    Ok(Some(r))
 }
 
 /// Every host reply carries exactly this many integer fields (unused ones are 0), so the robot
@@ -644,6 +720,47 @@ mod tests {
         if upper != lower {
             assert!(decode_line::<FromRobot>(lower.as_bytes()).is_err(), "{lower}");
         }
+    }
+
+    #[test]
+    fn side_readings_on_the_wire() {
+        let side = SideReadings { x_cm: 60, y_cm: 62, heading_deg: 45, left_cm: Some(17), right_cm: None };
+        let l = encode(&Frame { seq: 12, msg: FromRobot::Side(side) });
+        assert_eq!(l, format!("$12,SIDE,60,62,45,17,-1*{:02X}\r\n", checksum(b"12,SIDE,60,62,45,17,-1")));
+        assert_eq!(decode_line::<FromRobot>(l.trim_end().as_bytes()).map(|f| f.msg), Ok(FromRobot::Side(side)));
+        let line = |body: &str| format!("${body}*{:02X}", checksum(body.as_bytes()));
+        assert!(decode_line::<FromRobot>(line("1,SIDE,0,0,0,-1,500").as_bytes()).is_ok());
+        // Only "-1" stands for nothing; ranges above MAX_SIDE_CM, a heading outside 0..360 and
+        // a wrong field count are refused.
+        for bad in [
+            "1,SIDE,0,0,0,-2,5",
+            "1,SIDE,0,0,0,-0,5",
+            "1,SIDE,0,0,0,501,5",
+            "1,SIDE,0,0,0,5,-",
+            "1,SIDE,0,0,0,5,",
+            "1,SIDE,0,0,360,5,5",
+            "1,SIDE,0,0,-1,5,5",
+            "1,SIDE,0,0,0,5",
+            "1,SIDE,0,0,0,5,5,5",
+            "1,SIDE,0,0,0,+5,5",
+        ] {
+            let e = decode_line::<FromRobot>(line(bad).as_bytes()).unwrap_err();
+            assert!(matches!(e, ProtocolError::BadField { .. }), "{bad}: {e}");
+        }
+        // The longest SIDE line fits.
+        let worst = FromRobot::Side(SideReadings {
+            x_cm: -99_999,
+            y_cm: -99_999,
+            heading_deg: 359,
+            left_cm: Some(MAX_SIDE_CM),
+            right_cm: Some(MAX_SIDE_CM),
+        });
+        assert!(encode(&Frame { seq: 255, msg: worst }).len() <= MAX_LINE);
+        // A host reply never says SIDE.
+        assert!(matches!(
+            decode_line::<ToRobot>(line("1,SIDE,0,0,0,0").as_bytes()),
+            Err(ProtocolError::UnknownKeyword(_))
+        ));
     }
 
     #[test]

@@ -19,11 +19,12 @@ use serde::Serialize;
 
 pub use super::faults::{FaultKind, FaultPlan};
 use super::link::{Framed, LinkError, Transport};
-use super::protocol::{self, Frame, FromRobot, RobotState, ToRobot, VERSION};
+use super::protocol::{self, Frame, FromRobot, MIN_VERSION, RobotState, SIDE_VERSION, ToRobot, VERSION};
 use crate::experiment::SeededRng;
 use crate::map::{Cell, GridMap, cell_centre_cm};
 
 mod body;
+mod side;
 
 /// Wheel diameter (cm): the Boe-Bot's 2.6″ wheels ("Robotics with the Boe-Bot").
 pub const WHEEL_DIAMETER_CM: f64 = 6.7;
@@ -68,6 +69,10 @@ pub struct SimConfig {
     pub faults: FaultPlan,
     /// The name sent in `HELLO`.
     pub name: String,
+    /// The protocol version it announces in `HELLO` ([`MIN_VERSION`]..=[`VERSION`]): from
+    /// [`SIDE_VERSION`] on it sends `SIDE` while it drives, once welcomed with such a version;
+    /// 1 simulates an old robot that never does (`--sim-protocol 1`).
+    pub protocol: u16,
     /// Log every line received and sent on stderr (`sim-robot --verbose`).
     pub verbose: bool,
     /// A line on stderr per step of the navigation: a host connected, a route received, driving,
@@ -109,6 +114,13 @@ impl SimConfig {
         let b = self.body_radius_cm;
         check("body radius", b, (0.0..=MAX_BODY_RADIUS_CM).contains(&b), format!("[0, {MAX_BODY_RADIUS_CM}] cm"))?;
         check("noise", self.noise, (0.0..=1.0).contains(&self.noise), "[0, 1]".into())?;
+        let p = self.protocol;
+        check(
+            "protocol version",
+            f64::from(p),
+            (MIN_VERSION..=VERSION).contains(&p),
+            format!("{MIN_VERSION} to {VERSION}"),
+        )?;
         let f = &self.faults;
         check("fault rate", f.rate, (0.0..=1.0).contains(&f.rate), "[0, 1]".into())?;
         let d = f.duration_s;
@@ -137,6 +149,7 @@ impl SimConfig {
             seed: 1,
             faults: FaultPlan::default(),
             name: "SIMBOT".into(),
+            protocol: VERSION,
             verbose: false,
             progress: false,
         }
@@ -226,6 +239,12 @@ pub struct SimRobot {
     events: VecDeque<FromRobot>,
     seq: u8,
     welcomed: bool,
+    /// The version it says `HELLO` with: `cfg.protocol`, one lower after each refusal (`ERR 3`).
+    hello_version: u16,
+    /// Welcomed with [`SIDE_VERSION`] or later: it sends `SIDE` while it drives.
+    sends_side: bool,
+    /// Simulated time of the last `SIDE`.
+    last_side_sim: f64,
     outstanding: Option<Outstanding>,
     last_reply: Instant,
     last_request_sim: f64,
@@ -255,6 +274,7 @@ impl SimRobot {
         let truth = Pose { x, y, theta: 0.0 };
         let rng = crate::experiment::rng(cfg.seed);
         let handle = SimHandle::default();
+        let hello_version = cfg.protocol;
         Self {
             cfg,
             rng,
@@ -268,6 +288,9 @@ impl SimRobot {
             events: VecDeque::new(),
             seq: 0,
             welcomed: false,
+            hello_version,
+            sends_side: false,
+            last_side_sim: f64::NEG_INFINITY,
             outstanding: None,
             last_reply: Instant::now(),
             last_request_sim: f64::NEG_INFINITY,
@@ -428,7 +451,7 @@ impl SimRobot {
 
     fn apply(&mut self, msg: ToRobot) {
         match &msg {
-            ToRobot::Welcome { version } if *version == VERSION && !self.welcomed => {
+            ToRobot::Welcome { version } if self.welcome_ok(*version) && !self.welcomed => {
                 self.progress(|| format!("a host connected (protocol v{version})"));
             }
             ToRobot::Route { route, count } => {
@@ -443,7 +466,15 @@ impl SimRobot {
             _ => {}
         }
         match msg {
-            ToRobot::Welcome { version } => self.welcomed = version == VERSION,
+            ToRobot::Welcome { version } => {
+                self.welcomed = self.welcome_ok(version);
+                self.sends_side = self.welcomed && version >= SIDE_VERSION;
+            }
+            // Refused for its version before the handshake: an older host; say HELLO with the
+            // version below (a version 1 robot never sends SIDE).
+            ToRobot::Error { code: 3 } if !self.welcomed && self.hello_version > MIN_VERSION => {
+                self.hello_version -= 1;
+            }
             ToRobot::Ok | ToRobot::Error { .. } => {}
             ToRobot::Route { route, count } => {
                 self.route = Some((route, count));
@@ -475,6 +506,12 @@ impl SimRobot {
                     Pose { x: f64::from(x_cm), y: f64::from(y_cm), theta: wrap(f64::from(heading_deg).to_radians()) };
             }
         }
+    }
+
+    /// True when a `WELCOME` with `version` is one this robot speaks: its `HELLO` version or an
+    /// older one the protocol still has.
+    fn welcome_ok(&self, version: u16) -> bool {
+        (MIN_VERSION..=self.hello_version).contains(&version)
     }
 
     /// Sends the next request or repeats the outstanding one. `Ok(false)` when the link is gone
@@ -523,7 +560,7 @@ impl SimRobot {
             };
         }
         let msg = if !self.welcomed {
-            FromRobot::Hello { version: VERSION, name: self.cfg.name.clone() }
+            FromRobot::Hello { version: self.hello_version, name: self.cfg.name.clone() }
         } else if let Some(e) = self.events.pop_front() {
             match &e {
                 FromRobot::Reached { route, index, x_cm, y_cm } => {
@@ -540,6 +577,14 @@ impl SimRobot {
             && self.next_req < count
         {
             FromRobot::Next { route, index: self.next_req }
+        } else if self.sends_side
+            && self.go
+            && self.state == RobotState::Following
+            && self.sim_t - self.last_side_sim >= protocol::SIDE_MS as f64 / 1000.0
+        {
+            // On top of the pose polls, not instead of one.
+            self.last_side_sim = self.sim_t;
+            FromRobot::Side(self.side_readings())
         } else if self.sim_t - self.last_request_sim >= protocol::POLL_MS as f64 / 1000.0 {
             FromRobot::Pose {
                 x_cm: self.odo.x.round() as i32,
@@ -550,7 +595,9 @@ impl SimRobot {
         } else {
             return Ok(true);
         };
-        self.last_request_sim = self.sim_t;
+        if !matches!(msg, FromRobot::Side(_)) {
+            self.last_request_sim = self.sim_t;
+        }
         let frame = Frame { seq: self.seq, msg };
         let was_pose = matches!(frame.msg, FromRobot::Pose { .. });
         self.outstanding = Some(Outstanding { frame: frame.clone(), sent: now });
@@ -586,6 +633,8 @@ impl SimRobot {
         self.events.clear();
         self.seq = 0;
         self.welcomed = false;
+        self.hello_version = self.cfg.protocol;
+        self.sends_side = false;
         self.outstanding = None;
         if let Ok(mut s) = self.handle.status.lock() {
             s.resets += 1;
