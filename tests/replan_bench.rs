@@ -82,6 +82,26 @@ fn full_knowledge_needs_no_replan() {
 }
 
 #[test]
+fn obstacles_appearing_on_a_known_map() {
+    let o = acotc(&["replan-bench", "maps/cluttered50.json", "--appear", "5", "--seeds", "1", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    check_sound(&v, 1);
+    assert!(v["plan"].as_str().unwrap().contains("5 obstacles of 3×3 cells appear"), "{}", v["plan"]);
+    // The map is known: the first plan is the map's own shortest route, shorter than the world's.
+    assert!(f(planner(&v, "astar"), "first_plan_length_cells") < f(&v, "world_optimum_cells"));
+    for (opt, val) in [("--appear", "0"), ("--appear-size", "0"), ("--appear-size", "21")] {
+        let mut args = vec!["replan-bench", "maps/cluttered50.json", "--seeds", "1", opt, val];
+        if opt != "--appear" {
+            args.extend(["--appear", "3"]);
+        }
+        assert_eq!(acotc(&args).status.code(), Some(2), "{opt} {val}");
+    }
+    let o = acotc(&["replan-bench", "maps/cluttered50.json", "--appear", "3", "--plan", "maps/free50.json"]);
+    assert_eq!(o.status.code(), Some(2), "--appear and --plan together: {}", stderr(&o));
+}
+
+#[test]
 fn bad_plan_size_and_bad_options_are_bad_input() {
     let small = root("tests/data/empty-8-8.map");
     let o = acotc(&["replan-bench", "maps/cluttered50.json", "--plan", &small, "--seeds", "1"]);

@@ -16,6 +16,19 @@ use crate::robot::replan::{self, Bench};
 
 /// Seeds (colony runs per planner) accepted.
 pub const SEEDS: Limit = Limit { lo: 1.0, hi: 1000.0, above: false, unit: "" };
+/// Appearing obstacles accepted.
+pub const APPEAR: Limit = Limit { lo: 1.0, hi: replan::MAX_APPEARING as f64, above: false, unit: "" };
+/// The side of an appearing obstacle accepted, in cells.
+pub const APPEAR_SIZE: Limit = Limit { lo: 1.0, hi: 20.0, above: false, unit: "cells" };
+
+fn appear(text: &str) -> Result<usize, String> {
+    APPEAR.parse_count(text)
+}
+
+fn appear_size(text: &str) -> Result<usize, String> {
+    APPEAR_SIZE.parse_count(text)
+}
+
 /// Sensing radius accepted, in cells.
 pub const SENSOR_CELLS: Limit = Limit { lo: 1.0, hi: 20.0, above: false, unit: "cells" };
 
@@ -36,8 +49,16 @@ pub struct ReplanBenchArgs {
     map: MapArgs,
     /// The map the robot plans on at the start (only its obstacles are used; it must have the
     /// world's size). Default: the world without obstacles, so every obstacle is discovered.
-    #[arg(long, value_name = "MAP")]
+    #[arg(long, value_name = "MAP", conflicts_with = "appear")]
     plan: Option<PathBuf>,
+    /// Obstacles that appear on the way: the robot knows the whole map, and the world it drives
+    /// through is the map with this many square blocks on the map's shortest route, evenly spaced
+    /// (each moved on along the route where it would close the way).
+    #[arg(long, value_parser = appear, help = APPEAR.help("Obstacles that appear on the way: the robot knows the whole map; the world is the map with this many square blocks on its shortest route, evenly spaced (each moved on along the route where it would close the way)."))]
+    appear: Option<usize>,
+    /// The side of each appearing obstacle, in cells.
+    #[arg(long, default_value_t = 3, value_parser = appear_size, requires = "appear", help = APPEAR_SIZE.help("The side of each appearing obstacle (--appear), in cells."))]
+    appear_size: usize,
     /// Drives per planner, with the seeds seed..seed+N−1 (the seed changes the colony only).
     #[arg(long, default_value_t = 5, value_parser = seeds, help = SEEDS.help("Drives per planner, seeds seed..seed+N−1 (the seed changes the colony only; A* and D* Lite drive the same route each time)."))]
     seeds: usize,
@@ -78,14 +99,33 @@ fn plan_map(a: &ReplanBenchArgs, world: &GridMap) -> Result<GridMap, Failure> {
 /// Bad input (exit 2); an end the robot cannot stand on, or no drive of any planner reaching the
 /// target (exit 1, after the report).
 pub fn replan_bench(a: ReplanBenchArgs, out: &mut dyn Write) -> Result<(), Failure> {
-    let world = a.map.load()?;
-    super::check_ends(&world, &CSpace::new(&world))?;
-    let plan = plan_map(&a, &world)?;
+    let map = a.map.load()?;
+    super::check_ends(&map, &CSpace::new(&map))?;
+    let (world, plan, plan_name) = match a.appear {
+        Some(n) => {
+            let (world, placed) = replan::appearing(&map, n, a.appear_size as i32);
+            if placed < n {
+                eprintln!(
+                    "replan-bench: {placed} of the {n} obstacles asked fit on the shortest route (each must leave a way)"
+                );
+            }
+            let name = format!(
+                "{} (all known; {placed} obstacles of {s}×{s} cells appear)",
+                a.map.map.display(),
+                s = a.appear_size
+            );
+            (world, map, name)
+        }
+        None => {
+            let plan = plan_map(&a, &map)?;
+            let name =
+                a.plan.as_ref().map_or_else(|| "(world without obstacles)".to_string(), |p| p.display().to_string());
+            (map, plan, name)
+        }
+    };
     let params = Params::recommended_for_robot(Algorithm::default());
     let seeds: Vec<u64> = (0..a.seeds as u64).map(|i| a.seed.wrapping_add(i)).collect();
     let b = replan::bench(&world, &plan, &params, &seeds, a.sensor_cells).map_err(|e| bad(anyhow!("{e}")))?;
-    let plan_name =
-        a.plan.as_ref().map_or_else(|| "(world without obstacles)".to_string(), |p| p.display().to_string());
     if a.json {
         writeln!(out, "{}", to_json(&b, &a.map.map.display().to_string(), &plan_name, a.seeds)).map_err(io)?;
     } else {

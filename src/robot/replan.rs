@@ -189,6 +189,54 @@ pub fn empty_like(world: &GridMap) -> GridMap {
     m
 }
 
+/// The most appearing obstacles [`appearing`] places.
+pub const MAX_APPEARING: usize = 1000;
+
+/// A world in which `n` obstacles appear on the way: `plan` (all of it known to the robot) with
+/// `n` square blocks of `size` × `size` cells centred on its shortest route at even spacing
+/// (away from both ends by the block, the robot radius and two cells). A block that would leave
+/// no route from the start to the target, or that cannot be placed, moves on along the route to
+/// the next place that keeps one; so every planner can still arrive, by a detour it has to
+/// discover. Returns the world and how many blocks it holds (fewer than `n` when the route is too
+/// short or too tight for them). Deterministic.
+pub fn appearing(plan: &GridMap, n: usize, size: i32) -> (GridMap, usize) {
+    let mut world = plan.clone();
+    world.set_name(format!("{} + obstacles appearing on its shortest route", plan.name()));
+    let (start, target) = (plan.start(), plan.target());
+    let Some(route) = crate::baseline::optimal(&CSpace::new(plan), start, target).map(|o| o.path) else {
+        return (world, 0);
+    };
+    let size = size.max(1);
+    let keep = size + plan.robot_radius().ceil() as i32 + 2;
+    let far = |c: Cell, e: Cell| (c.0 - e.0).abs().max((c.1 - e.1).abs()) > keep;
+    let places: Vec<Cell> = route.iter().copied().filter(|&c| far(c, start) && far(c, target)).collect();
+    let n = n.min(MAX_APPEARING).min(places.len());
+    let mut placed = 0;
+    let mut next = 0;
+    for k in 0..n {
+        let ideal = places.len() * (2 * k + 1) / (2 * n);
+        for (i, &c) in places.iter().enumerate().skip(ideal.max(next)) {
+            let block: Vec<Cell> = (0..size * size)
+                .map(|j| (c.0 - size / 2 + j % size, c.1 - size / 2 + j / size))
+                .filter(|&b| world.contains(b) && !world.is_obstacle(b) && b != start && b != target)
+                .collect();
+            for &b in &block {
+                world.set_obstacle(b, true);
+            }
+            if !block.is_empty() && crate::baseline::optimal(&CSpace::new(&world), start, target).is_some() {
+                placed += 1;
+                // The next block starts beyond this one's cells of the route.
+                next = i + size as usize + 1;
+                break;
+            }
+            for &b in &block {
+                world.set_obstacle(b, false);
+            }
+        }
+    }
+    (world, placed)
+}
+
 /// The map the robot knows at the start: `plan`'s obstacles with everything else from `world`.
 fn known_map(world: &GridMap, plan: &GridMap) -> Result<GridMap, ReplanError> {
     if (plan.width(), plan.height()) != (world.width(), world.height()) {
@@ -484,6 +532,36 @@ mod tests {
 
     fn params() -> Params {
         Params::recommended_for_robot(Algorithm::default())
+    }
+
+    #[test]
+    fn appearing_obstacles_lie_on_the_shortest_route_and_leave_a_way() {
+        let plan = crate::map::formats::load(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/maps/cluttered50.json"
+        )))
+        .unwrap();
+        let route = crate::baseline::optimal(&CSpace::new(&plan), plan.start(), plan.target()).unwrap().path;
+        let (world, placed) = appearing(&plan, 6, 3);
+        assert_eq!(placed, 6);
+        let new: Vec<Cell> =
+            (0..world.len()).filter(|&i| world.obstacles()[i] && !plan.obstacles()[i]).map(|i| world.cell(i)).collect();
+        assert!(!new.is_empty() && new.len() <= 6 * 9, "{} new cells", new.len());
+        // Every block stands on the route: each new cell is within one cell of a route cell.
+        assert!(new.iter().all(|c| route.iter().any(|r| (r.0 - c.0).abs() <= 1 && (r.1 - c.1).abs() <= 1)));
+        // The world keeps a way, longer than the plan's shortest route, and its ends.
+        let detour = crate::baseline::optimal(&CSpace::new(&world), world.start(), world.target()).unwrap().length;
+        assert!(detour > crate::baseline::optimal(&CSpace::new(&plan), plan.start(), plan.target()).unwrap().length);
+        assert!(!world.is_obstacle(world.start()) && !world.is_obstacle(world.target()));
+        // Deterministic, and nothing placed where the route is too short.
+        assert_eq!(appearing(&plan, 6, 3).0.obstacles(), world.obstacles());
+        let (_, none) = appearing(&walled(), 3, 3);
+        assert!(none <= 3);
+        // Every planner drives through the appearing obstacles, knowing the rest.
+        for name in PLANNERS {
+            let r = drive_one(&world, &plan, name, &params(), 1, 2.0).unwrap();
+            assert!(r.reached && r.replans >= 1, "{name}: {r:?}");
+        }
     }
 
     #[test]
