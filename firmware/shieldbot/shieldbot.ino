@@ -1,19 +1,28 @@
 // acotc Mode II firmware: BOE Shield-Bot (Arduino Uno) with a serial Bluetooth module
 // (HC-05/eb500 style SPP on Serial, or an HM-10 BLE module: FFE0/FFE1) at 9600 baud.
-// Implements the robot side of docs/PROTOCOL.md, version 1; src/robot/sim.rs is the
-// executable specification. Servos: left pin 13, right pin 12 (1500 us stop, 1700/1300 full).
+// Implements the robot side of docs/PROTOCOL.md, version 2 (SIDE), falling back to version 1
+// when a host refuses HELLO,2 with ERR,3; src/robot/sim.rs is the executable specification.
+// Servos: left pin 13, right pin 12 (1500 us stop, 1700/1300 full).
 // Whiskers on pins 7 (left) and 5 (right), active low.
+// Side sensors (SIDE, version 2): a Parallax PING))) on each side, on brackets turned to face
+// sideways: left (heading - 90 deg) on pin 8, right (heading + 90 deg) on pin 4; 3 cm - 3 m,
+// the face about 5 cm from the centre. Sent every SIDE_MS while driving, besides the POSE polls.
 // Tags "KW:<keyword>" mark every protocol keyword (tests/robot_firmware.rs).
 #include <Servo.h>
 
-const int VERSION = 1;
+const int VERSION = 2;                // highest version spoken (SIDE from 2 on)
 const unsigned long POLL_MS = 250, REPLY_TIMEOUT_MS = 200, HEARTBEAT_TIMEOUT_MS = 1500;
+const unsigned long SIDE_MS = 500;
+const int PING_LEFT = 8, PING_RIGHT = 4;
+const long SIDE_OFFSET_CM = 5, PING_MAX_CM = 300;
 const float TOP_SPEED = 23.0, TRACK = 10.75, TICK = 0.02;
 
 Servo left, right;
 uint8_t seq = 0;
 char state = 'I';
 bool welcomed = false, go = false;
+bool sideOn = true;                   // before WELCOME: say HELLO,2; after: send SIDE
+unsigned long lastSide = 0;
 int route = -1, count = 0, nextIx = 0;
 int wpIx[2];
 float wpX[2], wpY[2];
@@ -63,8 +72,21 @@ String field(const String &s, int i) {          // i-th comma-separated field
   return to < 0 ? s.substring(from) : s.substring(from, to);
 }
 
+// PING))) on `pin`: cm from the robot's centre, or -1 when nothing is within its range.
+long pingCm(int pin) {
+  pinMode(pin, OUTPUT); digitalWrite(pin, LOW); delayMicroseconds(2);
+  digitalWrite(pin, HIGH); delayMicroseconds(5); digitalWrite(pin, LOW);
+  pinMode(pin, INPUT);
+  unsigned long us = pulseIn(pin, HIGH, 20000UL);   // 0: no echo within 20 ms
+  long cm = us / 29 / 2;
+  return (us == 0 || cm > PING_MAX_CM) ? -1 : cm + SIDE_OFFSET_CM;
+}
+
 void apply(const String &kw, long a, long b, long c, long d) {
-  if (kw == "WELCOME") welcomed = (a == VERSION);                         // KW:WELCOME
+  if (kw == "WELCOME") {                                                   // KW:WELCOME
+    welcomed = a >= 1 && a <= (sideOn ? VERSION : 1);                      // its own version or older
+    if (welcomed && a < 2) sideOn = false;
+  }
   else if (kw == "OK") {}                                                  // KW:OK
   else if (kw == "ROUTE") { route = a; count = b; nextIx = 0; held = 0; go = false; state = 'I'; }  // KW:ROUTE
   else if (kw == "WP") {                                                   // KW:WP
@@ -73,15 +95,19 @@ void apply(const String &kw, long a, long b, long c, long d) {
   else if (kw == "GO") { if (a == route) { go = true; state = 'F'; } }    // KW:GO
   else if (kw == "STOP") { go = false; held = 0; count = 0; route = -1; state = 'I'; }  // KW:STOP
   else if (kw == "SETPOSE") { x = a; y = b; th = c * PI / 180.0; }        // KW:SETPOSE
-  else if (kw == "ERR") {}                                                 // KW:ERR
+  else if (kw == "ERR") { if (!welcomed && a == 3) sideOn = false; }      // KW:ERR (3: an old host, say HELLO,1)
 }
 
 String nextRequest() {
   String s = String(seq) + ",";
-  if (!welcomed) return s + "HELLO," + VERSION + ",SHIELDBOT";            // KW:HELLO
+  if (!welcomed) return s + "HELLO," + (sideOn ? VERSION : 1) + ",SHIELDBOT";   // KW:HELLO
   if (pendingEvent.length()) { String e = pendingEvent; pendingEvent = ""; return s + e; }
   if (route >= 0 && held < 2 && nextIx < count) return s + "NEXT," + route + "," + nextIx;   // KW:NEXT
   int deg = ((int)lround(th * 180.0 / PI) % 360 + 360) % 360;
+  if (sideOn && go && state == 'F' && millis() - lastSide >= SIDE_MS) {
+    lastSide = millis();
+    return s + "SIDE," + (long)lround(x) + "," + (long)lround(y) + "," + deg + "," + pingCm(PING_LEFT) + "," + pingCm(PING_RIGHT);   // KW:SIDE
+  }
   return s + "POSE," + (long)lround(x) + "," + (long)lround(y) + "," + deg + "," + state;   // KW:POSE
 }
 
