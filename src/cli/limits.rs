@@ -167,6 +167,19 @@ pub fn fault_after(text: &str) -> Result<u16, String> {
     u16::try_from(v).map_err(|_| format!("out of range; accepted: {}", FAULT_AFTER.describe()))
 }
 
+/// Protocol version of the simulated robot (`--sim-protocol`): 1 is an old robot without `SIDE`.
+pub const SIM_PROTOCOL: Limit =
+    Limit::closed(crate::robot::protocol::MIN_VERSION as f64, crate::robot::protocol::VERSION as f64, "");
+
+/// Parses `--sim-protocol` (a `u16`).
+///
+/// # Errors
+/// The accepted range.
+pub fn sim_protocol(text: &str) -> Result<u16, String> {
+    let v = SIM_PROTOCOL.parse_count(text)?;
+    u16::try_from(v).map_err(|_| format!("out of range; accepted: {}", SIM_PROTOCOL.describe()))
+}
+
 /// The accepted seeds, as `--help` shows them.
 pub const SEED_RANGE: &str = "[0, 18446744073709551615]";
 
@@ -235,6 +248,10 @@ mod tests {
         assert!(fault_duration("nan").is_err());
         assert_eq!(TAU0.help("Initial pheromone."), "Initial pheromone. Accepted: (0, 1000000].");
         assert_eq!(fault_after("65535"), Ok(65_535));
+        assert_eq!((sim_protocol("1"), sim_protocol("2")), (Ok(1), Ok(2)));
+        for bad in ["0", "3", "1.5", "-1"] {
+            assert!(sim_protocol(bad).expect_err(bad).contains("[1, 2]"), "{bad}");
+        }
         assert!(fault_after("65536").expect_err("too many").contains("[0, 65535] waypoints"));
         assert_eq!(seed("18446744073709551615"), Ok(u64::MAX));
         assert!(seed("-1").expect_err("negative").contains(SEED_RANGE));

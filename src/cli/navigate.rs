@@ -44,6 +44,9 @@ pub struct SimOptions {
     /// Seconds the radio stays silent on a disconnect (0 = for good).
     #[arg(long, default_value_t = 1.0, value_parser = limits::fault_duration, help = limits::FAULT_DURATION.help("Seconds the radio stays silent on a disconnect (0 = for good)."))]
     pub fault_duration: f64,
+    /// Protocol version the simulated robot announces (1: an old robot that never sends `SIDE`).
+    #[arg(long, default_value_t = crate::robot::protocol::VERSION, value_parser = limits::sim_protocol, help = limits::SIM_PROTOCOL.help("Protocol version the simulated robot announces (1: an old robot that never sends SIDE)."))]
+    pub sim_protocol: u16,
 }
 
 impl SimOptions {
@@ -53,6 +56,7 @@ impl SimOptions {
         cfg.time_scale = self.time_scale.unwrap_or(default_scale);
         cfg.sensor_range_cm = self.sensor_range;
         cfg.noise = self.noise;
+        cfg.protocol = self.sim_protocol;
         cfg.seed = seed;
         cfg.faults = FaultPlan {
             kind: self.fault,
@@ -258,6 +262,7 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
     .map_err(|e| Failure::new(e.kind(), e))?;
     let report = done.nav;
     let sim_status = done.truth.as_ref().map(|t| t.status.clone());
+    let pose_error = done.truth.as_ref().and_then(crate::robot::mission::Truth::pose_error);
     let optimum_cm = done.truth.as_ref().and_then(|t| t.optimum_cm);
     if let Some(p) = &a.plot {
         let first = report.events.iter().find_map(|t| match &t.event {
@@ -271,7 +276,8 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
         (Some(p), Some(rec)) => Some(write_gif(p, rec)?),
         _ => None,
     };
-    let summary = Summary { map: &map, radius_cm, sim: sim_status.as_ref(), optimum_cm, gif: gif_out.as_ref() };
+    let summary =
+        Summary { map: &map, radius_cm, sim: sim_status.as_ref(), pose_error, optimum_cm, gif: gif_out.as_ref() };
     if a.json {
         let mut v = serde_json::to_value(&report).map_err(|e| bad(anyhow!(e)))?;
         if let Some(o) = v.as_object_mut() {
@@ -341,6 +347,7 @@ struct Summary<'a> {
     map: &'a GridMap,
     radius_cm: f64,
     sim: Option<&'a SimStatus>,
+    pose_error: Option<crate::robot::mission::PoseError>,
     optimum_cm: Option<f64>,
     gif: Option<&'a GifOut>,
 }
@@ -360,10 +367,12 @@ impl Summary<'_> {
         if let Some(st) = self.sim {
             o.insert("collisions".into(), json!(st.collisions));
             o.insert("true_distance_cm".into(), json!(st.distance_cm));
-            // How far the robot's estimate is from where it truly stands at the end, and how
-            // far it truly stands from the target's centre.
+            // How far the robot's estimate was from where it truly stood while driving (mean,
+            // largest, at the end), and how far it truly stands from the target's centre.
             let (tx, ty) = crate::map::cell_centre_cm(map.target(), map.cell_size_cm());
-            o.insert("pose_error_cm".into(), json!((st.pose.x - st.odometry.x).hypot(st.pose.y - st.odometry.y)));
+            let last = (st.pose.x - st.odometry.x).hypot(st.pose.y - st.odometry.y);
+            let pe = self.pose_error.unwrap_or(crate::robot::mission::PoseError { mean: last, max: last, last });
+            o.insert("pose_error_cm".into(), json!(pe));
             o.insert("true_target_error_cm".into(), json!((st.pose.x - tx).hypot(st.pose.y - ty)));
         }
         o.insert("optimum_cm".into(), json!(self.optimum_cm));
