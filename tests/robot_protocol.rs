@@ -346,42 +346,63 @@ fn the_host_welcomes_versions_1_and_2_and_refuses_others() {
     }
 }
 
-#[test]
-fn a_new_robot_refused_by_an_old_host_says_hello_as_version_1() {
-    // An old host answers HELLO,2 with ERR,3; the simulated robot then says HELLO,1 and, welcomed
-    // with 1, drives without ever sending SIDE.
-    let (host, robot_end) = mem_pair();
-    let (map, _) = scene();
-    let mut cfg = SimConfig::new(map.clone());
-    cfg.time_scale = 20.0;
-    let (handle, join) = sim::spawn(cfg, Box::new(robot_end));
-    let mut link = Framed::<FromRobot>::new(Box::new(host));
-    let mut hellos = Vec::new();
-    let mut sides = 0;
-    let t0 = std::time::Instant::now();
-    while t0.elapsed() < Duration::from_secs(10) && hellos.len() < 40 {
-        let Some(f) = link.next_frame(Duration::from_millis(50)).expect("the pipe works") else { continue };
-        let reply = match &f.msg {
-            FromRobot::Hello { version, .. } => {
-                hellos.push(*version);
-                if *version == 1 { ToRobot::Welcome { version: 1 } } else { ToRobot::Error { code: 3 } }
-            }
-            FromRobot::Side(_) => {
-                sides += 1;
-                ToRobot::Ok
-            }
-            _ => ToRobot::Ok,
-        };
-        link.send_frame(&Frame { seq: f.seq, msg: reply }).expect("the pipe works");
-        if hellos.last() == Some(&1) && t0.elapsed() > Duration::from_secs(1) {
-            break;
-        }
+/// A version 1 host in front of this one: it refuses `HELLO` with any version but 1 (`ERR,3`)
+/// and passes everything else through; it counts the `SIDE` lines it would not have understood.
+struct OldHost {
+    inner: Framed<FromRobot>,
+    hellos: Vec<u16>,
+    sides: usize,
+}
+
+impl RobotLink for OldHost {
+    fn send(&mut self, frame: &Frame<ToRobot>) -> Result<(), LinkError> {
+        self.inner.send(frame)
     }
+    fn poll(&mut self, timeout: Duration) -> Result<Option<Frame<FromRobot>>, LinkError> {
+        let f = self.inner.poll(timeout)?;
+        match f.as_ref().map(|f| &f.msg) {
+            Some(FromRobot::Hello { version, .. }) => {
+                self.hellos.push(*version);
+                if *version != 1 {
+                    let seq = f.as_ref().map_or(0, |f| f.seq);
+                    self.inner.send(&Frame { seq, msg: ToRobot::Error { code: 3 } })?;
+                    return Ok(None);
+                }
+            }
+            Some(FromRobot::Side(_)) => self.sides += 1,
+            _ => {}
+        }
+        Ok(f)
+    }
+    fn rejected(&self) -> u64 {
+        self.inner.rejected()
+    }
+    fn reconnect(&mut self) -> Result<(), LinkError> {
+        self.inner.reconnect()
+    }
+    fn describe(&self) -> String {
+        "a version 1 host".into()
+    }
+}
+
+#[test]
+fn a_new_robot_refused_by_an_old_host_says_hello_as_version_1_and_arrives_without_side() {
+    let (map, world) = scene();
+    let (host, robot_end) = mem_pair();
+    let mut cfg = SimConfig::new(world);
+    cfg.start = map.start();
+    cfg.time_scale = 50.0;
+    let (handle, join) = sim::spawn(cfg, Box::new(robot_end));
+    let mut link = OldHost { inner: Framed::new(Box::new(host)), hellos: Vec::new(), sides: 0 };
+    let nav = NavConfig { deadline: Duration::from_secs(120), ..NavConfig::default() };
+    let navigator = Navigator::new(&map, &Preset::Exp2.params(), 5, nav).expect("valid parameters");
+    let r = navigator.run(&mut link, &AtomicBool::new(false), &mut |_| {});
     handle.stop.store(true, std::sync::atomic::Ordering::Relaxed);
     let _ = join.join();
-    assert_eq!(hellos.first(), Some(&2), "{hellos:?}");
-    assert_eq!(hellos.last(), Some(&1), "{hellos:?}");
-    assert_eq!(sides, 0);
+    assert_eq!(r.outcome, Outcome::Reached, "{:?}", r.events.last());
+    assert_eq!(link.hellos.first(), Some(&2), "{:?}", link.hellos);
+    assert!(link.hellos.iter().skip_while(|v| **v == 2).all(|v| *v == 1), "{:?}", link.hellos);
+    assert_eq!((link.sides, r.side_readings), (0, 0));
 }
 
 #[test]
