@@ -237,3 +237,21 @@ fn quiet_navigation_prints_only_its_result() {
     assert_eq!(stderr(&quiet), "", "--quiet: nothing on stderr");
     assert_eq!(json(&quiet)["reached"], true);
 }
+
+#[test]
+fn navigation_reports_its_pose_error_against_the_simulators_truth() {
+    let (map, world) = (root("maps/free50.json"), root("maps/cluttered50.json"));
+    let error = |noise: &str| {
+        let o = acotc(&["navigate", &map, "--robot", "sim", "--world", &world, "--noise", noise, "--json", "--quiet"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v = json(&o);
+        assert_eq!(v["reached"], true, "{v}");
+        let e = &v["pose_error_cm"];
+        let f = |k: &str| e[k].as_f64().unwrap_or_else(|| panic!("pose_error_cm.{k}: {e}"));
+        assert!(0.0 <= f("mean") && f("mean") <= f("max") && f("final") <= f("max"), "{e}");
+        f("max")
+    };
+    // Without wheel noise the estimate stays within rounding of the truth; with noise it drifts.
+    assert!(error("0") < 2.0);
+    assert!(error("0.1") > 0.0);
+}

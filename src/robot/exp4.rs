@@ -257,8 +257,12 @@ pub fn run(
         MissionError::Nav(n) => Exp4Error::Nav(n),
         other => Exp4Error::Bad(other.to_string()),
     })?;
-    let truth =
-        done.truth.unwrap_or_else(|| Truth { status: SimStatus::default(), trajectory: Vec::new(), optimum_cm: None });
+    let truth = done.truth.unwrap_or_else(|| Truth {
+        status: SimStatus::default(),
+        trajectory: Vec::new(),
+        pose_errors_cm: Vec::new(),
+        optimum_cm: None,
+    });
     let (report, st) = (done.nav, truth.status);
     Ok(Exp4Report {
         nav: report,

@@ -59,8 +59,36 @@ pub struct Truth {
     pub status: SimStatus,
     /// The body's true positions `[x_cm, y_cm]`, one per pose the robot reported.
     pub trajectory: Vec<[f64; 2]>,
+    /// How far the robot's estimate (its odometry, as the host corrected it) was from its true
+    /// position at each pose it reported once it was driving, cm.
+    pub pose_errors_cm: Vec<f64>,
     /// The shortest route on the true world for this robot, cm (`None`: none exists).
     pub optimum_cm: Option<f64>,
+}
+
+/// The pose error over a mission: the estimate against the simulator's truth.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct PoseError {
+    /// Mean over the poses reported while driving, cm.
+    pub mean: f64,
+    /// The largest, cm.
+    pub max: f64,
+    /// At the last pose reported (at arrival, when the robot arrived), cm.
+    #[serde(rename = "final")]
+    pub last: f64,
+}
+
+impl Truth {
+    /// The pose error's mean, largest and last value (`None` before any pose while driving).
+    pub fn pose_error(&self) -> Option<PoseError> {
+        let last = *self.pose_errors_cm.last()?;
+        let n = self.pose_errors_cm.len() as f64;
+        Some(PoseError {
+            mean: self.pose_errors_cm.iter().sum::<f64>() / n,
+            max: self.pose_errors_cm.iter().copied().fold(0.0, f64::max),
+            last,
+        })
+    }
 }
 
 /// The end of a mission.
@@ -145,10 +173,20 @@ pub fn run(
         RobotSpec::Open(link) => (link, None),
     };
     let mut trajectory = Vec::new();
+    let mut pose_errors_cm = Vec::new();
+    // The robot's pose means something once it drives (before, an idle robot not told its pose
+    // yet reports the origin).
+    let mut driving = false;
     let handle = sim.as_ref().map(|s| s.handle.clone());
     let report = navigator.run(link.as_mut(), cancel, &mut |e| {
         let truth = match (e, &handle) {
-            (NavEvent::Pose { .. }, Some(h)) => h.status.lock().ok().map(|s| [s.pose.x, s.pose.y]),
+            (NavEvent::Pose { state, .. }, Some(h)) => h.status.lock().ok().map(|s| {
+                driving |= *state == crate::robot::protocol::RobotState::Following;
+                if driving {
+                    pose_errors_cm.push((s.pose.x - s.odometry.x).hypot(s.pose.y - s.odometry.y));
+                }
+                [s.pose.x, s.pose.y]
+            }),
             _ => None,
         };
         if let Some(t) = truth {
@@ -160,7 +198,7 @@ pub fn run(
     let truth = sim.map(|s| {
         s.handle.stop.store(true, Ordering::Relaxed);
         let _ = s.join.join();
-        Truth { status: s.handle.snapshot(), trajectory, optimum_cm: s.optimum_cm }
+        Truth { status: s.handle.snapshot(), trajectory, pose_errors_cm, optimum_cm: s.optimum_cm }
     });
     Ok(MissionReport { nav: report, truth })
 }
