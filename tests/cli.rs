@@ -255,3 +255,30 @@ fn navigation_reports_its_pose_error_against_the_simulators_truth() {
     assert!(error("0") < 2.0);
     assert!(error("0.1") > 0.0);
 }
+
+#[test]
+fn the_boe_bot_is_the_default_body_where_it_fits() {
+    let map = root("maps/free50.json");
+    let nav = |extra: &[&str]| {
+        let mut args = vec!["navigate", &map, "--robot", "sim", "--time-scale", "50", "--json"];
+        args.extend_from_slice(extra);
+        let o = acotc(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        (json(&o), stderr(&o))
+    };
+    // 4 cm cells: a 10 cm body has no route from (2,2); the message says so and how to scale.
+    let (v, err) = nav(&[]);
+    assert_eq!(v["robot_body"], "map", "{v}");
+    assert_eq!(v["robot_radius_cm"], 0.0);
+    assert!(err.contains("does not fit") && err.contains("--cell-cm 8"), "{err}");
+    // At the cell size the message names, the Boe-Bot is the body, and it drives without contact.
+    let (v, _) = nav(&["--cell-cm", "8"]);
+    assert_eq!(v["robot_body"], "boe-bot", "{v}");
+    assert_eq!(v["robot_radius_cm"], 10.0);
+    assert_eq!(v["cell_size_cm"], 8.0);
+    assert_eq!(v["reached"], true);
+    assert_eq!(v["collisions"], 0);
+    // A given radius is the body, and a bad cell size is refused.
+    assert_eq!(nav(&["--robot-radius-cm", "0"]).0["robot_body"], "given");
+    assert_eq!(acotc(&["navigate", &map, "--cell-cm", "0"]).status.code(), Some(2));
+}

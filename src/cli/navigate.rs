@@ -92,10 +92,16 @@ pub struct NavigateArgs {
     /// Seconds without a valid line before the link counts as lost.
     #[arg(long, default_value_t = crate::robot::navigator::DEFAULT_LINK_TIMEOUT_S, value_parser = limits::link_timeout, help = limits::LINK_TIMEOUT.help("Seconds without a valid line before the link counts as lost."))]
     link_timeout: f64,
-    /// The robot's outer radius in cm (the Boe-Bot's is about 10); with the map's cell size it
-    /// gives the C-space radius in cells. Default: the map's own robot radius (0 = a point robot).
-    #[arg(long, value_parser = radius_cm, help = format!("The robot's outer radius in cm (the Boe-Bot's is about 10); with the map's cell size it gives the C-space radius in cells. Default: the map's own robot radius (0 = a point robot). Accepted: [0, {}] cm.", sim::MAX_BODY_RADIUS_CM))]
+    /// The robot's outer radius in cm; with the map's cell size it gives the C-space radius in
+    /// cells. Default: the Boe-Bot's (10 cm) where such a body has a route on the map, else the
+    /// map's own robot radius (0 = a point robot), with a message saying so and how to scale the
+    /// cells (`--cell-cm`).
+    #[arg(long, value_parser = radius_cm, help = format!("The robot's outer radius in cm; with the map's cell size it gives the C-space radius in cells. Default: the Boe-Bot's ({BOE_BOT_RADIUS_CM} cm) where such a body has a route on the map, else the map's own robot radius (0 = a point robot), with a message saying so and how to scale the cells (--cell-cm). Accepted: [0, {}] cm.", sim::MAX_BODY_RADIUS_CM))]
     robot_radius_cm: Option<f64>,
+    /// The map's cells in cm instead of the map file's own size (the world of `--robot sim`
+    /// takes the same).
+    #[arg(long, value_parser = limits::cell_cm, help = limits::CELL_CM.help("The map's cells in cm instead of the map file's own size (the world of --robot sim takes the same)."))]
+    cell_cm: Option<f64>,
     /// How far the driven segments keep from the C-space border where they can, in cells (at
     /// least 0.5, what every grid step keeps). Accepted: [0.5, 10] cells.
     #[arg(long, default_value_t = 1.0, value_parser = margin_cells)]
@@ -141,15 +147,70 @@ pub(crate) fn margin_cells(s: &str) -> Result<f64, String> {
     }
 }
 
-/// Puts the robot's footprint on the map: `radius_cm` (default: the one the map's robot radius
-/// stands for) gives the C-space radius ([`crate::robot::navigator::cspace_radius`]). Returns the
-/// radius in cm.
-pub(crate) fn footprint(map: &mut GridMap, radius_cm: Option<f64>) -> Result<f64, Failure> {
+/// The Boe-Bot's outer radius in cm: a conservative figure for its 10.4 cm × 13 cm chassis with
+/// wheels ("Robotics with the Boe-Bot"), navigate's default body.
+pub const BOE_BOT_RADIUS_CM: f64 = 10.0;
+
+/// Whether a robot of `radius_cm` on cells of `cell_cm` finds a route from `map`'s start to its
+/// target (both ends free of its body).
+fn body_fits(map: &GridMap, radius_cm: f64, cell_cm: f64) -> bool {
+    let mut m = map.clone();
+    m.set_cell_size_cm(cell_cm).is_ok()
+        && m.set_robot_radius(crate::robot::navigator::cspace_radius(radius_cm, cell_cm)).is_ok()
+        && crate::baseline::optimal(&crate::map::CSpace::new(&m), m.start(), m.target()).is_some()
+}
+
+/// Why the Boe-Bot is not the default body on `map`, and the smallest cell size (of 1.25, 1.5,
+/// 2, 2.5, 3 and 4 times the map's) at which it would fit.
+fn boe_bot_hint(map: &GridMap) -> String {
     let cell = map.cell_size_cm();
-    let Some(cm) = radius_cm else { return Ok(crate::robot::navigator::radius_cm_of(map.robot_radius(), cell)) };
+    let larger = [1.25, 1.5, 2.0, 2.5, 3.0, 4.0].map(|k| k * cell);
+    let fits = larger.iter().copied().find(|&c| body_fits(map, BOE_BOT_RADIUS_CM, c));
+    let how = fits.map_or_else(
+        || format!("It does not fit at cells up to {:.0} cm either", 4.0 * cell),
+        |c| format!("With --cell-cm {c} (a map {:.1} m wide) it fits", c * map.width() as f64 / 100.0),
+    );
+    format!(
+        "the Boe-Bot (radius {BOE_BOT_RADIUS_CM} cm) does not fit this map at {cell} cm cells: a body that size has no \
+         route from {:?} to {:?}; planning for the map's own robot instead. {how}; --robot-radius-cm R chooses the body",
+        map.start(),
+        map.target()
+    )
+}
+
+/// Puts the robot's footprint on the map: `radius_cm`, by default the Boe-Bot's where it fits
+/// the map ([`BOE_BOT_RADIUS_CM`]) and else the one the map's robot radius stands for, gives the
+/// C-space radius ([`crate::robot::navigator::cspace_radius`]). Returns the radius in cm and, when
+/// the Boe-Bot did not fit, why and how to scale the cells.
+pub(crate) fn footprint(map: &mut GridMap, radius_cm: Option<f64>) -> Result<(f64, Option<String>), Failure> {
+    let cell = map.cell_size_cm();
+    let cm = match radius_cm {
+        Some(cm) => cm,
+        None if body_fits(map, BOE_BOT_RADIUS_CM, cell) => BOE_BOT_RADIUS_CM,
+        None => {
+            let own = crate::robot::navigator::radius_cm_of(map.robot_radius(), cell);
+            return Ok((own, Some(boe_bot_hint(map))));
+        }
+    };
     map.set_robot_radius(crate::robot::navigator::cspace_radius(cm, cell))
         .map_err(|e| bad(anyhow!("--robot-radius-cm {cm}: {e} (cells of {cell} cm)")))?;
-    Ok(cm)
+    Ok((cm, None))
+}
+
+/// The robot `navigate` drives: the simulated one in its world (returned too when a GIF draws it),
+/// with a body of `radius_cm`, or a link.
+fn robot_spec(a: &NavigateArgs, map: &GridMap, radius_cm: f64) -> Result<(RobotSpec, Option<GridMap>), Failure> {
+    if a.robot != "sim" {
+        if a.world.is_some() || a.sim.fault.is_some() {
+            eprintln!("navigate: --world and --fault only apply to --robot sim (or to `acotc sim-robot`)");
+        }
+        return Ok((RobotSpec::Link(link_spec(&a.robot)?), None));
+    }
+    let world = sim_world(a.world.as_deref(), map)?;
+    let gif_world = a.gif.is_some().then(|| world.clone());
+    let mut scfg = a.sim.config(world, map.start(), a.aco.seed, 20.0)?;
+    scfg.body_radius_cm = radius_cm;
+    Ok((RobotSpec::Simulated(Box::new(scfg)), gif_world))
 }
 
 /// `acotc sim-robot`: a simulated Boe-Bot on a pseudo-terminal.
@@ -189,11 +250,17 @@ fn link_spec(spec: &str) -> Result<LinkSpec, Failure> {
 /// A [`Failure`]: 1 when no route is left, 2 on bad input, 3 on a link failure.
 pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let mut map = a.map.load()?;
-    let radius_cm = footprint(&mut map, a.robot_radius_cm)?;
+    if let Some(c) = a.cell_cm {
+        map.set_cell_size_cm(c).map_err(|e| bad(anyhow!("--cell-cm {c}: {e}")))?;
+    }
+    let (radius_cm, body_note) = footprint(&mut map, a.robot_radius_cm)?;
     if let Some(p) = &a.gif {
         check_out_dir("--gif", p)?;
     }
     if !a.quiet {
+        if let Some(note) = &body_note {
+            eprintln!("navigate: {note}");
+        }
         eprintln!("navigate: {}", crate::robot::navigator::footprint(radius_cm, &map));
     }
     let params = a.aco.params_with(a.aco.algo, crate::aco::Params::recommended_for_robot);
@@ -209,21 +276,7 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
         margin_cells: a.margin,
         ..NavConfig::default()
     };
-    let mut gif_world = None;
-    let robot = if a.robot == "sim" {
-        let world = sim_world(a.world.as_deref(), &map)?;
-        if a.gif.is_some() {
-            gif_world = Some(world.clone());
-        }
-        let mut scfg = a.sim.config(world, map.start(), a.aco.seed, 20.0)?;
-        scfg.body_radius_cm = radius_cm;
-        RobotSpec::Simulated(Box::new(scfg))
-    } else {
-        if a.world.is_some() || a.sim.fault.is_some() {
-            eprintln!("navigate: --world and --fault only apply to --robot sim (or to `acotc sim-robot`)");
-        }
-        RobotSpec::Link(link_spec(&a.robot)?)
-    };
+    let (robot, gif_world) = robot_spec(&a, &map, radius_cm)?;
     // Ctrl-C: the navigator answers the robot's next request with STOP, waits for it to confirm,
     // and the command exits 130; a second Ctrl-C exits at once.
     let cancel = super::interrupt::on_ctrl_c("navigate: Ctrl-C: telling the robot to stop");
@@ -276,8 +329,21 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
         (Some(p), Some(rec)) => Some(write_gif(p, rec)?),
         _ => None,
     };
-    let summary =
-        Summary { map: &map, radius_cm, sim: sim_status.as_ref(), pose_error, optimum_cm, gif: gif_out.as_ref() };
+    let body = match (a.robot_radius_cm, &body_note) {
+        (Some(_), _) => "given",
+        (None, None) => "boe-bot",
+        (None, Some(_)) => "map",
+    };
+    let summary = Summary {
+        map: &map,
+        radius_cm,
+        body,
+        body_note: body_note.as_deref(),
+        sim: sim_status.as_ref(),
+        pose_error,
+        optimum_cm,
+        gif: gif_out.as_ref(),
+    };
     if a.json {
         let mut v = serde_json::to_value(&report).map_err(|e| bad(anyhow!(e)))?;
         if let Some(o) = v.as_object_mut() {
@@ -346,6 +412,10 @@ fn write_gif(path: &Path, rec: &NavRecorder) -> Result<GifOut, Failure> {
 struct Summary<'a> {
     map: &'a GridMap,
     radius_cm: f64,
+    /// Where the body came from: "given" (--robot-radius-cm), "boe-bot", "map" (the Boe-Bot did
+    /// not fit, `body_note` says why).
+    body: &'static str,
+    body_note: Option<&'a str>,
     sim: Option<&'a SimStatus>,
     pose_error: Option<crate::robot::mission::PoseError>,
     optimum_cm: Option<f64>,
@@ -359,6 +429,8 @@ impl Summary<'_> {
         o.insert("map".into(), json!(map.name()));
         o.insert("cell_size_cm".into(), json!(map.cell_size_cm()));
         o.insert("robot_radius_cm".into(), json!(self.radius_cm));
+        o.insert("robot_body".into(), json!(self.body));
+        o.insert("robot_body_note".into(), json!(self.body_note));
         o.insert("cspace_radius_cells".into(), json!(map.robot_radius()));
         o.insert("moves".into(), json!(map.moves()));
         o.insert("start".into(), json!(map.start()));
