@@ -433,3 +433,54 @@ proptest! {
         prop_assert!(invariants(&f));
     }
 }
+
+/// A navigation of the simulated Boe-Bot on `name` (planned on the world it drives), the host
+/// localising it with the filter; the navigator's report and the simulator's truth.
+fn navigate_with_the_filter(name: &str, noise: f64, seed: u64, protocol: u16) -> acotc::robot::mission::MissionReport {
+    use acotc::robot::mission::{Mission, RobotSpec, run};
+    use acotc::robot::navigator::NavConfig;
+    let map = load(name);
+    let mut sim = SimConfig::new(map.clone());
+    // 10× real time: fast enough for a test, slow enough that an unoptimised host keeps up
+    // with the readings.
+    sim.time_scale = 10.0;
+    sim.noise = noise;
+    sim.seed = seed;
+    sim.protocol = protocol;
+    let mcl = MclConfig { seed, ..MclConfig::for_robot(noise, sim.sensor_range_cm, 0.0) };
+    let mission = Mission {
+        params: acotc::aco::Params::recommended_for_robot(acotc::aco::Algorithm::default()),
+        map,
+        seed,
+        nav: NavConfig { mcl: Some(mcl), ..NavConfig::default() },
+        robot: RobotSpec::Simulated(Box::new(sim)),
+    };
+    run(mission, &std::sync::atomic::AtomicBool::new(false), &mut |_| {}).expect("the mission starts")
+}
+
+#[test]
+fn a_navigation_localised_by_the_filter_arrives_where_it_believes_it_is() {
+    for seed in [1, 2] {
+        let r = navigate_with_the_filter("cluttered50.json", 0.10, seed, acotc::robot::protocol::VERSION);
+        assert_eq!(r.nav.outcome, acotc::robot::events::Outcome::Reached, "seed {seed}: {:?}", r.nav.outcome);
+        let truth = r.truth.expect("the simulator's truth");
+        assert_eq!(truth.status.collisions, 0, "seed {seed}");
+        let e = truth.pose_error().expect("poses while driving");
+        assert!(e.last <= 4.0, "seed {seed}: the estimate ends {:.1} cm from the truth", e.last);
+        let l = &r.nav.localization;
+        assert_eq!(l.particles, acotc::robot::mcl::DEFAULT_PARTICLES);
+        assert!(l.corrections > 10, "seed {seed}: the side readings and the stops weigh the particles: {l:?}");
+        assert!(l.final_spread_cm < 5.0, "seed {seed}: {l:?}");
+        assert!(!l.clouds.is_empty() && l.clouds.iter().all(|c| !c.points.is_empty() && c.points.len() <= 300));
+    }
+}
+
+#[test]
+fn an_old_robot_without_side_readings_is_localised_from_its_stops() {
+    let r = navigate_with_the_filter("cluttered50.json", 0.05, 3, 1);
+    assert_eq!(r.nav.outcome, acotc::robot::events::Outcome::Reached, "{:?}", r.nav.outcome);
+    assert_eq!(r.nav.side_readings, 0, "a version 1 robot sends no SIDE");
+    assert_eq!(r.nav.localization.fixes_driving, 0, "no SETPOSE while driving without side readings");
+    let truth = r.truth.expect("the simulator's truth");
+    assert_eq!(truth.status.collisions, 0);
+}

@@ -138,6 +138,8 @@ pub const FAULT_DURATION: Limit = Limit::closed(0.0, sim::MAX_FAULT_DURATION_S, 
 pub const THRESHOLD: Limit = Limit::closed(0.0, 1.0, "");
 /// Cell or pixel size in cm.
 pub const CELL_CM: Limit = Limit::closed(MIN_CELL_CM, MAX_CELL_CM, "cm");
+/// Particles of the pose filter (`navigate --particles`).
+pub const PARTICLES: Limit = Limit::closed(10.0, 100_000.0, "particles");
 /// `scen --query-ms`.
 pub const QUERY_MS: Limit = Limit::above(0.0, 1e9, "ms");
 
@@ -223,7 +225,7 @@ parsers!(
     escape_after: ESCAPE_AFTER as usize, runs: RUNS as usize, restart_after: RESTART_AFTER as usize,
     local_search: LOCAL_SEARCH as usize, escape_scale: ESCAPE_SCALE as usize, max_labels: MAX_LABELS as usize,
     reference_labels: REFERENCE_LABELS as usize, smooth_window: SMOOTH_WINDOW as usize, colony_runs: COLONY_RUNS as usize,
-    queries: QUERIES as usize
+    queries: QUERIES as usize, particles: PARTICLES as usize
 );
 
 #[cfg(test)]

@@ -106,6 +106,15 @@ pub struct NavigateArgs {
     /// least 0.5, what every grid step keeps). Accepted: [0.5, 10] cells.
     #[arg(long, default_value_t = 1.0, value_parser = margin_cells)]
     margin: f64,
+    /// How the host localises the robot: `mcl` (a particle filter predicted from every pose
+    /// report and weighed by the side readings and each stop's readings; the robot is given its
+    /// estimate with SETPOSE while it drives and at stops) or `scan` (a scan match of each stop's
+    /// readings, nothing between stops; the default until the filter is measured to do better).
+    #[arg(long, value_enum, default_value_t = Localize::Scan)]
+    localize: Localize,
+    /// Particles of `--localize mcl`.
+    #[arg(long, default_value_t = crate::robot::mcl::DEFAULT_PARTICLES, value_parser = limits::particles, help = limits::PARTICLES.help("Particles of --localize mcl."))]
+    particles: usize,
     /// Write a PNG of the navigation: the map, the first route, the reported obstacles, the last
     /// route and the driven trajectory.
     #[arg(long, value_name = "OUT.png")]
@@ -236,6 +245,30 @@ pub struct SimRobotArgs {
     sim: SimOptions,
 }
 
+/// How `navigate` localises the robot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Localize {
+    /// Monte Carlo localisation (a particle filter).
+    Mcl,
+    /// A scan match of each stop's readings against the map.
+    Scan,
+}
+
+/// The particle filter of `--localize mcl` for a robot with IR range `sensor_range_cm` and a
+/// body of `radius_cm`: its motion model's noise is the simulated robot's `--noise` (a real
+/// robot's odometry is taken to drift like [`NavConfig::drift`]), at least 0.01 (whole-cm and
+/// whole-degree pose reports are never exact).
+fn mcl_config(a: &NavigateArgs, radius_cm: f64) -> Option<crate::robot::mcl::MclConfig> {
+    if a.localize != Localize::Mcl {
+        return None;
+    }
+    let noise = if a.robot == "sim" { a.sim.noise } else { NavConfig::default().drift };
+    let mut c = crate::robot::mcl::MclConfig::for_robot(noise.max(0.01), a.sim.sensor_range, radius_cm);
+    c.particles = a.particles;
+    c.seed = a.aco.seed;
+    Some(c)
+}
+
 /// The robot of `--robot serial:…|ble:…`.
 fn link_spec(spec: &str) -> Result<LinkSpec, Failure> {
     if !spec.starts_with("serial:") && !spec.starts_with("ble:") {
@@ -274,6 +307,7 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
         link_timeout: seconds("--link-timeout", a.link_timeout)?,
         deadline: seconds("--timeout", a.timeout)?,
         margin_cells: a.margin,
+        mcl: mcl_config(&a, radius_cm),
         ..NavConfig::default()
     };
     let (robot, gif_world) = robot_spec(&a, &map, radius_cm)?;
@@ -349,6 +383,7 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
         if let Some(o) = v.as_object_mut() {
             o.insert("robot".into(), json!(a.robot));
             o.insert("seed".into(), json!(a.aco.seed));
+            o.insert("localize".into(), json!(if a.localize == Localize::Mcl { "mcl" } else { "scan" }));
             summary.json(o);
         }
         writeln!(out, "{v}").map_err(io)?;

@@ -46,6 +46,9 @@ pub enum NavEvent {
     /// The side sensors' ranges while driving (`SIDE`, protocol version 2), as frequent as the
     /// pose reports and, like them, kept out of [`super::navigator::NavReport::events`].
     Side(SideReadings),
+    /// The particle filter's cloud after a stop's readings were weighed (kept out of
+    /// [`super::navigator::NavReport::events`]; the report's `localization` holds them).
+    Particles(super::navigator::Cloud),
     /// A waypoint reached.
     Reached {
         /// Its index.
@@ -153,7 +156,7 @@ impl NavEvent {
             NavEvent::Connected { link, robot, version } => {
                 format!("connected to {robot} over {link} (protocol v{version})")
             }
-            NavEvent::Pose { .. } | NavEvent::Side(_) => return None,
+            NavEvent::Pose { .. } | NavEvent::Side(_) | NavEvent::Particles(_) => return None,
             NavEvent::Reached { index } => format!("waypoint {index} reached"),
             NavEvent::Obstacle { cell, new } => {
                 format!("obstacle reported at ({}, {}){}", cell.0, cell.1, if *new { "" } else { " (already known)" })

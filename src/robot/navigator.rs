@@ -27,6 +27,11 @@ use crate::experiment::SeededRng;
 use crate::map::{Cell, GridMap};
 
 mod drift;
+mod tracking;
+
+pub use tracking::{
+    CLOUD_EVERY, CLOUD_POINTS, Cloud, FIX_CM, FIX_DEG, GATE_CM, GATE_MAX_CM, Localization, SURE_SPREAD_CM,
+};
 
 /// Errors of the navigator set-up.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -34,6 +39,9 @@ pub enum NavError {
     /// The planner could not be built (bad parameters).
     #[error("planner: {0}")]
     Plan(#[from] PlanError),
+    /// The particle filter could not be built (bad settings, a map it cannot work on).
+    #[error("localisation: {0}")]
+    Mcl(#[from] crate::robot::mcl::MclError),
 }
 
 /// Seconds without a valid line before the link counts as lost: the one default of the CLI
@@ -62,6 +70,11 @@ pub struct NavConfig {
     /// How far the drivable path's segments keep from the C-space border where they can, cells
     /// (at least [`crate::map::drive::GRID_MARGIN`], what every grid step keeps).
     pub margin_cells: f64,
+    /// Localise with this particle filter (Monte Carlo localisation: predicted from every pose
+    /// report, weighed by the side readings and each stop's readings, the robot given its
+    /// estimate with `SETPOSE`); `None`: correct the pose only at stops, by a scan match of the
+    /// stop's readings against the map.
+    pub mcl: Option<crate::robot::mcl::MclConfig>,
 }
 
 impl Default for NavConfig {
@@ -74,6 +87,7 @@ impl Default for NavConfig {
             deadline: Duration::from_secs_f64(DEFAULT_DEADLINE_S),
             drift: 0.05,
             margin_cells: 1.0,
+            mcl: None,
         }
     }
 }
@@ -108,8 +122,10 @@ pub struct NavReport {
     pub side_readings: u64,
     /// Route re-sends after a robot reset.
     pub recoveries: usize,
-    /// Pose corrections from the robot's readings against the map.
+    /// Pose corrections at stops from the robot's readings against the map.
     pub pose_corrections: usize,
+    /// How sure the particle filter was (all zero without one).
+    pub localization: Localization,
     /// Reported obstacles forgotten again because no route existed with them.
     pub forgotten: usize,
     /// Free cells given up as too tight for the robot: route cells next to known obstacles it
@@ -179,6 +195,8 @@ pub struct Navigator {
     protocol: u16,
     /// The latest side readings (`SIDE`), for a localiser; the navigation does not act on them.
     side: Option<SideReadings>,
+    /// The particle filter, when the navigator localises with one.
+    tracker: Option<tracking::Tracker>,
     stale_reports: usize,
     /// Times in a row the robot was found waiting in front of an obstacle without reporting one
     /// (a lost `OBST` line, or a firmware that stops short): after [`WAIT_RESUME_LIMIT`] resumes
@@ -210,6 +228,8 @@ impl Navigator {
     /// [`NavError::Plan`] for bad parameters.
     pub fn new(map: &GridMap, params: &Params, seed: u64, cfg: NavConfig) -> Result<Self, NavError> {
         let colony = Colony::new(map, params)?;
+        let tracker = cfg.mcl.map(|c| tracking::Tracker::new(map, c)).transpose()?;
+        let localization = Localization { particles: cfg.mcl.map_or(0, |c| c.particles), ..Localization::default() };
         Ok(Self {
             colony,
             rng: crate::experiment::rng(seed),
@@ -228,6 +248,7 @@ impl Navigator {
             welcomed: false,
             protocol: MIN_VERSION,
             side: None,
+            tracker,
             stale_reports: 0,
             waiting_resumes: 0,
             route_cells: Vec::new(),
@@ -254,6 +275,7 @@ impl Navigator {
                 side_readings: 0,
                 recoveries: 0,
                 pose_corrections: 0,
+                localization,
                 forgotten: 0,
                 tight_cells: Vec::new(),
                 elapsed_s: 0.0,
@@ -293,7 +315,7 @@ impl Navigator {
 
     fn emit(&mut self, on_event: &mut dyn FnMut(&NavEvent), e: NavEvent) {
         on_event(&e);
-        if !matches!(e, NavEvent::Pose { .. } | NavEvent::Side(_)) {
+        if !matches!(e, NavEvent::Pose { .. } | NavEvent::Side(_) | NavEvent::Particles(_)) {
             self.report.events.push(TimedEvent { t_s: self.t0.elapsed().as_secs_f64(), event: e });
         }
     }
@@ -416,6 +438,9 @@ impl Navigator {
                     let (reply, done) = self.respond(&frame.msg, cancel, on_event);
                     if let ToRobot::Waypoint { .. } = reply {
                         self.report.waypoints_sent += 1;
+                    }
+                    if let ToRobot::SetPose { x_cm, y_cm, heading_deg } = reply {
+                        self.track_set_pose(x_cm, y_cm, heading_deg);
                     }
                     let reply = Frame { seq: frame.seq, msg: reply };
                     let _ = link.send(&reply);
@@ -684,7 +709,10 @@ impl Navigator {
         self.side = Some(side);
         self.report.side_readings += 1;
         self.emit(on_event, NavEvent::Side(side));
-        (self.next_pending(), None)
+        match self.track_side(&side, on_event) {
+            Some(set) => (set, None),
+            None => (self.next_pending(), None),
+        }
     }
 
     /// `POSE`: recorded (unless a pose of ours is still on its way); a robot that should follow
@@ -698,6 +726,10 @@ impl Navigator {
         state: RobotState,
         on_event: &mut dyn FnMut(&NavEvent),
     ) -> Reply {
+        if self.welcomed {
+            // The increment counts in whichever frame the robot reports in.
+            self.track_odometry(x, y, f64::from(heading_deg));
+        }
         if self.welcomed && !self.pending.iter().any(|m| matches!(m, ToRobot::SetPose { .. })) {
             self.heading = f64::from(heading_deg);
             self.record_pose(x, y);
@@ -756,6 +788,7 @@ impl crate::error::Kind for NavError {
     fn kind(&self) -> crate::error::ErrorKind {
         match self {
             NavError::Plan(e) => e.kind(),
+            NavError::Mcl(e) => e.kind(),
         }
     }
 }

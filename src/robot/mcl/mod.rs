@@ -1,7 +1,8 @@
 //! Monte Carlo localisation: a particle filter over the robot's pose in the map frame (Thrun,
 //! Burgard & Fox, *Probabilistic Robotics*, ch. 4.3, 5.4, 6.4 and 8.3).
 //!
-//! Standalone: the navigator does not call it yet. Its inputs are what the robot reports over
+//! The navigator runs it when asked (`navigate --localize mcl`,
+//! [`super::navigator::NavConfig::mcl`]). Its inputs are what the robot reports over
 //! [`super::protocol`]:
 //!
 //! - **Odometry**: two successive odometry poses (`POSE,x,y,heading`, cm and degrees, or the
@@ -35,8 +36,8 @@ use rand::RngExt;
 
 pub use self::config::{MclConfig, Recovery, SensorModel};
 use self::field::{FIELD_STEP_CM, Field, Occupancy, log_likelihood};
-pub use self::motion::{MotionNoise, OdometryStep, sample_motion_model_odometry};
-use self::motion::{gauss, sample_with, wrap};
+pub use self::motion::{MotionNoise, OdometryStep, sample_motion_model_odometry, wrap};
+use self::motion::{gauss, sample_with};
 use super::sim::Pose;
 use crate::experiment::SeededRng;
 use crate::map::{Cell, GridMap};
@@ -334,8 +335,10 @@ impl Mcl {
 
     /// Moves every particle by the odometry increment from odometry pose `from` to `to` (the
     /// robot's own frame: only the increment matters), sampling the motion model. A particle
-    /// whose sample lands on a blocked cell samples again (up to four times), then stays where
-    /// it was; a robot that did not move leaves the particles alone.
+    /// whose sample lands on a blocked cell samples again (up to four times); one that still finds
+    /// no free pose is a hypothesis the motion ruled out and becomes a copy of a particle that
+    /// moved, drawn by weight (left behind, it would trail the robot and drag the estimate back).
+    /// A robot that did not move leaves the particles alone.
     ///
     /// # Errors
     /// [`MclError::NotFinite`] when a pose holds a non-finite number.
@@ -351,18 +354,51 @@ impl Mcl {
             return Ok(());
         }
         let stds = step.stds(&self.config.motion);
-        for p in &mut self.particles {
+        let mut stuck = Vec::new();
+        for (i, p) in self.particles.iter_mut().enumerate() {
             let old = p.pose;
             let free_before = !self.occ.blocked_at(old.x, old.y);
-            for _ in 0..TRIES {
+            let moved = (0..TRIES).any(|_| {
                 let q = sample_with(old, step, stds, &mut self.rng);
-                if !free_before || !self.occ.blocked_at(q.x, q.y) {
+                let ok = !free_before || !self.occ.blocked_at(q.x, q.y);
+                if ok {
                     p.pose = q;
-                    break;
                 }
+                ok
+            });
+            if !moved {
+                stuck.push(i);
             }
         }
+        self.replace_stuck(&stuck);
         Ok(())
+    }
+
+    /// Replaces the particles at `stuck` by copies of the others, drawn in proportion to their
+    /// weights (each copy takes the drawn particle's weight); with no other particle, nothing.
+    fn replace_stuck(&mut self, stuck: &[usize]) {
+        if stuck.is_empty() || stuck.len() == self.particles.len() {
+            return;
+        }
+        let mut is_stuck = vec![false; self.particles.len()];
+        for &i in stuck {
+            is_stuck[i] = true;
+        }
+        let mut cum = Vec::with_capacity(self.particles.len());
+        let mut total = 0.0;
+        for (p, &s) in self.particles.iter().zip(&is_stuck) {
+            total += if s { 0.0 } else { p.weight };
+            cum.push(total);
+        }
+        for &i in stuck {
+            let r = self.rng.random::<f64>() * total;
+            let j = cum.partition_point(|&c| c <= r).min(cum.len() - 1);
+            // A zero-weight tail cannot be drawn; fall back to the last free particle.
+            let j = if is_stuck[j] { is_stuck.iter().rposition(|&s| !s).unwrap_or(j) } else { j };
+            self.particles[i] = self.particles[j];
+        }
+        let sum = self.particles.iter().map(|p| p.weight).sum();
+        self.normalise(sum);
     }
 
     /// Weighs the particles by a batch of readings (the likelihood field) and resamples when the

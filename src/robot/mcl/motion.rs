@@ -58,7 +58,7 @@ impl MotionNoise {
 }
 
 /// An angle wrapped to (−π, π].
-pub(super) fn wrap(a: f64) -> f64 {
+pub fn wrap(a: f64) -> f64 {
     let a = (a + PI).rem_euclid(2.0 * PI) - PI;
     if a <= -PI { a + 2.0 * PI } else { a }
 }

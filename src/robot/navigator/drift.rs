@@ -175,12 +175,17 @@ impl Navigator {
         // Against the map as it was before any report (its obstacles and its edge): the
         // obstacles the robot reported were filed from drifting pose estimates themselves, so
         // readings that fit them say nothing about the pose.
-        let k = crate::robot::localize::match_scan(&self.base, &readings, at, bound).or_else(|| {
-            // Too few readings to match, but they would take the target away: the map's edge
-            // seen from an estimate that is off along its normal.
-            let (target, r) = (self.base.target(), self.base.robot_radius());
-            crate::robot::localize::edge_snap(&self.base, &readings, at, bound, target, r)
-        });
+        let k = if self.tracking() {
+            // The particle filter's estimate, weighed by these readings too.
+            self.track_stop(at, &readings, on_event)
+        } else {
+            crate::robot::localize::match_scan(&self.base, &readings, at, bound).or_else(|| {
+                // Too few readings to match, but they would take the target away: the map's edge
+                // seen from an estimate that is off along its normal.
+                let (target, r) = (self.base.target(), self.base.robot_radius());
+                crate::robot::localize::edge_snap(&self.base, &readings, at, bound, target, r)
+            })
+        };
         if let Some(k) = &k {
             let to = k.apply(at);
             let heading = (self.heading + k.dtheta.to_degrees()).rem_euclid(360.0);
@@ -230,6 +235,9 @@ impl Navigator {
             }
             let new = map.contains(cell) && !map.is_obstacle(cell) && !self.new_obstacles.contains(&cell);
             if new {
+                if cell != self.cell_of(eye[0], eye[1]) {
+                    self.track_obstacle(cell);
+                }
                 self.new_obstacles.push(cell);
                 self.report.obstacles_reported += 1;
             }

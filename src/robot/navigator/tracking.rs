@@ -1,0 +1,242 @@
+//! Mode II with Monte Carlo localisation ([`crate::robot::mcl`]): the navigator keeps a particle
+//! filter over the robot's pose in the map frame beside the robot's own odometry.
+//!
+//! - Every pose report (`POSE`, and the odometry pose in `SIDE`) moves the particles by the
+//!   odometry increment since the previous one (the increment is the same in any odometry frame,
+//!   so a report is used whichever `SETPOSE` the robot last applied; the first report after a
+//!   `SETPOSE` counts from the pose it set).
+//! - Every `SIDE` message's ranges (left at −90°, right at +90° of the heading), and once each
+//!   stop's batch of `OBST` readings, weigh the particles against the map (its obstacles and its
+//!   edge, and the obstacles the robot reported while the filter was sure of the pose).
+//! - When the filter is sure of the pose ([`SURE_SPREAD_CM`]) and the robot's odometry is off
+//!   its estimate by more than [`FIX_CM`] or [`FIX_DEG`], the robot is given the estimate with
+//!   `SETPOSE`: while it drives (as the reply to its `SIDE`), and at a stop (before the new
+//!   route), where the stop's readings move with it onto the map. The navigator plans and
+//!   replans from that estimate, and reports how sure it was ([`Localization`]).
+
+use serde::Serialize;
+
+use super::{NavEvent, Navigator};
+use crate::map::Cell;
+use crate::robot::localize::Correction;
+use crate::robot::mcl::{Estimate, Mcl, MclConfig, MclError, Reading, wrap};
+use crate::robot::protocol::{SideReadings, ToRobot};
+use crate::robot::sim::Pose;
+
+/// The filter counts as sure of the position while the particles' radial spread is below this, cm.
+pub const SURE_SPREAD_CM: f64 = 3.0;
+/// The robot's odometry is given the estimate when it is off by more than this, cm …
+pub const FIX_CM: f64 = 1.0;
+/// … or by more than this, degrees.
+pub const FIX_DEG: f64 = 1.5;
+/// A reading counts as one of the map's obstacles when its end, seen from the estimate, is within
+/// this plus the estimate's spread of a boundary, cm …
+pub const GATE_CM: f64 = 3.0;
+/// … and never farther than this (the likelihood field stops at 5 cm).
+pub const GATE_MAX_CM: f64 = 4.5;
+/// While the robot drives, a cloud is kept every this many weighings (besides one at each stop).
+pub const CLOUD_EVERY: usize = 20;
+/// Particles kept per stop for the report's clouds (a plot needs no more).
+pub const CLOUD_POINTS: usize = 300;
+
+/// The filter's state in a navigation.
+pub(super) struct Tracker {
+    mcl: Mcl,
+    /// The latest odometry pose the filter moved the particles to (the robot's frame).
+    odo: Option<Pose>,
+}
+
+impl Tracker {
+    pub(super) fn new(map: &crate::map::GridMap, config: MclConfig) -> Result<Self, MclError> {
+        let (x, y) = crate::map::cell_centre_cm(map.start(), map.cell_size_cm());
+        let start = Pose { x: x.round(), y: y.round(), theta: 0.0 };
+        Ok(Self { mcl: Mcl::new(map, config, start)?, odo: None })
+    }
+}
+
+/// How sure the filter was over a navigation (`navigate --json`: `localization`).
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct Localization {
+    /// The filter's particles.
+    pub particles: usize,
+    /// Batches of readings weighed (`SIDE` messages and stops).
+    pub corrections: usize,
+    /// `SETPOSE`s sent from the estimate while the robot drove.
+    pub fixes_driving: usize,
+    /// Mean radial spread of the particles after each weighing, cm.
+    pub mean_spread_cm: f64,
+    /// Readings left out because they met something the filter's map does not hold.
+    pub unmapped_readings: usize,
+    /// The spread at the end, cm.
+    pub final_spread_cm: f64,
+    /// Weighings after which the filter was not sure of the position (spread ≥ [`SURE_SPREAD_CM`]).
+    pub unsure: usize,
+    /// The particles at each stop after its readings were weighed, and every [`CLOUD_EVERY`]
+    /// weighings while driving (at most [`CLOUD_POINTS`] each); for plots, not in the JSON.
+    #[serde(skip)]
+    pub clouds: Vec<Cloud>,
+}
+
+/// The particle cloud at one stop.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Cloud {
+    /// The estimate, `[x_cm, y_cm, heading_deg]`.
+    pub estimate: [f64; 3],
+    /// Its radial spread, cm.
+    pub spread_cm: f64,
+    /// Particles `[x_cm, y_cm]`.
+    pub points: Vec<[f32; 2]>,
+}
+
+fn pose_of(x: f64, y: f64, heading_deg: f64) -> Pose {
+    Pose { x, y, theta: heading_deg.to_radians() }
+}
+
+fn degrees(rad: f64) -> f64 {
+    rad.to_degrees().rem_euclid(360.0)
+}
+
+impl Navigator {
+    /// Whether the navigator localises with the particle filter.
+    pub(super) fn tracking(&self) -> bool {
+        self.tracker.is_some()
+    }
+
+    /// A pose report in the robot's odometry frame: the particles follow the increment.
+    pub(super) fn track_odometry(&mut self, x: f64, y: f64, heading_deg: f64) {
+        let Some(t) = &mut self.tracker else { return };
+        let now = pose_of(x, y, heading_deg);
+        if let Some(from) = t.odo {
+            // Poses are finite whole numbers from the parser: predict cannot fail on them.
+            let _ = t.mcl.predict(from, now);
+        }
+        t.odo = Some(now);
+    }
+
+    /// The robot is sent `SETPOSE` (x, y, heading): its odometry counts from there.
+    pub(super) fn track_set_pose(&mut self, x: i32, y: i32, heading_deg: i32) {
+        if let Some(t) = &mut self.tracker {
+            t.odo = Some(pose_of(f64::from(x), f64::from(y), f64::from(heading_deg)));
+        }
+    }
+
+    /// Weighs the readings that fit the filter's map seen from the current estimate (within
+    /// [`GATE_CM`] plus the spread of a boundary); the rest met obstacles the map does not hold
+    /// (yet) and would pull the particles towards whatever known wall they happen to resemble.
+    fn weigh(&mut self, readings: &[Reading]) -> Option<Estimate> {
+        let t = self.tracker.as_mut()?;
+        let before = t.mcl.estimate();
+        let gate = (GATE_CM + before.spread_cm()).min(GATE_MAX_CM);
+        let p = before.pose;
+        let known: Vec<Reading> = readings
+            .iter()
+            .filter(|r| {
+                let a = p.theta + r.bearing_rad;
+                t.mcl.field_distance_cm(p.x + r.range_cm * a.cos(), p.y + r.range_cm * a.sin()) <= gate
+            })
+            .copied()
+            .collect();
+        self.report.localization.unmapped_readings += readings.len() - known.len();
+        let c = t.mcl.correct(&known).ok()?;
+        if c.used == 0 {
+            return None;
+        }
+        let e = t.mcl.estimate();
+        let l = &mut self.report.localization;
+        l.corrections += 1;
+        l.mean_spread_cm += (e.spread_cm() - l.mean_spread_cm) / l.corrections as f64;
+        l.final_spread_cm = e.spread_cm();
+        if e.spread_cm() >= SURE_SPREAD_CM {
+            l.unsure += 1;
+        }
+        Some(e)
+    }
+
+    /// The estimate, when the filter is sure of it and the odometry `odo` is off it by more than
+    /// [`FIX_CM`] or [`FIX_DEG`].
+    fn fix_for(e: &Estimate, odo: Pose) -> Option<Pose> {
+        if e.spread_cm() >= SURE_SPREAD_CM {
+            return None;
+        }
+        let off = (e.pose.x - odo.x).hypot(e.pose.y - odo.y);
+        let turn = wrap(e.pose.theta - odo.theta).abs().to_degrees();
+        (off > FIX_CM || turn > FIX_DEG).then_some(e.pose)
+    }
+
+    /// `SIDE`: predict to its odometry pose and weigh its ranges; `Some(SETPOSE)` to send as the
+    /// reply when the robot's odometry should take the estimate.
+    pub(super) fn track_side(&mut self, side: &SideReadings, on_event: &mut dyn FnMut(&NavEvent)) -> Option<ToRobot> {
+        if !self.tracking() || self.pending.iter().any(|m| matches!(m, ToRobot::SetPose { .. })) {
+            return None;
+        }
+        let (x, y, h) = (f64::from(side.x_cm), f64::from(side.y_cm), f64::from(side.heading_deg));
+        self.track_odometry(x, y, h);
+        let ranges = [(side.left_cm, -std::f64::consts::FRAC_PI_2), (side.right_cm, std::f64::consts::FRAC_PI_2)];
+        let readings: Vec<Reading> =
+            ranges.iter().filter_map(|&(r, b)| r.map(|r| Reading { range_cm: f64::from(r), bearing_rad: b })).collect();
+        if readings.is_empty() {
+            return None;
+        }
+        let e = self.weigh(&readings)?;
+        if self.report.localization.corrections.is_multiple_of(CLOUD_EVERY) {
+            self.keep_cloud(&e, on_event);
+        }
+        let to = Self::fix_for(&e, pose_of(x, y, h))?;
+        let set = ToRobot::SetPose {
+            x_cm: to.x.round() as i32,
+            y_cm: to.y.round() as i32,
+            heading_deg: degrees(to.theta).round() as i32,
+        };
+        // The estimate jumps: no distance is driven by it.
+        self.pose = Some([to.x.round(), to.y.round()]);
+        self.heading = degrees(to.theta).round();
+        self.report.localization.fixes_driving += 1;
+        Some(set)
+    }
+
+    /// A stop: predict to the pose `at` (heading in the navigator's `heading`) the robot reported
+    /// there and weigh the stop's readings (odometry frame); the correction that takes the
+    /// odometry onto the estimate when the filter is sure of it and the odometry is off.
+    pub(super) fn track_stop(
+        &mut self,
+        at: [f64; 2],
+        readings: &[[f64; 2]],
+        on_event: &mut dyn FnMut(&NavEvent),
+    ) -> Option<Correction> {
+        self.tracker.as_ref()?;
+        let heading = self.heading;
+        self.track_odometry(at[0], at[1], heading);
+        let odo = pose_of(at[0], at[1], heading);
+        let batch: Vec<Reading> = readings.iter().map(|&p| Reading::from_odometry_point(odo, p)).collect();
+        let e = self.weigh(&batch)?;
+        self.keep_cloud(&e, on_event);
+        let to = Self::fix_for(&e, odo)?;
+        Some(Correction {
+            dx: to.x - odo.x,
+            dy: to.y - odo.y,
+            dtheta: wrap(to.theta - odo.theta),
+            pivot: at,
+            matched: batch.len(),
+            points: batch.len(),
+        })
+    }
+
+    fn keep_cloud(&mut self, e: &Estimate, on_event: &mut dyn FnMut(&NavEvent)) {
+        let Some(t) = &self.tracker else { return };
+        let ps = t.mcl.particles();
+        let every = ps.len().div_ceil(CLOUD_POINTS).max(1);
+        let points = ps.iter().step_by(every).map(|p| [p.pose.x as f32, p.pose.y as f32]).collect();
+        let cloud = Cloud { estimate: [e.pose.x, e.pose.y, degrees(e.pose.theta)], spread_cm: e.spread_cm(), points };
+        self.report.localization.clouds.push(cloud.clone());
+        self.emit(on_event, NavEvent::Particles(cloud));
+    }
+
+    /// A new obstacle the robot reported while the filter was sure of the pose: the filter's
+    /// map holds it from now on.
+    pub(super) fn track_obstacle(&mut self, cell: Cell) {
+        let Some(t) = &mut self.tracker else { return };
+        if t.mcl.estimate().spread_cm() < SURE_SPREAD_CM {
+            t.mcl.add_obstacle(cell);
+        }
+    }
+}
