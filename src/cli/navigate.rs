@@ -532,6 +532,29 @@ impl Summary<'_> {
             )
             .map_err(io)?;
         }
+        let l = &report.localization;
+        if l.particles > 0 {
+            writeln!(
+                out,
+                "localisation: particle filter of {} particles, weighed {} times, {} SETPOSE while driving; spread {:.1} cm at the end (mean {:.1} cm), unsure after {} of the weighings; {} readings of things off the map left out",
+                l.particles,
+                l.corrections,
+                l.fixes_driving,
+                l.final_spread_cm,
+                l.mean_spread_cm,
+                l.unsure,
+                l.unmapped_readings,
+            )
+            .map_err(io)?;
+        }
+        if let Some(pe) = self.pose_error {
+            writeln!(
+                out,
+                "pose error against the simulator's truth: {:.1} cm at the end, mean {:.1} cm, max {:.1} cm",
+                pe.last, pe.mean, pe.max
+            )
+            .map_err(io)?;
+        }
         if let Some(g) = self.gif {
             writeln!(
                 out,
