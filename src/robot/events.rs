@@ -48,7 +48,7 @@ pub enum NavEvent {
     Side(SideReadings),
     /// The particle filter's cloud after a stop's readings were weighed (kept out of
     /// [`super::navigator::NavReport::events`]; the report's `localization` holds them).
-    Particles(super::navigator::Cloud),
+    Particles(Cloud),
     /// A waypoint reached.
     Reached {
         /// Its index.
@@ -209,6 +209,17 @@ impl Outcome {
             Outcome::Cancelled => Some(ErrorKind::Cancelled),
         }
     }
+}
+
+/// The particle filter's cloud at one moment of a navigation (at a stop, or while driving).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Cloud {
+    /// The estimate, `[x_cm, y_cm, heading_deg]`.
+    pub estimate: [f64; 3],
+    /// Its radial spread, cm.
+    pub spread_cm: f64,
+    /// Particles `[x_cm, y_cm]`.
+    pub points: Vec<[f32; 2]>,
 }
 
 #[cfg(test)]

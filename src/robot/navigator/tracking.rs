@@ -18,6 +18,7 @@ use serde::Serialize;
 
 use super::{NavEvent, Navigator};
 use crate::map::Cell;
+pub use crate::robot::events::Cloud;
 use crate::robot::localize::Correction;
 use crate::robot::mcl::{Estimate, Mcl, MclConfig, MclError, Reading, wrap};
 use crate::robot::protocol::{SideReadings, ToRobot};
@@ -75,17 +76,6 @@ pub struct Localization {
     /// weighings while driving (at most [`CLOUD_POINTS`] each); for plots, not in the JSON.
     #[serde(skip)]
     pub clouds: Vec<Cloud>,
-}
-
-/// The particle cloud at one stop.
-#[derive(Clone, Debug, Serialize, PartialEq)]
-pub struct Cloud {
-    /// The estimate, `[x_cm, y_cm, heading_deg]`.
-    pub estimate: [f64; 3],
-    /// Its radial spread, cm.
-    pub spread_cm: f64,
-    /// Particles `[x_cm, y_cm]`.
-    pub points: Vec<[f32; 2]>,
 }
 
 fn pose_of(x: f64, y: f64, heading_deg: f64) -> Pose {
