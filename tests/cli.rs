@@ -257,6 +257,32 @@ fn navigation_reports_its_pose_error_against_the_simulators_truth() {
 }
 
 #[test]
+fn navigation_localised_by_the_particle_filter_reports_it_and_plots_its_clouds() {
+    let map = root("maps/cluttered50.json");
+    let dir = tempfile::tempdir().expect("tmp");
+    let png = dir.path().join("nav.png");
+    let png_arg = png.to_string_lossy().to_string();
+    let args = ["navigate", &map, "--robot", "sim", "--noise", "0.05", "--time-scale", "20", "--json", "--quiet"];
+    let o = acotc(&[&args[..], &["--localize", "mcl", "--particles", "500", "--plot", &png_arg]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["reached"], true, "{v}");
+    assert_eq!(v["localize"], "mcl");
+    let l = &v["localization"];
+    assert_eq!(l["particles"], 500, "{l}");
+    assert!(l["corrections"].as_u64().is_some_and(|n| n > 0), "{l}");
+    assert!(l.get("clouds").is_none(), "the clouds are for plots, not the JSON: {l}");
+    let img = image::open(&png).expect("a PNG");
+    assert!(img.width() > 100 && img.height() > 100);
+    // The scan match has no filter: its localisation block is all zero.
+    let o = acotc(&[&args[..], &["--localize", "scan"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(json(&o)["localization"]["particles"], 0);
+    let bad = acotc(&[&args[..], &["--particles", "5"]].concat());
+    assert_eq!(bad.status.code(), Some(2), "{}", stderr(&bad));
+}
+
+#[test]
 fn the_boe_bot_is_the_default_body_where_it_fits() {
     let map = root("maps/free50.json");
     let nav = |extra: &[&str]| {

@@ -604,6 +604,11 @@ fn paint_nav(painter: &egui::Painter, nav: &NavOverlay<'_>, origin: Pos2, z: f32
         painter.line_segment([r.left_top(), r.right_bottom()], Stroke::new(1.5, Color32::WHITE));
         painter.line_segment([r.right_top(), r.left_bottom()], Stroke::new(1.5, Color32::WHITE));
     }
+    if let Some(cloud) = &run.cloud {
+        for p in &cloud.points {
+            painter.circle_filled(cm(f64::from(p[0]), f64::from(p[1])), 1.5, PARTICLE);
+        }
+    }
     if run.trail.len() >= 2 {
         let pts: Vec<Pos2> = run.trail.iter().map(|p| cm(p[0], p[1])).collect();
         painter.add(Shape::line(pts, Stroke::new((z * 0.15).clamp(1.5, 3.0), TRAIL)));

@@ -16,8 +16,9 @@ use serde::{Deserialize, Serialize};
 use crate::aco::Params;
 use crate::map::{Cell, GridMap, cell_of_cm};
 use crate::robot::connect::LinkSpec;
+use crate::robot::mcl::MclConfig;
 use crate::robot::mission::{self, Mission, MissionEvent, RobotSpec};
-use crate::robot::navigator::{NavConfig, NavEvent, NavReport, Outcome, footprint, radius_cm_of};
+use crate::robot::navigator::{Cloud, NavConfig, NavEvent, NavReport, Outcome, footprint, radius_cm_of};
 use crate::robot::serial::{self, PortInfo};
 use crate::robot::sim::{self, FaultPlan, SimConfig, SimHandle};
 use crate::robot::{ble, protocol::RobotState};
@@ -56,6 +57,9 @@ pub struct NavSettings {
     /// The simulated robot's fault injection (for this session only: not remembered).
     #[serde(skip)]
     pub faults: FaultPlan,
+    /// Localise the robot with the particle filter (Monte Carlo localisation) instead of the
+    /// scan match at stops; its cloud is drawn live.
+    pub particle_filter: bool,
 }
 
 impl Default for NavSettings {
@@ -67,6 +71,7 @@ impl Default for NavSettings {
             ble_name: String::new(),
             time_scale: 1.0,
             faults: FaultPlan::default(),
+            particle_filter: false,
         }
     }
 }
@@ -146,6 +151,8 @@ pub struct NavRun {
     pub reached_waypoints: usize,
     /// How it ended, once it has.
     pub outcome: Option<Outcome>,
+    /// The particle filter's latest cloud (with the particle filter on).
+    pub cloud: Option<Cloud>,
     /// The final report.
     pub report: Option<Box<NavReport>>,
     /// The simulated robot, when simulated.
@@ -238,6 +245,18 @@ fn spawn_mission(
 
 /// The robot of a navigation: the simulated Boe-Bot in `map` plus the `hidden` obstacles, or the
 /// chosen serial port or BLE device (a message when none is chosen).
+/// The particle filter of the chooser's settings: its motion noise that of the robot (the
+/// window's simulated robot has exact wheels: the filter's floor of 0.01; a real one 0.05, the
+/// drift the navigator assumes), the default IR range and the map's robot radius.
+fn particle_filter(map: &GridMap, seed: u64, s: &NavSettings) -> Option<MclConfig> {
+    if !s.particle_filter {
+        return None;
+    }
+    let noise = if s.kind == LinkKind::Simulated { 0.01 } else { NavConfig::default().drift };
+    let radius = radius_cm_of(map.robot_radius(), map.cell_size_cm());
+    Some(MclConfig { seed, ..MclConfig::for_robot(noise, sim::DEFAULT_SENSOR_RANGE_CM, radius) })
+}
+
 fn robot_spec(map: &GridMap, hidden: &[Cell], seed: u64, s: &NavSettings) -> Result<RobotSpec, String> {
     match s.kind {
         LinkKind::Simulated => {
@@ -361,13 +380,9 @@ impl NavSession {
         let mut params = params.clone();
         params.keep_routes = false;
         let link_desc = s.describe();
-        let mission = robot_spec(map, &self.hidden, seed, s).map(|robot| Mission {
-            map: map.clone(),
-            params,
-            seed,
-            nav: NavConfig::default(),
-            robot,
-        });
+        let nav = NavConfig { mcl: particle_filter(map, seed, s), ..NavConfig::default() };
+        let mission =
+            robot_spec(map, &self.hidden, seed, s).map(|robot| Mission { map: map.clone(), params, seed, nav, robot });
         let spawned = spawn_mission(ctx, self.tx.clone(), generation, cancel.clone(), mission);
         let state = if spawned.is_ok() { "connecting…".to_string() } else { "could not start a thread".to_string() };
         self.run = Some(NavRun {
@@ -382,6 +397,7 @@ impl NavSession {
             replans: 0,
             reached_waypoints: 0,
             outcome: spawned.is_err().then(|| Outcome::LinkFailure("could not start a thread".into())),
+            cloud: None,
             report: None,
             sim: None,
             cancel,
@@ -527,6 +543,7 @@ impl NavSession {
             NavEvent::LinkTrouble { .. } => r.state = "link trouble: reconnecting…".into(),
             NavEvent::LinkRecovered => r.state = "connected".into(),
             NavEvent::RobotReset => r.trail.clear(),
+            NavEvent::Particles(c) => r.cloud = Some(c),
             NavEvent::Finished { outcome } => {
                 r.state = match &outcome {
                     Outcome::Reached => "arrived".into(),
@@ -656,5 +673,35 @@ mod tests {
         let at = s.robot_cell(map.cell_size_cm()).expect("a pose");
         let target = map.target();
         assert!((at.0 - target.0).abs() <= 1 && (at.1 - target.1).abs() <= 1, "at {at:?}, target {target:?}");
+    }
+
+    #[test]
+    fn the_particle_filter_sends_its_cloud_to_the_run() {
+        let ctx = egui::Context::default();
+        // A walled 20 × 20 map: the side sensors see the walls the filter weighs against.
+        let mut map = GridMap::new(20, 20).expect("valid size");
+        for i in 0..20 {
+            for c in [(i, 0), (i, 19), (0, i), (19, i)] {
+                map.set_obstacle(c, true);
+            }
+        }
+        map.set_start((2, 2));
+        map.set_target((17, 17));
+        let mut s = NavSession::default();
+        let mut settings = NavSettings { particle_filter: true, ..NavSettings::default() };
+        settings.simulate(20.0);
+        s.start(&ctx, &map, &Params::recommended_for_robot(crate::aco::Algorithm::Sacodm), 3, &settings);
+        let t0 = Instant::now();
+        while s.run().is_some_and(|r| r.report.is_none()) {
+            assert!(t0.elapsed() < Duration::from_secs(60), "the navigation hung; log:\n{}", s.log().join("\n"));
+            s.poll();
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        let run = s.run().expect("a run");
+        let report = run.report.as_ref().expect("the report");
+        assert_eq!(report.localization.particles, crate::robot::mcl::DEFAULT_PARTICLES);
+        assert!(report.localization.corrections > 0, "{:?}", report.localization);
+        let cloud = run.cloud.as_ref().expect("a cloud reached the window");
+        assert!(!cloud.points.is_empty());
     }
 }

@@ -139,6 +139,11 @@ impl NavPanel {
                     LinkKind::Ble => Self::ble_section(ui, s, nav.ble()),
                 };
                 ui.separator();
+                ui.checkbox(&mut s.particle_filter, "Localise with a particle filter (Monte Carlo localisation)")
+                    .on_hover_text(
+                        "Predicted from every pose report, weighed by the side and front readings; the cloud is drawn \
+                         on the map. Off: the pose is corrected at stops by a scan match.",
+                    );
                 ui.horizontal(|ui| {
                     if ui.add_enabled(s.ready(), egui::Button::new("Connect and navigate")).clicked() {
                         cmd = Some(NavCommand::Start);

@@ -22,6 +22,8 @@ pub const REPORTED: Color32 = Color32::from_rgb(220, 30, 30);
 pub const HIDDEN: Color32 = Color32::from_rgb(150, 60, 200);
 /// The robot's trail colour.
 pub const TRAIL: Color32 = Color32::from_rgb(240, 120, 0);
+/// The particle filter's particles (Mode II with the particle filter on).
+pub const PARTICLE: Color32 = Color32::from_rgba_premultiplied(20, 70, 200, 160);
 /// Mode II drivable path colour.
 pub const DRIVEN: Color32 = Color32::from_rgb(230, 60, 150);
 /// Shortest (optimal length) route colour.

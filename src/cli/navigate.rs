@@ -356,7 +356,8 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
             NavEvent::Planned { cells, .. } => Some(cells.clone()),
             _ => None,
         });
-        crate::figures::robot::navigation_figure(&map, &report, &first.unwrap_or_default(), p)
+        let truth = done.truth.as_ref().map(|t| t.trajectory.as_slice());
+        crate::figures::robot::navigation_figure(&map, &report, &first.unwrap_or_default(), truth, p)
             .map_err(|e| bad(anyhow!("--plot {}: {e}", p.display())))?;
     }
     let gif_out = match (&a.gif, &gif) {

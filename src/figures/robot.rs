@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use crate::map::{Cell, GridMap};
-use crate::plot::{self, MapView, Marker, PlotError, Polyline};
+use crate::plot::{self, MapView, Marker, MarkerShape, PlotError, Polyline};
 use crate::robot::exp4::Exp4Report;
 use crate::robot::navigator::NavReport;
 
@@ -63,11 +63,19 @@ pub fn draw_exp4(area: &plot::Area<'_>, r: &Exp4Report) -> Result<(), PlotError>
 }
 
 /// A navigation: the planner's map at the start, the first and the last route, the obstacles
-/// the robot reported, the last drivable path and the trajectory from the robot's pose reports.
+/// the robot reported, the last drivable path, the trajectory from the robot's pose reports (the
+/// estimate), the true one where a simulator knows it (`truth`, cm), and the particle filter's
+/// clouds where it ran.
 ///
 /// # Errors
 /// A [`PlotError`] from drawing or writing `out`.
-pub fn navigation_figure(start_map: &GridMap, r: &NavReport, first: &[Cell], out: &Path) -> Result<(), PlotError> {
+pub fn navigation_figure(
+    start_map: &GridMap,
+    r: &NavReport,
+    first: &[Cell],
+    truth: Option<&[[f64; 2]]>,
+    out: &Path,
+) -> Result<(), PlotError> {
     let cell = start_map.cell_size_cm();
     let cs = crate::map::CSpace::new(start_map);
     let reported: Vec<Cell> = (0..r.map.len())
@@ -85,8 +93,18 @@ pub fn navigation_figure(start_map: &GridMap, r: &NavReport, first: &[Cell], out
     if let Some(d) = last_driven(r) {
         view = view.line(Polyline::trajectory("last drivable path", d, plot::GREEN));
     }
+    if let Some(t) = truth {
+        view = view.line(Polyline::trajectory("true path (simulator)", in_cells(t, cell), plot::ORANGE));
+    }
+    view = view.line(Polyline::trajectory("estimated (pose reports)", in_cells(&r.trajectory, cell), plot::PURPLE));
+    let clouds = &r.localization.clouds;
+    if !clouds.is_empty() {
+        let points: Vec<[f64; 2]> =
+            clouds.iter().flat_map(|c| c.points.iter().map(|p| [f64::from(p[0]), f64::from(p[1])])).collect();
+        let label = format!("particles ({} clouds)", clouds.len());
+        view = view.marker(Marker::new(label, in_cells(&points, cell), MarkerShape::Circle, plot::BLUE).size(2));
+    }
     view = view
-        .line(Polyline::trajectory("driven (pose reports)", in_cells(&r.trajectory, cell), plot::PURPLE))
         .marker(Marker::new_obstacles(&reported).label("reported obstacles"))
         .marker(Marker::start(start_map.start()))
         .marker(Marker::target(start_map.target()));

@@ -46,8 +46,9 @@ pub enum NavEvent {
     /// The side sensors' ranges while driving (`SIDE`, protocol version 2), as frequent as the
     /// pose reports and, like them, kept out of [`super::navigator::NavReport::events`].
     Side(SideReadings),
-    /// The particle filter's cloud after a stop's readings were weighed (kept out of
-    /// [`super::navigator::NavReport::events`]; the report's `localization` holds them).
+    /// The particle filter's cloud after each weighing (a `SIDE` message, a stop's readings),
+    /// for a live view; kept out of [`super::navigator::NavReport::events`] (the report's
+    /// `localization.clouds` keeps some of them).
     Particles(Cloud),
     /// A waypoint reached.
     Reached {

@@ -168,9 +168,8 @@ impl Navigator {
             return None;
         }
         let e = self.weigh(&readings)?;
-        if self.report.localization.corrections.is_multiple_of(CLOUD_EVERY) {
-            self.keep_cloud(&e, on_event);
-        }
+        let keep = self.report.localization.corrections.is_multiple_of(CLOUD_EVERY);
+        self.send_cloud(&e, keep, on_event);
         let to = Self::fix_for(&e, pose_of(x, y, h))?;
         let set = ToRobot::SetPose {
             x_cm: to.x.round() as i32,
@@ -199,7 +198,7 @@ impl Navigator {
         let odo = pose_of(at[0], at[1], heading);
         let batch: Vec<Reading> = readings.iter().map(|&p| Reading::from_odometry_point(odo, p)).collect();
         let e = self.weigh(&batch)?;
-        self.keep_cloud(&e, on_event);
+        self.send_cloud(&e, true, on_event);
         let to = Self::fix_for(&e, odo)?;
         Some(Correction {
             dx: to.x - odo.x,
@@ -211,13 +210,17 @@ impl Navigator {
         })
     }
 
-    fn keep_cloud(&mut self, e: &Estimate, on_event: &mut dyn FnMut(&NavEvent)) {
+    /// The cloud after a weighing, as [`NavEvent::Particles`] (after every weighing, for a live
+    /// view), kept in the report when `keep`.
+    fn send_cloud(&mut self, e: &Estimate, keep: bool, on_event: &mut dyn FnMut(&NavEvent)) {
         let Some(t) = &self.tracker else { return };
         let ps = t.mcl.particles();
         let every = ps.len().div_ceil(CLOUD_POINTS).max(1);
         let points = ps.iter().step_by(every).map(|p| [p.pose.x as f32, p.pose.y as f32]).collect();
         let cloud = Cloud { estimate: [e.pose.x, e.pose.y, degrees(e.pose.theta)], spread_cm: e.spread_cm(), points };
-        self.report.localization.clouds.push(cloud.clone());
+        if keep {
+            self.report.localization.clouds.push(cloud.clone());
+        }
         self.emit(on_event, NavEvent::Particles(cloud));
     }
 
