@@ -500,6 +500,7 @@ impl App {
                 r.nav.click(&cells, r.doc.map(), r.nav_panel.is_open());
             }
             NavCommand::Simulate { time_scale } => s.nav.simulate(time_scale),
+            NavCommand::ParticleFilter(on) => s.nav.particle_filter = on,
             NavCommand::HideOnShortestRoute => r.nav.hide_on_shortest_route(r.doc.map()),
             NavCommand::RefreshPorts => r.nav.refresh_ports(&r.ctx),
             NavCommand::ScanBle => r.nav.scan_ble(&r.ctx),

@@ -32,6 +32,8 @@ pub enum NavCommand {
         /// Speed-up over real time.
         time_scale: f64,
     },
+    /// Localise with the particle filter (true) or the scan match at stops (false).
+    ParticleFilter(bool),
     /// Hide an obstacle half-way along the shortest route, so the simulated robot has to replan.
     HideOnShortestRoute,
     /// List the serial ports again.

@@ -13,6 +13,7 @@
 //! | `ACOTC_BATCH=N` | run an N-run SACO vs SACOdm batch (shows the Experiments tab) |
 //! | `ACOTC_COMPARE=N` | compare all four algorithms, N runs each at their recommended settings (shows the Experiments tab) |
 //! | `ACOTC_AUTONAV=sim` | a simulated navigation at `ACOTC_NAV_SPEED`× real time (default 4), with an obstacle hidden half-way along the shortest route |
+//! | `ACOTC_AUTONAV=mcl` | the same, localised by the particle filter (its cloud on the map) |
 //! | `ACOTC_FRAME_LOG=1` | redraw continuously, frame statistics on stderr (`=count`: without redrawing, to count the frames drawn) |
 
 use super::Tab;
@@ -66,9 +67,11 @@ pub fn commands(var: impl Fn(&str) -> Option<String>) -> Vec<Command> {
         cmds.push(BatchCommand::Compare.into());
         cmds.push(ViewCommand::Tab(Tab::Experiments).into());
     }
-    if var("ACOTC_AUTONAV").as_deref() == Some("sim") {
+    let autonav = var("ACOTC_AUTONAV");
+    if matches!(autonav.as_deref(), Some("sim" | "mcl")) {
         let time_scale = var("ACOTC_NAV_SPEED").and_then(|v| v.parse().ok()).unwrap_or(4.0);
         cmds.push(NavCommand::Simulate { time_scale }.into());
+        cmds.push(NavCommand::ParticleFilter(autonav.as_deref() == Some("mcl")).into());
         cmds.push(NavCommand::HideOnShortestRoute.into());
         cmds.push(NavCommand::Start.into());
     }
@@ -120,6 +123,7 @@ mod tests {
             vec![
                 Command::View(ViewCommand::Tab(Tab::Robot)),
                 Command::Nav(NavCommand::Simulate { time_scale: 2.5 }),
+                Command::Nav(NavCommand::ParticleFilter(false)),
                 Command::Nav(NavCommand::HideOnShortestRoute),
                 Command::Nav(NavCommand::Start),
             ]
