@@ -606,6 +606,16 @@ mod tests {
         GridMap::new(12, 12).expect("valid size")
     }
 
+    /// Polls the session until the navigation's report arrived (it comes after the outcome).
+    fn poll_to_the_report(s: &mut NavSession) {
+        let t0 = Instant::now();
+        while s.run().is_some_and(|r| r.report.is_none()) {
+            assert!(t0.elapsed() < Duration::from_secs(60), "the navigation hung; log:\n{}", s.log().join("\n"));
+            s.poll();
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+
     #[test]
     fn clicks_place_and_remove_hidden_obstacles_only_while_placing() {
         let map = small_map();
@@ -661,13 +671,7 @@ mod tests {
         s.start(&ctx, &map, &Params::recommended_for_robot(crate::aco::Algorithm::Sacodm), 3, &settings);
         assert!(s.active());
         s.start(&ctx, &map, &Params::recommended_for_robot(crate::aco::Algorithm::Sacodm), 4, &settings);
-        let t0 = Instant::now();
-        // The report comes after the outcome.
-        while s.run().is_some_and(|r| r.report.is_none()) {
-            assert!(t0.elapsed() < Duration::from_secs(60), "the navigation hung; log:\n{}", s.log().join("\n"));
-            s.poll();
-            std::thread::sleep(Duration::from_millis(5));
-        }
+        poll_to_the_report(&mut s);
         assert_eq!(s.outcome(), Some(&Outcome::Reached), "log:\n{}", s.log().join("\n"));
         assert!(!s.active() && !s.routes().is_empty() && s.run().is_some_and(NavRun::simulated));
         let at = s.robot_cell(map.cell_size_cm()).expect("a pose");
@@ -691,12 +695,7 @@ mod tests {
         let mut settings = NavSettings { particle_filter: true, ..NavSettings::default() };
         settings.simulate(20.0);
         s.start(&ctx, &map, &Params::recommended_for_robot(crate::aco::Algorithm::Sacodm), 3, &settings);
-        let t0 = Instant::now();
-        while s.run().is_some_and(|r| r.report.is_none()) {
-            assert!(t0.elapsed() < Duration::from_secs(60), "the navigation hung; log:\n{}", s.log().join("\n"));
-            s.poll();
-            std::thread::sleep(Duration::from_millis(5));
-        }
+        poll_to_the_report(&mut s);
         let run = s.run().expect("a run");
         let report = run.report.as_ref().expect("the report");
         assert_eq!(report.localization.particles, crate::robot::mcl::DEFAULT_PARTICLES);
