@@ -16,7 +16,7 @@ use crate::experiment;
 #[derive(Debug, Args)]
 pub struct BatchArgs {
     /// Threads for the runs (default: every core); the results are the same for any number.
-    #[arg(long, value_parser = clap::value_parser!(u16).range(1..), help = "Threads for the runs (default: every core); the results are the same for any number. Accepted: [1, 65535].")]
+    #[arg(long, value_parser = super::limits::jobs, help = super::limits::JOBS.help("Threads for the runs (default: every core); the results are the same for any number."))]
     pub jobs: Option<u16>,
     /// No progress bar (there is none when stderr is not a terminal either).
     #[arg(long)]

@@ -30,8 +30,8 @@ pub struct Exp4Args {
     #[arg(long, default_value_t = 50.0, value_parser = limits::time_scale, help = limits::TIME_SCALE.help("Simulated seconds per real second."))]
     time_scale: f64,
     /// The robot's outer radius, cm (the Boe-Bot's: 10).
-    #[arg(long, default_value_t = exp4::BOEBOT_RADIUS_CM, value_parser = super::navigate::radius_cm,
-          help = format!("The robot's outer radius, cm (the Boe-Bot's: 10). Accepted: [0, {}] cm.", crate::robot::sim::MAX_BODY_RADIUS_CM))]
+    #[arg(long, default_value_t = exp4::BOEBOT_RADIUS_CM, value_parser = limits::body_radius_cm,
+          help = limits::BODY_RADIUS_CM.help("The robot's outer radius, cm (the Boe-Bot's: 10)."))]
     robot_radius_cm: f64,
     /// No progress on stderr.
     #[arg(long)]

@@ -104,8 +104,8 @@ pub struct ScenArgs {
     /// No progress bar on stderr (there is none when stderr is not a terminal either).
     #[arg(long)]
     pub quiet: bool,
-    /// Threads for the queries (default: every core); the results are the same for any number. Accepted: [1, 65535].
-    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    /// Threads for the queries (default: every core); the results are the same for any number.
+    #[arg(long, value_parser = super::limits::jobs, help = super::limits::JOBS.help("Threads for the queries (default: every core); the results are the same for any number."))]
     pub jobs: Option<u16>,
     /// Run only share K of N (queries K, K+N, …; K from 0); `acotc merge` joins the JSON outputs.
     #[arg(long, value_parser = super::batch::parse_shard)]

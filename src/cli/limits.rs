@@ -138,6 +138,24 @@ pub const FAULT_DURATION: Limit = Limit::closed(0.0, sim::MAX_FAULT_DURATION_S, 
 pub const THRESHOLD: Limit = Limit::closed(0.0, 1.0, "");
 /// Cell or pixel size in cm.
 pub const CELL_CM: Limit = Limit::closed(MIN_CELL_CM, MAX_CELL_CM, "cm");
+/// A robot body's outer radius (`navigate`, `exp4 --robot-radius-cm`).
+pub const BODY_RADIUS_CM: Limit = Limit::closed(0.0, sim::MAX_BODY_RADIUS_CM, "cm");
+/// How far the driven segments keep from the C-space border (`navigate --margin`).
+pub const MARGIN: Limit = Limit::closed(crate::map::drive::GRID_MARGIN, 10.0, "cells");
+/// A GIF frame every N events (`navigate --gif-every`).
+pub const GIF_EVERY: Limit = Limit::closed(1.0, 1_000_000.0, "");
+/// Threads of a batch (`--jobs`).
+pub const JOBS: Limit = Limit::closed(1.0, u16::MAX as f64, "");
+
+/// Parses `--jobs` (a `u16`).
+///
+/// # Errors
+/// The accepted range.
+pub fn jobs(text: &str) -> Result<u16, String> {
+    let v = JOBS.parse_count(text)?;
+    u16::try_from(v).map_err(|_| format!("out of range; accepted: {}", JOBS.describe()))
+}
+
 /// Particles of the pose filter (`navigate --particles`).
 pub const PARTICLES: Limit = Limit::closed(10.0, 100_000.0, "particles");
 /// `scen --query-ms`.
@@ -220,12 +238,12 @@ parsers!(
     cell_cm: CELL_CM as f64, query_ms: QUERY_MS as f64, beta_decay: BETA_DECAY as f64, q0: Q0 as f64,
     local_rho: LOCAL_RHO as f64, p_best: P_BEST as f64, patience: PATIENCE as f64,
     clearance: CLEARANCE as f64, persistence: PERSISTENCE as f64, significance: SIGNIFICANCE as f64,
-    budget_factor: BUDGET_FACTOR as f64;
+    budget_factor: BUDGET_FACTOR as f64, body_radius_cm: BODY_RADIUS_CM as f64, margin: MARGIN as f64;
     ants: ANTS as usize, epochs: EPOCHS as usize, gamma: GAMMA as usize, max_steps: MAX_STEPS as usize,
     escape_after: ESCAPE_AFTER as usize, runs: RUNS as usize, restart_after: RESTART_AFTER as usize,
     local_search: LOCAL_SEARCH as usize, escape_scale: ESCAPE_SCALE as usize, max_labels: MAX_LABELS as usize,
     reference_labels: REFERENCE_LABELS as usize, smooth_window: SMOOTH_WINDOW as usize, colony_runs: COLONY_RUNS as usize,
-    queries: QUERIES as usize, particles: PARTICLES as usize
+    queries: QUERIES as usize, particles: PARTICLES as usize, gif_every: GIF_EVERY as usize
 );
 
 #[cfg(test)]

@@ -96,15 +96,15 @@ pub struct NavigateArgs {
     /// cells. Default: the Boe-Bot's (10 cm) where such a body has a route on the map, else the
     /// map's own robot radius (0 = a point robot), with a message saying so and how to scale the
     /// cells (`--cell-cm`).
-    #[arg(long, value_parser = radius_cm, help = format!("The robot's outer radius in cm; with the map's cell size it gives the C-space radius in cells. Default: the Boe-Bot's ({BOE_BOT_RADIUS_CM} cm) where such a body has a route on the map, else the map's own robot radius (0 = a point robot), with a message saying so and how to scale the cells (--cell-cm). Accepted: [0, {}] cm.", sim::MAX_BODY_RADIUS_CM))]
+    #[arg(long, value_parser = limits::body_radius_cm, help = limits::BODY_RADIUS_CM.help(&format!("The robot's outer radius in cm; with the map's cell size it gives the C-space radius in cells. Default: the Boe-Bot's ({BOE_BOT_RADIUS_CM} cm) where such a body has a route on the map, else the map's own robot radius (0 = a point robot), with a message saying so and how to scale the cells (--cell-cm).")))]
     robot_radius_cm: Option<f64>,
     /// The map's cells in cm instead of the map file's own size (the world of `--robot sim`
     /// takes the same).
     #[arg(long, value_parser = limits::cell_cm, help = limits::CELL_CM.help("The map's cells in cm instead of the map file's own size (the world of --robot sim takes the same)."))]
     cell_cm: Option<f64>,
     /// How far the driven segments keep from the C-space border where they can, in cells (at
-    /// least 0.5, what every grid step keeps). Accepted: [0.5, 10] cells.
-    #[arg(long, default_value_t = 1.0, value_parser = margin_cells)]
+    /// least 0.5, what every grid step keeps).
+    #[arg(long, default_value_t = 1.0, value_parser = limits::margin, help = limits::MARGIN.help("How far the driven segments keep from the C-space border where they can, in cells (at least 0.5, what every grid step keeps)."))]
     margin: f64,
     /// How the host localises the robot: `mcl` (a particle filter predicted from every pose
     /// report and weighed by the side readings and each stop's readings; the robot is given its
@@ -128,32 +128,15 @@ pub struct NavigateArgs {
     /// pooled to 512 pixels, beside a 200-pixel legend.
     #[arg(long, value_name = "FILE.gif")]
     gif: Option<PathBuf>,
-    /// A frame every N of the GIF's events (the end always has one). Accepted: [1, 1000000].
+    /// A frame every N of the GIF's events (the end always has one).
     #[arg(long = "gif-every", value_name = "N", default_value_t = 1, requires = "gif",
-          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1_000_000))]
+          value_parser = limits::gif_every, help = limits::GIF_EVERY.help("A frame every N of the GIF's events (the end always has one)."))]
     gif_every: usize,
     /// Give up after this many seconds.
     #[arg(long, default_value_t = crate::robot::navigator::DEFAULT_DEADLINE_S, value_parser = limits::timeout, help = limits::TIMEOUT.help("Give up after this many seconds."))]
     timeout: f64,
     #[command(flatten)]
     sim: SimOptions,
-}
-
-/// Parses a robot radius in cm: a finite number in [0, 100].
-pub(crate) fn radius_cm(s: &str) -> Result<f64, String> {
-    let max = sim::MAX_BODY_RADIUS_CM;
-    match s.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && (0.0..=max).contains(&v) => Ok(v),
-        _ => Err(format!("'{s}': expected a radius in cm in [0, {max}]")),
-    }
-}
-
-/// Parses the path margin in cells: a finite number in [0.5, 10].
-pub(crate) fn margin_cells(s: &str) -> Result<f64, String> {
-    match s.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && (crate::map::drive::GRID_MARGIN..=10.0).contains(&v) => Ok(v),
-        _ => Err(format!("'{s}': expected a margin in cells in [0.5, 10]")),
-    }
 }
 
 /// The Boe-Bot's outer radius in cm: a conservative figure for its 10.4 cm × 13 cm chassis with
