@@ -257,6 +257,16 @@ pub struct SimRobot {
     handle: SimHandle,
 }
 
+/// The pose `now` had the odometry been at `set` instead of `reported` when it was reported:
+/// the motion from `reported` to `now`, in `reported`'s frame, composed onto `set`.
+fn carry_over(now: Pose, reported: Pose, set: Pose) -> Pose {
+    let (dx, dy) = (now.x - reported.x, now.y - reported.y);
+    let (s, c) = (-reported.theta).sin_cos();
+    let (lx, ly) = (c * dx - s * dy, s * dx + c * dy);
+    let (s, c) = set.theta.sin_cos();
+    Pose { x: set.x + c * lx - s * ly, y: set.y + s * lx + c * ly, theta: wrap(set.theta + now.theta - reported.theta) }
+}
+
 fn wrap(a: f64) -> f64 {
     let mut a = a % (2.0 * PI);
     if a > PI {
@@ -430,7 +440,7 @@ impl SimRobot {
             if f.seq != out.frame.seq {
                 continue; // a stale reply to an earlier copy
             }
-            self.outstanding = None;
+            let answered = self.outstanding.take().map(|o| o.frame.msg);
             self.last_reply = Instant::now();
             self.seq = self.seq.wrapping_add(1);
             if let Ok(mut s) = self.handle.status.lock()
@@ -438,7 +448,24 @@ impl SimRobot {
             {
                 s.received.push(f.msg.clone());
             }
-            self.apply(f.msg);
+            match (answered, f.msg) {
+                // The host's estimate of the pose this SIDE reported: the motion since it left
+                // is carried over (the robot drove on while the host weighed the readings).
+                (Some(FromRobot::Side(side)), ToRobot::SetPose { x_cm, y_cm, heading_deg }) => {
+                    let reported = Pose {
+                        x: f64::from(side.x_cm),
+                        y: f64::from(side.y_cm),
+                        theta: wrap(f64::from(side.heading_deg).to_radians()),
+                    };
+                    let set = Pose {
+                        x: f64::from(x_cm),
+                        y: f64::from(y_cm),
+                        theta: wrap(f64::from(heading_deg).to_radians()),
+                    };
+                    self.odo = carry_over(self.odo, reported, set);
+                }
+                (_, msg) => self.apply(msg),
+            }
         }
     }
 
@@ -668,4 +695,30 @@ pub fn spawn(cfg: SimConfig, transport: Box<dyn Transport>) -> (SimHandle, std::
         .spawn(move || robot.run(transport))
         .expect("spawning a thread only fails when the system is out of resources");
     (handle, join)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: Pose, b: Pose) -> bool {
+        (a.x - b.x).abs() < 1e-9 && (a.y - b.y).abs() < 1e-9 && wrap(a.theta - b.theta).abs() < 1e-9
+    }
+
+    #[test]
+    fn a_pose_set_in_reply_to_a_side_report_keeps_the_motion_since() {
+        let reported = Pose { x: 10.0, y: 0.0, theta: 0.0 };
+        let set = Pose { x: 20.0, y: 20.0, theta: PI / 2.0 };
+        // Not moved since the report: the pose set is the pose.
+        assert!(close(carry_over(reported, reported, set), set));
+        // 5 cm ahead and turned 0.1 rad since: 5 cm ahead of the pose set, along its heading.
+        let now = Pose { x: 15.0, y: 0.0, theta: 0.1 };
+        let got = carry_over(now, reported, set);
+        assert!(close(got, Pose { x: 20.0, y: 25.0, theta: PI / 2.0 + 0.1 }), "{got:?}");
+        // Sideways motion turns with the frame too: 2 cm to the left of a robot facing −y.
+        let reported = Pose { x: 0.0, y: 0.0, theta: -PI / 2.0 };
+        let now = Pose { x: 2.0, y: 0.0, theta: -PI / 2.0 };
+        let set = Pose { x: 0.0, y: 0.0, theta: 0.0 };
+        assert!(close(carry_over(now, reported, set), Pose { x: 0.0, y: 2.0, theta: 0.0 }));
+    }
 }
