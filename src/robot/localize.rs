@@ -58,6 +58,12 @@ impl Correction {
     }
 }
 
+/// Distance (cm) from the reading `p` to what `map` holds (its obstacles' faces and its edge)
+/// within one cell, capped at `cap` ([`residual`]).
+pub fn distance_to_map(map: &GridMap, p: [f64; 2], cap: f64) -> f64 {
+    residual(map, p, cap)
+}
+
 /// Distance (cm) from `p` to the nearest face between an obstacle cell of `map` and a free one
 /// (the cells beyond the map's edge count as obstacles) within one cell of the cell `p` lies
 /// in, capped at `cap`. A reading is where the IR beam or the whisker met an

@@ -214,6 +214,9 @@ pub struct Navigator {
     stops: usize,
     /// Cells forgotten once (reported again, they stay) and how often reports were forgotten.
     forgotten_cells: Vec<Cell>,
+    /// Cells ever given up as too tight (free on the map: a preference, never a permanent
+    /// obstacle).
+    tight_ever: Vec<Cell>,
     forget_rounds: usize,
     link_name: String,
     t0: Instant,
@@ -257,6 +260,7 @@ impl Navigator {
             filed: Vec::new(),
             stops: 0,
             forgotten_cells: Vec::new(),
+            tight_ever: Vec::new(),
             forget_rounds: 0,
             link_name: String::new(),
             t0: Instant::now(),
@@ -607,6 +611,11 @@ impl Navigator {
             // tight for this robot's drift; plan without them.
             let tight = self.tight_route_cells();
             self.report.tight_cells.extend(&tight);
+            for &c in &tight {
+                if !self.tight_ever.contains(&c) {
+                    self.tight_ever.push(c);
+                }
+            }
             cells = tight;
         }
         let blocked = self.colony.add_obstacles(&cells).len();

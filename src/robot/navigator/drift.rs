@@ -11,6 +11,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 /// How often a navigation may forget reported obstacles that sealed every route.
 const MAX_FORGET_ROUNDS: usize = 40;
+/// What a reported obstacle that was forgotten once and reported again weighs on top of its
+/// sightings, when only forgetting it too opens a route.
+const PERMANENT_WEIGHT: u32 = 8;
 
 impl Navigator {
     /// The robot's cell, or the nearest cell it may stand on (within 3 cells).
@@ -61,6 +64,14 @@ impl Navigator {
         if !forget.is_empty() {
             self.forget(forget, on_event);
         }
+    }
+
+    /// How far a stop's reading may lie from what the map held before any report and still be
+    /// that obstacle, cm: [`super::GATE_CM`] plus the pose's uncertainty (the filter's spread, or
+    /// the plausible drift `drift_cm` without a sure filter), at most [`super::GATE_MAX_CM`].
+    fn explained_within(&self, drift_cm: f64) -> f64 {
+        let u = self.filter_spread().filter(|&s| s < super::SURE_SPREAD_CM).unwrap_or(drift_cm);
+        (super::GATE_CM + u).min(super::GATE_MAX_CM)
     }
 
     pub(super) fn forget(&mut self, cells: Vec<Cell>, on_event: &mut dyn FnMut(&NavEvent)) {
@@ -137,27 +148,40 @@ impl Navigator {
             }
             // What was forgotten once and reported again where it was is there: it stays.
             let mut permanent = self.base.clone();
-            for &(c, _, _) in self.filed.iter().filter(|f| self.forgotten_cells.contains(&f.0)) {
+            // (Not the cells given up as too tight: they are free, only hard to pass.)
+            let tight = |c: &Cell| self.tight_ever.contains(c);
+            for &(c, _, _) in self.filed.iter().filter(|f| self.forgotten_cells.contains(&f.0) && !tight(&f.0)) {
                 permanent.set_obstacle(c, true);
             }
             let stop = self.stops.saturating_sub(1);
             let weighted: Vec<(Cell, u32)> = self
                 .filed
                 .iter()
-                .filter(|f| !self.forgotten_cells.contains(&f.0))
+                .filter(|f| !self.forgotten_cells.contains(&f.0) || tight(&f.0))
                 .map(|&(c, at, hits)| (c, hits + if at == stop { 4 } else { 0 }))
                 .collect();
+            // Last, when even that leaves no route: the permanent ones too, weighing more. A
+            // robot whose estimate stays off by a cell or more reports the same misplaced cells
+            // again from there, so "reported again" is not proof enough to seal the last way.
+            let everything: Vec<(Cell, u32)> = self
+                .filed
+                .iter()
+                .map(|&(c, at, hits)| {
+                    let again = self.forgotten_cells.contains(&c) && !tight(&c);
+                    (c, hits + if at == stop { 4 } else { 0 } + if again { PERMANENT_WEIGHT } else { 0 })
+                })
+                .collect();
             let target = self.colony.map().target();
-            let mut forget = crate::robot::localize::obstacles_to_forget(&permanent, &weighted, from, target);
-            if forget.is_empty() {
-                // The robot's cell itself may be walled in by reports: plan from its cell as
-                // the map was before them.
-                let robot = self.pose.map_or(from, |[x, y]| self.cell_of(x, y));
-                forget = crate::robot::localize::obstacles_to_forget(&permanent, &weighted, robot, target);
-                if forget.is_empty() {
-                    return Err(why);
-                }
-            }
+            // The robot's cell itself may be walled in by reports: plan from its cell as the map
+            // was before them.
+            let robot = self.pose.map_or(from, |[x, y]| self.cell_of(x, y));
+            let tries =
+                [(&permanent, &weighted, from), (&permanent, &weighted, robot), (&self.base, &everything, from)];
+            let forget = tries
+                .iter()
+                .map(|&(map, filed, at)| crate::robot::localize::obstacles_to_forget(map, filed, at, target))
+                .find(|f| !f.is_empty());
+            let Some(forget) = forget else { return Err(why) };
             self.forget(forget, on_event);
             from = self.plan_from();
         }
@@ -175,16 +199,30 @@ impl Navigator {
         // Against the map as it was before any report (its obstacles and its edge): the
         // obstacles the robot reported were filed from drifting pose estimates themselves, so
         // readings that fit them say nothing about the pose.
-        let k = if self.tracking() {
-            // The particle filter's estimate, weighed by these readings too.
-            self.track_stop(at, &readings, on_event)
-        } else {
-            crate::robot::localize::match_scan(&self.base, &readings, at, bound).or_else(|| {
+        let scan = |nav: &Self, readings: &[[f64; 2]]| {
+            crate::robot::localize::match_scan(&nav.base, readings, at, bound).or_else(|| {
                 // Too few readings to match, but they would take the target away: the map's edge
                 // seen from an estimate that is off along its normal.
-                let (target, r) = (self.base.target(), self.base.robot_radius());
-                crate::robot::localize::edge_snap(&self.base, &readings, at, bound, target, r)
+                let (target, r) = (nav.base.target(), nav.base.robot_radius());
+                crate::robot::localize::edge_snap(&nav.base, readings, at, bound, target, r)
             })
+        };
+        let k = if self.tracking() {
+            // The particle filter's estimate, weighed by these readings too; while it is not
+            // sure, the scan match (bounded by the drift) corrects, and the filter restarts there.
+            match self.track_stop(at, &readings, on_event) {
+                Some(k) => Some(k),
+                None if !self.filter_sure() => {
+                    let k = scan(self, &readings);
+                    if let Some(k) = &k {
+                        self.track_restart(at, k);
+                    }
+                    k
+                }
+                None => None,
+            }
+        } else {
+            scan(self, &readings)
         };
         if let Some(k) = &k {
             let to = k.apply(at);
@@ -216,12 +254,25 @@ impl Navigator {
         }
         // Each reading's cell is a little further along the line of sight from the robot.
         let eye = k.as_ref().map_or(at, |k| k.apply(at));
+        let explained_within = self.explained_within(bound.0);
         for p in readings {
             let cell = crate::robot::localize::reading_cell(p, eye, self.cell_cm());
-            // The target is free by definition: a reading there is misplaced by the pose error.
-            // A reading on the robot's own cell is kept: a point robot stands right at the face
-            // of what it touched (it is planned from the nearest free cell then).
-            if cell == self.colony.map().target() {
+            // A reading this close to what the map held before any report is that obstacle seen
+            // from a pose a little off: filed, it would close the passage beside it.
+            if !self.base.is_obstacle(cell)
+                && crate::robot::localize::distance_to_map(&self.base, p, explained_within) < explained_within
+            {
+                if !self.seen_known.contains(&cell) {
+                    self.seen_known.push(cell);
+                }
+                continue;
+            }
+            // The target is free by definition, for the robot's whole body: a reading that would
+            // block it (on its cell, or within the robot's radius of it) is misplaced by the pose
+            // error. A reading on the robot's own cell is kept: a point robot stands right at the
+            // face of what it touched (it is planned from the nearest free cell then).
+            let (t, r) = (self.colony.map().target(), self.base.robot_radius());
+            if f64::from((cell.0 - t.0).pow(2) + (cell.1 - t.1).pow(2)) <= r * r + 1e-9 {
                 continue;
             }
             let map = self.colony.map();
@@ -235,9 +286,6 @@ impl Navigator {
             }
             let new = map.contains(cell) && !map.is_obstacle(cell) && !self.new_obstacles.contains(&cell);
             if new {
-                if cell != self.cell_of(eye[0], eye[1]) {
-                    self.track_obstacle(cell);
-                }
                 self.new_obstacles.push(cell);
                 self.report.obstacles_reported += 1;
             }

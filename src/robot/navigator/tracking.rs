@@ -6,8 +6,14 @@
 //!   so a report is used whichever `SETPOSE` the robot last applied; the first report after a
 //!   `SETPOSE` counts from the pose it set).
 //! - Every `SIDE` message's ranges (left at −90°, right at +90° of the heading), and once each
-//!   stop's batch of `OBST` readings, weigh the particles against the map (its obstacles and its
-//!   edge, and the obstacles the robot reported while the filter was sure of the pose).
+//!   stop's batch of `OBST` readings, weigh the particles against the map as it was planned on
+//!   (its obstacles and its edge). Not against the obstacles the robot reported: they were
+//!   placed from the estimate itself, so readings that fit them pull the filter along its own
+//!   error (measured: the half-known random world at noise 0.10 reached 5 of 10 with them, 19 of
+//!   20 without).
+//! - At a stop where the filter is not sure of the pose, the scan match of the stop's readings
+//!   against the map (bounded by the plausible drift, as without a filter) corrects the pose, and
+//!   the particles start again around the corrected pose ([`RESTART_CM`], [`RESTART_DEG`]).
 //! - When the filter is sure of the pose ([`SURE_SPREAD_CM`]) and the robot's odometry is off
 //!   its estimate by more than [`FIX_CM`] or [`FIX_DEG`], the robot is given the estimate with
 //!   `SETPOSE`: while it drives (as the reply to its `SIDE`), and at a stop (before the new
@@ -17,7 +23,6 @@
 use serde::Serialize;
 
 use super::{NavEvent, Navigator};
-use crate::map::Cell;
 pub use crate::robot::events::Cloud;
 use crate::robot::localize::Correction;
 use crate::robot::mcl::{Estimate, Mcl, MclConfig, MclError, Reading, wrap};
@@ -35,6 +40,11 @@ pub const FIX_DEG: f64 = 1.5;
 pub const GATE_CM: f64 = 3.0;
 /// … and never farther than this (the likelihood field stops at 5 cm).
 pub const GATE_MAX_CM: f64 = 4.5;
+/// After a scan match corrected the pose of an unsure filter, the particles start again within
+/// this of the corrected pose, cm …
+pub const RESTART_CM: f64 = 2.0;
+/// … and this of its heading, degrees.
+pub const RESTART_DEG: f64 = 2.0;
 /// While the robot drives, a cloud is kept every this many weighings (besides one at each stop).
 pub const CLOUD_EVERY: usize = 20;
 /// Particles kept per stop for the report's clouds (a plot needs no more).
@@ -210,6 +220,29 @@ impl Navigator {
         })
     }
 
+    /// The filter's spread, cm (`None` without a filter).
+    pub(super) fn filter_spread(&self) -> Option<f64> {
+        self.tracker.as_ref().map(|t| t.mcl.estimate().spread_cm())
+    }
+
+    /// Whether the filter is sure of the position (spread below [`SURE_SPREAD_CM`]).
+    pub(super) fn filter_sure(&self) -> bool {
+        self.tracker.as_ref().is_some_and(|t| t.mcl.estimate().spread_cm() < SURE_SPREAD_CM)
+    }
+
+    /// The scan match corrected the odometry pose `at` (the navigator's heading) by `k`: the
+    /// particles start again around the corrected pose, within [`RESTART_CM`] and
+    /// [`RESTART_DEG`].
+    pub(super) fn track_restart(&mut self, at: [f64; 2], k: &Correction) {
+        let heading = self.heading;
+        let Some(t) = &mut self.tracker else { return };
+        let to = k.apply(at);
+        let pose = pose_of(to[0], to[1], heading + k.dtheta.to_degrees());
+        // A pose on what the filter holds blocked (a point robot at an obstacle's face) keeps the
+        // particles where they are.
+        let _ = t.mcl.reset(pose, RESTART_CM, RESTART_DEG.to_radians());
+    }
+
     /// The cloud after a weighing, as [`NavEvent::Particles`] (after every weighing, for a live
     /// view), kept in the report when `keep`.
     fn send_cloud(&mut self, e: &Estimate, keep: bool, on_event: &mut dyn FnMut(&NavEvent)) {
@@ -222,14 +255,5 @@ impl Navigator {
             self.report.localization.clouds.push(cloud.clone());
         }
         self.emit(on_event, NavEvent::Particles(cloud));
-    }
-
-    /// A new obstacle the robot reported while the filter was sure of the pose: the filter's
-    /// map holds it from now on.
-    pub(super) fn track_obstacle(&mut self, cell: Cell) {
-        let Some(t) = &mut self.tracker else { return };
-        if t.mcl.estimate().spread_cm() < SURE_SPREAD_CM {
-            t.mcl.add_obstacle(cell);
-        }
     }
 }
