@@ -437,6 +437,17 @@ proptest! {
 /// A navigation of the simulated Boe-Bot on `name` (planned on the world it drives), the host
 /// localising it with the filter; the navigator's report and the simulator's truth.
 fn navigate_with_the_filter(name: &str, noise: f64, seed: u64, protocol: u16) -> acotc::robot::mission::MissionReport {
+    navigate_with_the_filter_and(name, noise, seed, protocol, acotc::robot::sim::FaultPlan::default())
+}
+
+/// The same, with a fault injected on the robot's side.
+fn navigate_with_the_filter_and(
+    name: &str,
+    noise: f64,
+    seed: u64,
+    protocol: u16,
+    faults: acotc::robot::sim::FaultPlan,
+) -> acotc::robot::mission::MissionReport {
     use acotc::robot::mission::{Mission, RobotSpec, run};
     use acotc::robot::navigator::NavConfig;
     let map = load(name);
@@ -447,6 +458,7 @@ fn navigate_with_the_filter(name: &str, noise: f64, seed: u64, protocol: u16) ->
     sim.noise = noise;
     sim.seed = seed;
     sim.protocol = protocol;
+    sim.faults = faults;
     let mcl = MclConfig { seed, ..MclConfig::for_robot(noise, sim.sensor_range_cm, 0.0) };
     let mission = Mission {
         params: acotc::aco::Params::recommended_for_robot(acotc::aco::Algorithm::default()),
@@ -483,4 +495,27 @@ fn an_old_robot_without_side_readings_is_localised_from_its_stops() {
     assert_eq!(r.nav.localization.fixes_driving, 0, "no SETPOSE while driving without side readings");
     let truth = r.truth.expect("the simulator's truth");
     assert_eq!(truth.status.collisions, 0);
+}
+
+#[test]
+fn a_robot_that_resets_mid_route_stays_localised() {
+    // After two waypoints the robot resets: its odometry restarts at its power-up pose (0, 0, 0)
+    // where it stands, and its next pose report is from there. That jump is no motion: the host
+    // restores the pose with SETPOSE, and the particles stay where the robot is.
+    let faults = acotc::robot::sim::FaultPlan {
+        kind: Some(acotc::robot::sim::FaultKind::Reset),
+        after: 2,
+        ..acotc::robot::sim::FaultPlan::default()
+    };
+    let r = navigate_with_the_filter_and("cluttered50.json", 0.05, 4, acotc::robot::protocol::VERSION, faults);
+    assert_eq!(r.nav.recoveries, 1, "the reset was noticed");
+    assert_eq!(r.nav.outcome, acotc::robot::events::Outcome::Reached, "{:?}", r.nav.outcome);
+    let truth = r.truth.expect("the simulator's truth");
+    assert_eq!(truth.status.collisions, 0);
+    // (The robot's own odometry is at its power-up pose until the SETPOSE lands: the largest
+    // error says nothing about the filter.)
+    let e = truth.pose_error().expect("poses while driving");
+    assert!(e.last <= 4.0, "the estimate ends {:.1} cm from the truth", e.last);
+    let l = &r.nav.localization;
+    assert!(l.final_spread_cm < 5.0, "{l:?}");
 }

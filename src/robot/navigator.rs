@@ -688,6 +688,7 @@ impl Navigator {
         self.protocol = version;
         if self.welcomed {
             self.emit(on_event, NavEvent::RobotReset);
+            self.track_reset();
             self.report.recoveries += 1;
             self.pending.clear();
             self.readings.clear();
@@ -735,11 +736,13 @@ impl Navigator {
         state: RobotState,
         on_event: &mut dyn FnMut(&NavEvent),
     ) -> Reply {
-        if self.welcomed {
-            // The increment counts in whichever frame the robot reports in.
+        let setting = self.pending.iter().any(|m| matches!(m, ToRobot::SetPose { .. }));
+        if self.welcomed && !setting {
+            // The increment counts in whichever frame the robot reports in (not in the frame
+            // a pending SETPOSE replaces: a robot that reset reports from its power-up pose).
             self.track_odometry(x, y, f64::from(heading_deg));
         }
-        if self.welcomed && !self.pending.iter().any(|m| matches!(m, ToRobot::SetPose { .. })) {
+        if self.welcomed && !setting {
             self.heading = f64::from(heading_deg);
             self.record_pose(x, y);
         }

@@ -208,18 +208,20 @@ impl Navigator {
             })
         };
         let k = if self.tracking() {
-            // The particle filter's estimate, weighed by these readings too; while it is not
-            // sure, the scan match (bounded by the drift) corrects, and the filter restarts there.
+            // The particle filter's estimate, weighed by these readings too. When it has no
+            // correction (not sure, or sure of a pose the readings do not fit: they were gated
+            // out as unmapped, which a cloud that is sure of a pose a few cm off cannot leave by
+            // itself), the scan match (bounded by the drift) corrects, and the filter restarts
+            // there.
             match self.track_stop(at, &readings, on_event) {
                 Some(k) => Some(k),
-                None if !self.filter_sure() => {
+                None => {
                     let k = scan(self, &readings);
                     if let Some(k) = &k {
                         self.track_restart(at, k);
                     }
                     k
                 }
-                None => None,
             }
         } else {
             scan(self, &readings)

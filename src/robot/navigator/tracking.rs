@@ -11,9 +11,10 @@
 //!   placed from the estimate itself, so readings that fit them pull the filter along its own
 //!   error (measured: the half-known random world at noise 0.10 reached 5 of 10 with them, 19 of
 //!   20 without).
-//! - At a stop where the filter is not sure of the pose, the scan match of the stop's readings
-//!   against the map (bounded by the plausible drift, as without a filter) corrects the pose, and
-//!   the particles start again around the corrected pose ([`RESTART_CM`], [`RESTART_DEG`]).
+//! - At a stop where the filter has no correction (it is not sure, or it is sure of a pose the
+//!   readings do not fit, so they were gated out), the scan match of the stop's readings against
+//!   the map (bounded by the plausible drift, as without a filter) corrects the pose, and the
+//!   particles start again around the corrected pose ([`RESTART_CM`], [`RESTART_DEG`]).
 //! - When the filter is sure of the pose ([`SURE_SPREAD_CM`]) and the robot's odometry is off
 //!   its estimate by more than [`FIX_CM`] or [`FIX_DEG`], the robot is given the estimate with
 //!   `SETPOSE`: while it drives (as the reply to its `SIDE`), and at a stop (before the new
@@ -111,6 +112,15 @@ impl Navigator {
             let _ = t.mcl.predict(from, now);
         }
         t.odo = Some(now);
+    }
+
+    /// The robot reset: its odometry starts again from its power-up pose, so its next report is
+    /// no increment from the last one; the chain restarts from the `SETPOSE` that restores it
+    /// (the robot stopped where it was: the particles stay).
+    pub(super) fn track_reset(&mut self) {
+        if let Some(t) = &mut self.tracker {
+            t.odo = None;
+        }
     }
 
     /// The robot is sent `SETPOSE` (x, y, heading): its odometry counts from there.
@@ -225,13 +235,8 @@ impl Navigator {
         self.tracker.as_ref().map(|t| t.mcl.estimate().spread_cm())
     }
 
-    /// Whether the filter is sure of the position (spread below [`SURE_SPREAD_CM`]).
-    pub(super) fn filter_sure(&self) -> bool {
-        self.tracker.as_ref().is_some_and(|t| t.mcl.estimate().spread_cm() < SURE_SPREAD_CM)
-    }
-
-    /// The scan match corrected the odometry pose `at` (the navigator's heading) by `k`: the
-    /// particles start again around the corrected pose, within [`RESTART_CM`] and
+    /// The scan match corrected the odometry pose `at` (the navigator's heading) by `k` where the
+    /// filter had no correction: the particles start again around the corrected pose, within [`RESTART_CM`] and
     /// [`RESTART_DEG`].
     pub(super) fn track_restart(&mut self, at: [f64; 2], k: &Correction) {
         let heading = self.heading;
