@@ -57,8 +57,9 @@ pub struct NavSettings {
     /// The simulated robot's fault injection (for this session only: not remembered).
     #[serde(skip)]
     pub faults: FaultPlan,
-    /// Localise the robot with the particle filter (Monte Carlo localisation) instead of the
-    /// scan match at stops; its cloud is drawn live.
+    /// Localise the robot with the particle filter (Monte Carlo localisation, with the scan
+    /// match at stops where it has no correction; the default), not the scan match alone; its
+    /// cloud is drawn live.
     pub particle_filter: bool,
 }
 
@@ -71,7 +72,7 @@ impl Default for NavSettings {
             ble_name: String::new(),
             time_scale: 1.0,
             faults: FaultPlan::default(),
-            particle_filter: false,
+            particle_filter: true,
         }
     }
 }

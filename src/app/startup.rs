@@ -12,8 +12,8 @@
 //! | `ACOTC_PLAY=1` | animate the ants once the run ends |
 //! | `ACOTC_BATCH=N` | run an N-run SACO vs SACOdm batch (shows the Experiments tab) |
 //! | `ACOTC_COMPARE=N` | compare all four algorithms, N runs each at their recommended settings (shows the Experiments tab) |
-//! | `ACOTC_AUTONAV=sim` | a simulated navigation at `ACOTC_NAV_SPEED`× real time (default 4), with an obstacle hidden half-way along the shortest route |
-//! | `ACOTC_AUTONAV=mcl` | the same, localised by the particle filter (its cloud on the map) |
+//! | `ACOTC_AUTONAV=sim` | a simulated navigation at `ACOTC_NAV_SPEED`× real time (default 4), with an obstacle hidden half-way along the shortest route, localised by the particle filter (its cloud on the map; `mcl` says the same) |
+//! | `ACOTC_AUTONAV=scan` | the same, localised by the scan match at stops only |
 //! | `ACOTC_FRAME_LOG=1` | redraw continuously, frame statistics on stderr (`=count`: without redrawing, to count the frames drawn) |
 
 use super::Tab;
@@ -68,10 +68,10 @@ pub fn commands(var: impl Fn(&str) -> Option<String>) -> Vec<Command> {
         cmds.push(ViewCommand::Tab(Tab::Experiments).into());
     }
     let autonav = var("ACOTC_AUTONAV");
-    if matches!(autonav.as_deref(), Some("sim" | "mcl")) {
+    if matches!(autonav.as_deref(), Some("sim" | "mcl" | "scan")) {
         let time_scale = var("ACOTC_NAV_SPEED").and_then(|v| v.parse().ok()).unwrap_or(4.0);
         cmds.push(NavCommand::Simulate { time_scale }.into());
-        cmds.push(NavCommand::ParticleFilter(autonav.as_deref() == Some("mcl")).into());
+        cmds.push(NavCommand::ParticleFilter(autonav.as_deref() != Some("scan")).into());
         cmds.push(NavCommand::HideOnShortestRoute.into());
         cmds.push(NavCommand::Start.into());
     }

@@ -107,10 +107,11 @@ pub struct NavigateArgs {
     #[arg(long, default_value_t = 1.0, value_parser = limits::margin, help = limits::MARGIN.help("How far the driven segments keep from the C-space border where they can, in cells (at least 0.5, what every grid step keeps)."))]
     margin: f64,
     /// How the host localises the robot: `mcl` (a particle filter predicted from every pose
-    /// report and weighed by the side readings and each stop's readings; the robot is given its
-    /// estimate with SETPOSE while it drives and at stops) or `scan` (a scan match of each stop's
-    /// readings, nothing between stops; the default until the filter is measured to do better).
-    #[arg(long, value_enum, default_value_t = Localize::Scan)]
+    /// report and weighed by the side readings and each stop's readings, the scan match where it
+    /// has no correction; the robot is given its estimate with SETPOSE while it drives and at
+    /// stops; the default: measured to reach more often, docs/BENCHMARKS.md) or `scan` (a scan
+    /// match of each stop's readings only, nothing between stops).
+    #[arg(long, value_enum, default_value_t = Localize::Mcl)]
     localize: Localize,
     /// Particles of `--localize mcl`.
     #[arg(long, default_value_t = crate::robot::mcl::DEFAULT_PARTICLES, value_parser = limits::particles, help = limits::PARTICLES.help("Particles of --localize mcl."))]
