@@ -123,11 +123,15 @@ mod tests {
             vec![
                 Command::View(ViewCommand::Tab(Tab::Robot)),
                 Command::Nav(NavCommand::Simulate { time_scale: 2.5 }),
-                Command::Nav(NavCommand::ParticleFilter(false)),
+                Command::Nav(NavCommand::ParticleFilter(true)),
                 Command::Nav(NavCommand::HideOnShortestRoute),
                 Command::Nav(NavCommand::Start),
             ]
         );
+        // `scan`: the same navigation, localised by the scan match alone.
+        let scan = with(&[("ACOTC_AUTONAV", "scan")]);
+        assert!(scan.contains(&Command::Nav(NavCommand::ParticleFilter(false))), "{scan:?}");
+        assert!(scan.contains(&Command::Nav(NavCommand::Start)), "{scan:?}");
     }
 
     #[test]
