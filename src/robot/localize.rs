@@ -58,10 +58,23 @@ impl Correction {
     }
 }
 
-/// Distance (cm) from the reading `p` to what `map` holds (its obstacles' faces and its edge)
-/// within one cell, capped at `cap` ([`residual`]).
-pub fn distance_to_map(map: &GridMap, p: [f64; 2], cap: f64) -> f64 {
-    residual(map, p, cap)
+/// Distance (cm) from the reading `p`, on a free cell, to the nearest obstacle cell of `map`
+/// within one cell of it, capped at `cap`. Not to the map's edge: nothing lies beyond the edge,
+/// but an obstacle the map lacks may stand right beside it.
+pub fn distance_to_obstacles(map: &GridMap, p: [f64; 2], cap: f64) -> f64 {
+    let s = map.cell_size_cm();
+    let (cx, cy) = cell_of_cm(p[0], p[1], s);
+    let mut best = cap;
+    for dy in -1..=1 {
+        for dx in -1..=1 {
+            let c = (cx + dx, cy + dy);
+            if (dx, dy) != (0, 0) && map.contains(c) && map.is_obstacle(c) {
+                let (nx, ny) = nearest_point_of_cell_cm(p[0], p[1], c, s);
+                best = best.min((p[0] - nx).hypot(p[1] - ny));
+            }
+        }
+    }
+    best
 }
 
 /// Distance (cm) from `p` to the nearest face between an obstacle cell of `map` and a free one

@@ -66,8 +66,8 @@ impl Navigator {
         }
     }
 
-    /// How far a stop's reading may lie from what the map held before any report and still be
-    /// that obstacle, cm: [`super::GATE_CM`] plus the pose's uncertainty (the filter's spread, or
+    /// How far a stop's reading may lie from an obstacle the map held before any report and
+    /// still be that obstacle, cm: [`super::GATE_CM`] plus the pose's uncertainty (the filter's spread, or
     /// the plausible drift `drift_cm` without a sure filter), at most [`super::GATE_MAX_CM`].
     fn explained_within(&self, drift_cm: f64) -> f64 {
         let u = self.filter_spread().filter(|&s| s < super::SURE_SPREAD_CM).unwrap_or(drift_cm);
@@ -259,10 +259,11 @@ impl Navigator {
         let explained_within = self.explained_within(bound.0);
         for p in readings {
             let cell = crate::robot::localize::reading_cell(p, eye, self.cell_cm());
-            // A reading this close to what the map held before any report is that obstacle seen
-            // from a pose a little off: filed, it would close the passage beside it.
+            // A reading this close to an obstacle the map held before any report is that
+            // obstacle seen from a pose a little off: filed, it would close the passage beside
+            // it. (Not the map's edge: a hidden wall may reach it.)
             if !self.base.is_obstacle(cell)
-                && crate::robot::localize::distance_to_map(&self.base, p, explained_within) < explained_within
+                && crate::robot::localize::distance_to_obstacles(&self.base, p, explained_within) < explained_within
             {
                 if !self.seen_known.contains(&cell) {
                     self.seen_known.push(cell);
