@@ -1,8 +1,10 @@
-//! Mode II under drift: what the navigator does when the robot's pose estimate
-//! drifts. It corrects the pose from each stop's readings against the map as it was before any
-//! report ([`crate::robot::localize::match_scan`]), files the readings as obstacles, forgets
-//! reports that seal every route, backs off after stopping again for what the map holds, and
-//! plans from where the robot stands.
+//! Mode II under drift: what the navigator does when the robot stops for an obstacle, and when
+//! its pose estimate drifts. At each stop ([`Navigator::replan_at_stop`]) it corrects the pose
+//! from the stop's readings (the particle filter's estimate, or the scan match against the map as
+//! it was before any report, [`crate::robot::localize::match_scan`]), files the readings as
+//! obstacles, gives up route cells too tight for the robot, forgets reports that seal every
+//! route, backs off after stopping again for what the map holds, and replans from where the robot
+//! stands.
 
 use super::{NavEvent, Navigator};
 use crate::map::Cell;
@@ -185,6 +187,80 @@ impl Navigator {
             self.forget(forget, on_event);
             from = self.plan_from();
         }
+    }
+
+    /// The robot stopped for obstacles and reported its pose `at` (cm) there: correct the pose
+    /// from the stop's readings, file the new obstacles (or, on the second stop in a row for
+    /// known ones, the tight route cells beside them), and replan. `Some` reply when the
+    /// navigation ends here.
+    pub(super) fn replan_at_stop(
+        &mut self,
+        at: [f64; 2],
+        heading_deg: i32,
+        cancel: &AtomicBool,
+        on_event: &mut dyn FnMut(&NavEvent),
+    ) -> Option<super::Reply> {
+        self.replan_needed = false;
+        self.waiting_resumes = 0;
+        self.heading = f64::from(heading_deg);
+        let corrected = self.correct_pose(at, on_event);
+        let mut cells = std::mem::take(&mut self.new_obstacles);
+        let stale = cells.is_empty() && !corrected;
+        if stale && self.stale_reports >= 1 {
+            // Back off from a squeeze: the second stop in a row for known obstacles with the
+            // pose as good as the readings tell. The route cells beside what it saw are too
+            // tight for this robot's drift; plan without them.
+            let tight = self.tight_route_cells();
+            self.report.tight_cells.extend(&tight);
+            for &c in &tight {
+                if !self.tight_ever.contains(&c) {
+                    self.tight_ever.push(c);
+                }
+            }
+            cells = tight;
+        }
+        let blocked = self.colony.add_obstacles(&cells).len();
+        self.filed.extend(cells.iter().map(|&c| (c, self.stops, 1)));
+        self.stops += 1;
+        self.report.replans += 1;
+        self.stale_reports = if stale { self.stale_reports + 1 } else { 0 };
+        if self.stale_reports >= super::STALE_LIMIT {
+            let why = format!(
+                "the robot stopped {} times in a row for obstacles the map already holds (is its pose estimate off?)",
+                super::STALE_LIMIT
+            );
+            return Some(self.end_without_route(why));
+        }
+        if self.stale_reports >= 2 {
+            self.free_robot_cell(on_event);
+        }
+        // Stopped again for what the map holds: back off, away from it, before going on.
+        let backoff = if stale { self.backoff_from(1 + self.stale_reports as i32 / 2) } else { None };
+        let from = backoff.unwrap_or_else(|| self.plan_from());
+        self.emit(on_event, NavEvent::Replanning { from, blocked });
+        if self.report.replans > self.cfg.max_replans {
+            return Some(self.end_without_route(format!(
+                "gave up after {}",
+                crate::robot::events::count(self.cfg.max_replans, "replan")
+            )));
+        }
+        if let Err(why) = self.plan_or_forget(from, cancel, on_event) {
+            return Some(self.end_without_route(format!("after the reported obstacles: {why}")));
+        }
+        None
+    }
+
+    /// The route's cells (but where the plan starts and the target) next to a known obstacle the
+    /// robot saw at this stop.
+    fn tight_route_cells(&self) -> Vec<Cell> {
+        let (from, target) = (self.plan_from(), self.colony.map().target());
+        let seen = &self.seen_known;
+        self.route_cells
+            .iter()
+            .copied()
+            .filter(|&c| c != from && c != target)
+            .filter(|c| seen.iter().any(|k| (k.0 - c.0).abs() <= 1 && (k.1 - c.1).abs() <= 1))
+            .collect()
     }
 
     /// Matches the readings of a stop against the map; when they show the pose estimate is off,
