@@ -41,8 +41,8 @@ pub const FIX_DEG: f64 = 1.5;
 pub const GATE_CM: f64 = 3.0;
 /// … and never farther than this (the likelihood field stops at 5 cm).
 pub const GATE_MAX_CM: f64 = 4.5;
-/// After a scan match corrected the pose of an unsure filter, the particles start again within
-/// this of the corrected pose, cm …
+/// After a scan match corrected the pose at a stop where the filter had no correction, the
+/// particles start again within this of the corrected pose, cm …
 pub const RESTART_CM: f64 = 2.0;
 /// … and this of its heading, degrees.
 pub const RESTART_DEG: f64 = 2.0;
@@ -236,8 +236,8 @@ impl Navigator {
     }
 
     /// The scan match corrected the odometry pose `at` (the navigator's heading) by `k` where the
-    /// filter had no correction: the particles start again around the corrected pose, within [`RESTART_CM`] and
-    /// [`RESTART_DEG`].
+    /// filter had no correction: the particles start again around the corrected pose, within
+    /// [`RESTART_CM`] and [`RESTART_DEG`].
     pub(super) fn track_restart(&mut self, at: [f64; 2], k: &Correction) {
         let heading = self.heading;
         let Some(t) = &mut self.tracker else { return };
