@@ -11,39 +11,6 @@ use acotc::robot::link::{LinkError, RobotLink};
 use acotc::robot::navigator::{NavConfig, NavEvent, Navigator, Outcome};
 use acotc::robot::protocol::{Frame, FromRobot, RobotState, ToRobot, VERSION};
 
-/// A robot that says hello, then only ever reports that it waits at one pose.
-struct AlwaysWaiting {
-    seq: u8,
-    requests: usize,
-    replies: Vec<ToRobot>,
-}
-
-impl RobotLink for AlwaysWaiting {
-    fn send(&mut self, frame: &Frame<ToRobot>) -> Result<(), LinkError> {
-        self.replies.push(frame.msg.clone());
-        Ok(())
-    }
-    fn poll(&mut self, _timeout: Duration) -> Result<Option<Frame<FromRobot>>, LinkError> {
-        self.requests += 1;
-        self.seq = self.seq.wrapping_add(1);
-        let msg = if self.requests == 1 {
-            FromRobot::Hello { version: VERSION, name: "scripted".into() }
-        } else {
-            FromRobot::Pose { x_cm: 10, y_cm: 10, heading_deg: 0, state: RobotState::Waiting }
-        };
-        Ok(Some(Frame { seq: self.seq, msg }))
-    }
-    fn rejected(&self) -> u64 {
-        0
-    }
-    fn reconnect(&mut self) -> Result<(), LinkError> {
-        Ok(())
-    }
-    fn describe(&self) -> String {
-        "scripted robot".into()
-    }
-}
-
 #[test]
 fn a_robot_that_waits_without_reporting_is_not_resumed_for_ever() {
     let map = GridMap::new(50, 50).expect("size");
@@ -54,7 +21,8 @@ fn a_robot_that_waits_without_reporting_is_not_resumed_for_ever() {
         ..NavConfig::default()
     };
     let navigator = Navigator::new(&map, &Preset::Exp2.params(), 3, nav).expect("valid parameters");
-    let mut robot = AlwaysWaiting { seq: 0, requests: 0, replies: Vec::new() };
+    // Nothing to report: it only ever waits at (10, 10) cm.
+    let mut robot = Stopper::new(vec![], [10, 10], 0);
     let mut events = Vec::new();
     let report = navigator.run(&mut robot, &AtomicBool::new(false), &mut |e| events.push(e.clone()));
     // It ends by itself, long before the deadline, with a reason, and stops the robot.
@@ -68,8 +36,9 @@ fn a_robot_that_waits_without_reporting_is_not_resumed_for_ever() {
 }
 
 /// A robot that says hello, then stops again and again where it stands: each stop is `stop`
-/// (its `OBST` lines) and a pose report, waiting, at `at` (cm, heading 0); between stops it
-/// reports that pose waiting a few times.
+/// (its `OBST` lines) and a pose report, waiting, at `at` (cm, heading 0), at most `max_stops`
+/// times; between stops, and after them, it reports that pose waiting. It keeps what the host
+/// replied.
 struct Stopper {
     seq: u8,
     requests: usize,
@@ -77,10 +46,18 @@ struct Stopper {
     at: [i32; 2],
     stops: usize,
     max_stops: usize,
+    replies: Vec<ToRobot>,
+}
+
+impl Stopper {
+    fn new(stop: Vec<[i32; 2]>, at: [i32; 2], max_stops: usize) -> Self {
+        Self { seq: 0, requests: 0, stop, at, stops: 0, max_stops, replies: Vec::new() }
+    }
 }
 
 impl RobotLink for Stopper {
-    fn send(&mut self, _frame: &Frame<ToRobot>) -> Result<(), LinkError> {
+    fn send(&mut self, frame: &Frame<ToRobot>) -> Result<(), LinkError> {
+        self.replies.push(frame.msg.clone());
         Ok(())
     }
     fn poll(&mut self, _timeout: Duration) -> Result<Option<Frame<FromRobot>>, LinkError> {
@@ -139,7 +116,7 @@ fn a_reading_a_little_off_a_known_jamb_does_not_close_the_gap_beside_it() {
     // The robot stands before the gap, at (92, 122) cm in cell (23, 30), and reports one point
     // at (97, 121): in the gap's cell (24, 30), 1 cm from the face of the jamb (24, 29) below it.
     // That is the jamb seen from a pose 1 cm off; filed, it would seal the only way through.
-    let mut robot = Stopper { seq: 0, requests: 0, stop: vec![[97, 121]], at: [92, 122], stops: 0, max_stops: 1 };
+    let mut robot = Stopper::new(vec![[97, 121]], [92, 122], 1);
     let (report, events) = stop_at_the_gap(&mut robot);
     let filed: Vec<_> = events.iter().filter(|e| matches!(e, NavEvent::Obstacle { new: true, .. })).collect();
     assert!(filed.is_empty(), "filed: {filed:?}");
@@ -163,7 +140,7 @@ fn cells_given_up_as_too_tight_are_tried_again_rather_than_sealed_for_good() {
     // and tried again. They are free on the map: however often that happens, they never become
     // a permanent obstacle, and the navigation ends because the robot keeps stopping, not
     // because the gap was sealed.
-    let mut robot = Stopper { seq: 0, requests: 0, stop: vec![[97, 125]], at: [92, 122], stops: 0, max_stops: 100 };
+    let mut robot = Stopper::new(vec![[97, 125]], [92, 122], 100);
     let (report, events) = stop_at_the_gap(&mut robot);
     let forgotten = events.iter().filter(|e| matches!(e, NavEvent::Forgotten { .. })).count();
     assert!(forgotten >= 2, "{forgotten} forgettings");
