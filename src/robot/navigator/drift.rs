@@ -17,6 +17,12 @@ const MAX_FORGET_ROUNDS: usize = 40;
 /// sightings, when only forgetting it too opens a route.
 const PERMANENT_WEIGHT: u32 = 8;
 
+/// Whether cell `a` lies within `r` cells of cell `b` (centre to centre): an obstacle there
+/// blocks `b` for a robot of C-space radius `r`.
+fn within_radius(a: Cell, b: Cell, r: f64) -> bool {
+    f64::from((a.0 - b.0).pow(2) + (a.1 - b.1).pow(2)) <= r * r + 1e-9
+}
+
 impl Navigator {
     /// The robot's cell, or the nearest cell it may stand on (within 3 cells).
     pub(super) fn plan_from(&self) -> Cell {
@@ -57,12 +63,7 @@ impl Navigator {
             return;
         }
         let r = self.base.robot_radius();
-        let forget: Vec<Cell> = self
-            .filed
-            .iter()
-            .map(|f| f.0)
-            .filter(|c| f64::from((c.0 - rc.0).pow(2) + (c.1 - rc.1).pow(2)) <= r * r + 1e-9)
-            .collect();
+        let forget: Vec<Cell> = self.filed.iter().map(|f| f.0).filter(|&c| within_radius(c, rc, r)).collect();
         if !forget.is_empty() {
             self.forget(forget, on_event);
         }
@@ -351,7 +352,7 @@ impl Navigator {
             // error. A reading on the robot's own cell is kept: a point robot stands right at the
             // face of what it touched (it is planned from the nearest free cell then).
             let (t, r) = (self.colony.map().target(), self.base.robot_radius());
-            if f64::from((cell.0 - t.0).pow(2) + (cell.1 - t.1).pow(2)) <= r * r + 1e-9 {
+            if within_radius(cell, t, r) {
                 continue;
             }
             let map = self.colony.map();
