@@ -17,6 +17,7 @@ obstacles known), written into a temporary folder.
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -72,8 +73,11 @@ def main():
             worlds.append((f"gen{k} (half known)", f"{tmp}/gen{k}_plan.json", f"{tmp}/gen{k}_world.json", []))
     jobs = [(w, n, s) for w in worlds for n in noises for s in range(1, a.seeds + 1)]
     binary = os.path.join(ROOT, a.bin) if not os.path.isabs(a.bin) else a.bin
-    with ThreadPoolExecutor(a.jobs) as pool:
-        results = list(pool.map(lambda j: run(binary, j[0][1], j[0][2], j[1], j[2], j[0][3] + a.extra), jobs))
+    try:
+        with ThreadPoolExecutor(a.jobs) as pool:
+            results = list(pool.map(lambda j: run(binary, j[0][1], j[0][2], j[1], j[2], j[0][3] + a.extra), jobs))
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
     table = {}
     for (w, n, s), r in zip(jobs, results):
         table.setdefault((w[0], n), []).append(dict(r, seed=s))
