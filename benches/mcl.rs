@@ -1,7 +1,8 @@
 //! Criterion benchmarks: Monte Carlo localisation (`acotc::robot::mcl`) at its default 1000
 //! particles on rooms50 (50 × 50 cells of 4 cm): one prediction (an odometry increment of one
 //! pose report, 5 cm and 2°), one correction with a typical batch (the IR fan facing a wall from
-//! 8 cm: nine readings), one low-variance resampling, and, for scale, building the filter (the
+//! 8 cm: nine readings; the same with the free stretch before each, as the navigator weighs a
+//! stop; a `SIDE` message that met nothing: two free stretches), one low-variance resampling, and, for scale, building the filter (the
 //! likelihood field's distance transform) and filing one reported obstacle (its local repair).
 //! `cargo bench --bench mcl`.
 
@@ -50,6 +51,24 @@ fn filter(c: &mut Criterion) {
     });
     group.bench_function("correct_9_readings", |b| {
         b.iter_batched_ref(|| f.clone(), |g| g.correct(black_box(&batch)).expect("finite"), BatchSize::SmallInput)
+    });
+    // The navigator's stop: the nine hits and the free stretches before them (1.5 cm short).
+    let free: Vec<Reading> = batch.iter().map(|r| Reading { range_cm: r.range_cm - 1.5, ..*r }).collect();
+    group.bench_function("correct_9_readings_9_free", |b| {
+        b.iter_batched_ref(
+            || f.clone(),
+            |g| g.correct_beams(black_box(&batch), black_box(&free)).expect("finite"),
+            BatchSize::SmallInput,
+        )
+    });
+    // A `SIDE` that met nothing on either side: two free stretches over the whole reach.
+    let side: Vec<Reading> = [-PI / 2.0, PI / 2.0].map(|b| Reading { range_cm: 11.5, bearing_rad: b }).to_vec();
+    group.bench_function("correct_side_2_free", |b| {
+        b.iter_batched_ref(
+            || f.clone(),
+            |g| g.correct_beams(&[], black_box(&side)).expect("finite"),
+            BatchSize::SmallInput,
+        )
     });
     group.bench_function("resample", |b| b.iter_batched_ref(|| f.clone(), |g| g.resample(), BatchSize::SmallInput));
     group.bench_function("estimate", |b| b.iter(|| black_box(f.estimate())));

@@ -6,7 +6,8 @@ Usage: scripts/mode2_suite.py [--seeds N] [--noises 0.05,0.10,0.15] [--jobs J] [
 
 Runs `acotc navigate PLAN --robot sim --world WORLD --noise X --seed S --time-scale 50 --json`
 for every world below, noise level and seed 1..N, J at a time, and prints per world and noise:
-reached, collisions, the pose error at arrival against the simulator's truth (mean, max), and a
+reached (the navigation's verdict), truly within a cell of the target (the simulator's truth),
+collisions, the pose error at arrival against the simulator's truth (mean, max), and a
 total row per noise level. Options after `--` go to every navigation (e.g. `--localize scan`).
 
 The worlds: every shipped Mode II world (the known cluttered and narrow-gap maps, the half-known
@@ -37,6 +38,10 @@ SHIPPED = [
 ]
 
 
+# The cell of every world the suite runs (50 × 50 cells of 4 cm).
+CELL_CM = 4.0
+
+
 def run(binary, plan, world, noise, seed, extra):
     cmd = [binary, "navigate", plan, "--robot", "sim", "--world", world, "--noise", str(noise), "--seed", str(seed),
            "--time-scale", "50", "--json", "--quiet"] + extra
@@ -49,6 +54,7 @@ def run(binary, plan, world, noise, seed, extra):
         "reached": bool(r.get("reached")),
         "collisions": int(r.get("collisions", 0)),
         "pose_error_final": (r.get("pose_error_cm") or {}).get("final"),
+        "true_target_error": r.get("true_target_error_cm"),
         "why": (r.get("outcome") or {}).get("why", ""),
         "replans": r.get("replans"),
     }
@@ -81,15 +87,20 @@ def main():
     table = {}
     for (w, n, s), r in zip(jobs, results):
         table.setdefault((w[0], n), []).append(dict(r, seed=s))
-    print("| world | noise | reached | collisions | pose error at arrival, cm (mean, max) |")
-    print("|---|---|---|---|---|")
+    print("| world | noise | reached | truly within a cell of the target | collisions "
+          "| pose error at arrival, cm (mean, max) |")
+    print("|---|---|---|---|---|---|")
 
     def row(name, n, rs):
         ok = [r for r in rs if r["reached"]]
         pe = [r["pose_error_final"] for r in ok if r["pose_error_final"] is not None]
         col = sum(r["collisions"] for r in rs)
         mean = sum(pe) / len(pe) if pe else float("nan")
-        print(f"| {name} | {n:.2f} | {len(ok)}/{len(rs)} ({100 * len(ok) / len(rs):.0f} %) | {col} | "
+        # "Reached" is the navigation's own verdict, from the robot's pose estimate; the simulator
+        # knows where the robot truly stopped.
+        near = sum(1 for r in ok if r["true_target_error"] is not None and r["true_target_error"] <= CELL_CM)
+        print(f"| {name} | {n:.2f} | {len(ok)}/{len(rs)} ({100 * len(ok) / len(rs):.0f} %) "
+              f"| {near}/{len(rs)} ({100 * near / len(rs):.0f} %) | {col} | "
               f"{mean:.1f}, {max(pe, default=float('nan')):.1f} |")
 
     for w in worlds:

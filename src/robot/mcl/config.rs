@@ -21,12 +21,22 @@ pub struct SensorModel {
     /// Side of the likelihood field's grid, cm (the map's cells are split evenly into pieces at
     /// most this long).
     pub resolution_cm: f64,
+    /// Negative information: the probability that a beam reports nothing (or something farther)
+    /// where the map holds an obstacle on its way. A free stretch ([`super::Mcl::correct_beams`])
+    /// that a pose's map blocks costs `ln(free_miss)` once the obstacle stands [`FREE_RAMP_CM`]
+    /// inside it, proportionally less before (1: free stretches weigh nothing).
+    pub free_miss: f64,
 }
+
+/// An obstacle standing this far inside a free stretch costs the whole `ln(free_miss)`, cm (the
+/// ranges are whole cm; the simulator samples a beam every fraction of a cm).
+pub const FREE_RAMP_CM: f64 = 1.0;
 
 impl SensorModel {
     /// The model for a robot whose IR reaches `sensor_range_cm` beyond its body of radius
     /// `body_radius_cm`: σ = 1 cm (a report is rounded to whole cm and lies about half a cm
-    /// inside what it met), 90 % hit, 10 % random, a field of 0.5 cm.
+    /// inside what it met), 90 % hit, 10 % random, a field of 0.5 cm; a beam misses a mapped
+    /// obstacle on its way 5 % of the time.
     pub fn for_robot(sensor_range_cm: f64, body_radius_cm: f64) -> Self {
         Self {
             sigma_cm: 1.0,
@@ -34,6 +44,7 @@ impl SensorModel {
             z_rand: 0.1,
             max_range_cm: sensor_range_cm + body_radius_cm + RANGE_SLACK_CM,
             resolution_cm: 0.5,
+            free_miss: 0.05,
         }
     }
 }
@@ -143,6 +154,7 @@ impl MclConfig {
         check("z_rand", s.z_rand, unit(s.z_rand) && s.z_hit + s.z_rand > 0.0, "[0, 1], z_hit + z_rand > 0")?;
         check("max_range_cm", s.max_range_cm, s.max_range_cm > 0.0, "(0, inf) cm")?;
         check("resolution_cm", s.resolution_cm, s.resolution_cm >= 0.01, "[0.01, inf) cm")?;
+        check("free_miss", s.free_miss, s.free_miss > 0.0 && s.free_miss <= 1.0, "(0, 1]")?;
         let r = &self.recovery;
         check("alpha_slow", r.alpha_slow, unit(r.alpha_slow), "[0, 1]")?;
         check("alpha_fast", r.alpha_fast, unit(r.alpha_fast) && r.alpha_fast >= r.alpha_slow, "[alpha_slow, 1]")?;

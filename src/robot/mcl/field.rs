@@ -3,6 +3,7 @@
 //! is filed), and the log-likelihood of a batch of readings seen from a pose.
 
 use super::super::sim::Pose;
+use super::config::FREE_RAMP_CM;
 use super::{MAX_FIELD_POINTS, MclError};
 use crate::map::{Cell, cell_of_cm};
 
@@ -31,6 +32,44 @@ impl Occupancy {
     }
     pub(super) fn blocked_at(&self, x: f64, y: f64) -> bool {
         self.cell_blocked(cell_of_cm(x, y, self.cell_cm))
+    }
+
+    /// How far along the ray from (x, y) in direction (dx, dy) (a unit vector) the first blocked
+    /// cell begins, if it begins within `len` cm: 0 when (x, y) itself is blocked. An exact walk
+    /// over the cells the ray crosses (Amanatides & Woo 1987); a ray through a corner enters
+    /// the cell it lands in next.
+    pub(super) fn first_blocked(&self, x: f64, y: f64, dx: f64, dy: f64, len: f64) -> Option<f64> {
+        let (mut cx, mut cy) = cell_of_cm(x, y, self.cell_cm);
+        if self.cell_blocked((cx, cy)) {
+            return Some(0.0);
+        }
+        let axis = |p: f64, d: f64, c: i32| -> (i32, f64, f64) {
+            if d > 0.0 {
+                (1, ((f64::from(c) + 1.0) * self.cell_cm - p) / d, self.cell_cm / d)
+            } else if d < 0.0 {
+                (-1, (f64::from(c) * self.cell_cm - p) / d, -self.cell_cm / d)
+            } else {
+                (0, f64::INFINITY, f64::INFINITY)
+            }
+        };
+        let (sx, mut tx, dtx) = axis(x, dx, cx);
+        let (sy, mut ty, dty) = axis(y, dy, cy);
+        loop {
+            let t = tx.min(ty);
+            if t > len {
+                return None;
+            }
+            if tx <= ty {
+                cx += sx;
+                tx += dtx;
+            } else {
+                cy += sy;
+                ty += dty;
+            }
+            if self.cell_blocked((cx, cy)) {
+                return Some(t.max(0.0));
+            }
+        }
     }
 }
 
@@ -201,6 +240,23 @@ pub(super) fn edt_1d(f: &[f64], d: &mut [f64], v: &mut Vec<usize>, z: &mut Vec<f
         let p = v[k];
         *out = (q as f64 - p as f64).powi(2) + f[p];
     }
+}
+
+/// The log-likelihood of free stretches (`free`: robot-frame unit directions and lengths, cm)
+/// seen from `pose`: `log_miss` (`ln(free_miss)`) for each stretch the map blocks at least
+/// [`FREE_RAMP_CM`] before its end, proportionally less for one blocked closer to its end.
+#[inline]
+pub(super) fn free_log_likelihood(occ: &Occupancy, log_miss: f64, pose: Pose, free: &[(f64, f64, f64)]) -> f64 {
+    if log_miss == 0.0 {
+        return 0.0;
+    }
+    let (s, c) = pose.theta.sin_cos();
+    free.iter()
+        .filter_map(|&(ux, uy, len)| {
+            occ.first_blocked(pose.x, pose.y, c * ux - s * uy, s * ux + c * uy, len).map(|t| len - t)
+        })
+        .map(|inside| log_miss * (inside / FREE_RAMP_CM).min(1.0))
+        .sum()
 }
 
 /// The log-likelihood of a batch of readings (`local`, robot frame, cm) seen from `pose`: the

@@ -16,6 +16,11 @@
 //!   particles by a likelihood field (ch. 6.4) and resamples (low variance, ch. 4.3) when the
 //!   effective sample size drops below a fraction of the particles, injecting random particles
 //!   when the readings' likelihood falls (augmented MCL, ch. 8.3.5).
+//! - **Free stretches**: a beam that met nothing, or met something only at its end, passed free
+//!   space before; [`Mcl::correct_beams`] weighs the poses whose map blocks that stretch down
+//!   (the beam model's negative information, ch. 6.3, which the likelihood field lacks). It
+//!   holds whatever the beam met, known or not: a pose that puts a mapped wall across a free
+//!   beam is wrong.
 //!
 //! The likelihood field is the distance (cm) from a point to the nearest boundary between
 //! obstacle and free space: outside an obstacle the distance to it, inside the distance to free
@@ -34,8 +39,8 @@ use std::f64::consts::PI;
 
 use rand::RngExt;
 
-pub use self::config::{MclConfig, Recovery, SensorModel};
-use self::field::{FIELD_STEP_CM, Field, Occupancy, log_likelihood};
+pub use self::config::{FREE_RAMP_CM, MclConfig, Recovery, SensorModel};
+use self::field::{FIELD_STEP_CM, Field, Occupancy, free_log_likelihood, log_likelihood};
 pub use self::motion::{MotionNoise, OdometryStep, sample_motion_model_odometry, wrap};
 use self::motion::{gauss, sample_with};
 use super::sim::Pose;
@@ -153,10 +158,12 @@ impl Estimate {
 /// What one [`Mcl::correct`] did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Correction {
-    /// Readings used (within the maximum range).
+    /// Hits used (within the maximum range).
     pub used: usize,
-    /// The readings' likelihood, per reading (the geometric mean over the batch, averaged over the
-    /// particles by weight): what the recovery's averages follow.
+    /// Free stretches used.
+    pub free_used: usize,
+    /// The hits' likelihood, per hit (the geometric mean over the batch, averaged over the
+    /// particles by weight): what the recovery's averages follow; 0 with no hits.
     pub likelihood: f64,
     /// Effective sample size after weighting.
     pub n_eff: f64,
@@ -403,43 +410,77 @@ impl Mcl {
 
     /// Weighs the particles by a batch of readings (the likelihood field) and resamples when the
     /// effective sample size dropped below [`MclConfig::resample_below`] of the particles.
-    /// Readings beyond the maximum range are ignored; with none left nothing changes.
+    /// Readings beyond the maximum range are ignored; with none left nothing changes. The same as
+    /// [`Mcl::correct_beams`] with no free stretches.
+    ///
+    /// # Errors
+    /// [`MclError::NotFinite`] when a reading holds a non-finite number or a negative range.
+    pub fn correct(&mut self, readings: &[Reading]) -> Result<Correction, MclError> {
+        self.correct_beams(readings, &[])
+    }
+
+    /// Weighs the particles by a batch of readings (`hits`: where beams met something; the
+    /// likelihood field) and of free stretches (`free`: a beam passed `range_cm` from the
+    /// robot's centre without meeting anything; a pose whose map blocks the stretch costs up to
+    /// `ln(`[`SensorModel::free_miss`]`)`, the beam model's negative information that the
+    /// likelihood field lacks), and resamples when the effective sample size dropped below
+    /// [`MclConfig::resample_below`] of the particles. Hits beyond the maximum range are ignored,
+    /// free stretches are cut to it; with nothing left nothing changes.
     ///
     /// The recovery (augmented MCL) comes first, as in Thrun's Table 8.3 where the random
-    /// particles are drawn before the measurement weighs them: the batch's likelihood under the
+    /// particles are drawn before the measurement weighs them: the hits' likelihood under the
     /// particles as they are updates `w_slow` and `w_fast`; when they ask for random particles the
     /// particles are resampled with that fraction replaced by random ones, and then every
-    /// particle, drawn or random, is weighed by the batch on the same footing.
+    /// particle, drawn or random, is weighed by the batch on the same footing. The free stretches
+    /// leave the averages alone: most of them say little (a beam into open space), and a lost
+    /// filter shows in its hits.
     ///
     /// Feed each batch once: readings taken again from the same pose are not independent of the
     /// first ones (the simulator's are exactly the same), and weighing them twice makes the filter
     /// surer than it is.
     ///
     /// # Errors
-    /// [`MclError::NotFinite`] when a reading holds a non-finite number or a negative range.
-    pub fn correct(&mut self, readings: &[Reading]) -> Result<Correction, MclError> {
-        for r in readings {
+    /// [`MclError::NotFinite`] when a reading or a stretch holds a non-finite number or a
+    /// negative range.
+    pub fn correct_beams(&mut self, hits: &[Reading], free: &[Reading]) -> Result<Correction, MclError> {
+        for r in hits.iter().chain(free) {
             nonnegative("reading range", r.range_cm)?;
             finite("reading bearing", r.bearing_rad)?;
         }
         let max = self.config.sensor.max_range_cm;
-        let local: Vec<(f64, f64)> = readings
+        let local: Vec<(f64, f64)> = hits
             .iter()
             .filter(|r| r.range_cm <= max)
             .map(|r| (r.range_cm * r.bearing_rad.cos(), r.range_cm * r.bearing_rad.sin()))
             .collect();
-        if local.is_empty() {
+        let stretches: Vec<(f64, f64, f64)> = if self.config.sensor.free_miss < 1.0 {
+            free.iter()
+                .filter(|r| r.range_cm > 0.0)
+                .map(|r| (r.bearing_rad.cos(), r.bearing_rad.sin(), r.range_cm.min(max)))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        if local.is_empty() && stretches.is_empty() {
             return Ok(Correction { n_eff: self.n_eff(), ..Correction::default() });
         }
         self.scratch.clear();
         for p in &self.particles {
             self.scratch.push(log_likelihood(&self.field, &self.table, p.pose, &local));
         }
-        let n = local.len() as f64;
-        let likelihood: f64 = self.particles.iter().zip(&self.scratch).map(|(p, ll)| p.weight * (ll / n).exp()).sum();
+        let n = local.len().max(1) as f64;
+        let likelihood: f64 = if local.is_empty() {
+            0.0
+        } else {
+            self.particles.iter().zip(&self.scratch).map(|(p, ll)| p.weight * (ll / n).exp()).sum()
+        };
+        let log_miss = self.config.sensor.free_miss.ln();
+        for (p, ll) in self.particles.iter().zip(self.scratch.iter_mut()) {
+            *ll += free_log_likelihood(&self.occ, log_miss, p.pose, &stretches);
+        }
         let inject =
             if local.len() >= self.config.recovery.min_readings { self.recovery_fraction(likelihood) } else { 0.0 };
-        let injected = if inject > 0.0 { self.resample_injecting(inject, &local) } else { 0 };
+        let injected = if inject > 0.0 { self.resample_injecting(inject, &local, &stretches) } else { 0 };
         let top = self
             .particles
             .iter()
@@ -457,7 +498,14 @@ impl Mcl {
         if resample {
             self.resample();
         }
-        Ok(Correction { used: local.len(), likelihood, n_eff, resampled: resample || injected > 0, injected })
+        Ok(Correction {
+            used: local.len(),
+            free_used: stretches.len(),
+            likelihood,
+            n_eff,
+            resampled: resample || injected > 0,
+            injected,
+        })
     }
 
     fn normalise(&mut self, sum: f64) {
@@ -513,9 +561,11 @@ impl Mcl {
     }
 
     /// Low-variance resampling that replaces each drawn particle by a random one with
-    /// probability `inject`, keeping each particle's log-likelihood of the batch `local` in
-    /// `scratch` (a random one's computed afresh); returns how many were replaced.
-    fn resample_injecting(&mut self, inject: f64, local: &[(f64, f64)]) -> usize {
+    /// probability `inject`, keeping each particle's log-likelihood of the batch (hits `local`,
+    /// free stretches `free`) in `scratch` (a random one's computed afresh); returns how many
+    /// were replaced.
+    fn resample_injecting(&mut self, inject: f64, local: &[(f64, f64)], free: &[(f64, f64, f64)]) -> usize {
+        let log_miss = self.config.sensor.free_miss.ln();
         let n = self.particles.len();
         let step = 1.0 / n as f64;
         let est = self.estimate();
@@ -533,7 +583,10 @@ impl Mcl {
             if self.rng.random::<f64>() < inject {
                 injected += 1;
                 let pose = self.random_pose_near(est.pose);
-                lls.push(log_likelihood(&self.field, &self.table, pose, local));
+                lls.push(
+                    log_likelihood(&self.field, &self.table, pose, local)
+                        + free_log_likelihood(&self.occ, log_miss, pose, free),
+                );
                 self.spare.push(Particle { pose, weight: step });
             } else {
                 lls.push(self.scratch[i]);
@@ -676,6 +729,76 @@ mod tests {
         assert!(!f.add_obstacle((-1, 3)), "off the map");
         let fresh = Mcl::new(&map, MclConfig::default(), start).expect("a filter");
         assert_eq!(f.field.dist, fresh.field.dist);
+    }
+
+    #[test]
+    fn the_ray_walk_finds_the_first_blocked_cell_as_fine_sampling_does() {
+        // Random walls on 20 × 20 cells of 4 cm and random rays from free points: the walk over
+        // the cells meets the first blocked one where sampling every 0.001 cm first lands in it.
+        let mut rng = crate::experiment::rng(11);
+        let mut map = open_map();
+        for _ in 0..60 {
+            map.set_obstacle((rng.random_range(0..20), rng.random_range(0..20)), true);
+        }
+        let f = Mcl::new(&map, MclConfig::default(), Pose { x: 2.0, y: 2.0, theta: 0.0 }).expect("a filter");
+        let mut met = 0;
+        for _ in 0..400 {
+            let (x, y) = (rng.random::<f64>() * 80.0, rng.random::<f64>() * 80.0);
+            let a = 2.0 * PI * rng.random::<f64>();
+            let (dx, dy) = (a.cos(), a.sin());
+            let len = 30.0;
+            let sampled = (0..=(len * 1000.0) as usize)
+                .map(|k| k as f64 / 1000.0)
+                .find(|&t| f.occ.blocked_at(x + t * dx, y + t * dy));
+            let walked = f.occ.first_blocked(x, y, dx, dy, len);
+            match (sampled, walked) {
+                (Some(s), Some(w)) => {
+                    assert!((s - w).abs() < 0.002, "({x}, {y}) at {a}: sampled {s}, walked {w}");
+                    met += 1;
+                }
+                (None, None) => {}
+                // A ray ending within a sample of a cell's face.
+                (s, w) => assert!(s.or(w).is_some_and(|t| len - t < 0.002), "({x}, {y}) at {a}: {s:?} {w:?}"),
+            }
+        }
+        assert!(met > 100, "most rays meet a wall or the edge: {met}");
+    }
+
+    #[test]
+    fn a_free_stretch_rules_out_the_poses_whose_map_blocks_it() {
+        // A wall on column 15 (x from 60 cm). Particles around x = 50 cm facing +x; a beam that
+        // passed 10 cm free says x < 50: the particles beyond lose, and the estimate moves back.
+        let mut map = open_map();
+        for y in 0..20 {
+            map.set_obstacle((15, y), true);
+        }
+        let start = Pose { x: 50.0, y: 40.0, theta: 0.0 };
+        let beam = [Reading { range_cm: 10.0, bearing_rad: 0.0 }];
+        let mut f = Mcl::new(&map, MclConfig::default(), start).expect("a filter");
+        f.reset(start, 4.0, 0.0).expect("a free pose");
+        let before = f.estimate().pose.x;
+        let c = f.correct_beams(&[], &beam).expect("finite");
+        assert_eq!((c.used, c.free_used), (0, 1));
+        let beyond: f64 = f.particles().iter().filter(|p| p.pose.x > 51.0).map(|p| p.weight).sum();
+        assert!(beyond < 0.1, "weight beyond x = 51: {beyond}");
+        assert!(f.estimate().pose.x < before - 1.5, "{before} -> {}", f.estimate().pose.x);
+        // Turned away from the wall the same beam says nothing; so does a filter told that beams
+        // miss walls (free_miss 1).
+        let mut away = Mcl::new(&map, MclConfig::default(), start).expect("a filter");
+        away.reset(start, 4.0, 0.0).expect("a free pose");
+        let x0 = away.estimate().pose.x;
+        away.correct_beams(&[], &[Reading { range_cm: 10.0, bearing_rad: PI }]).expect("finite");
+        assert!((away.estimate().pose.x - x0).abs() < 1e-9);
+        let mut cfg = MclConfig::default();
+        cfg.sensor.free_miss = 1.0;
+        let mut blind = Mcl::new(&map, cfg, start).expect("a filter");
+        blind.reset(start, 4.0, 0.0).expect("a free pose");
+        let x0 = blind.estimate().pose.x;
+        assert_eq!(blind.correct_beams(&[], &beam).expect("finite").free_used, 0);
+        assert!((blind.estimate().pose.x - x0).abs() < 1e-9);
+        cfg.sensor.free_miss = 0.0;
+        assert!(matches!(Mcl::new(&map, cfg, start), Err(MclError::Range { field: "free_miss", .. })));
+        assert!(f.correct_beams(&[], &[Reading { range_cm: f64::NAN, bearing_rad: 0.0 }]).is_err());
     }
 
     #[test]

@@ -11,6 +11,9 @@
 //!   placed from the estimate itself, so readings that fit them pull the filter along its own
 //!   error (measured: the half-known random world at noise 0.10 reached 5 of 10 with them, 19 of
 //!   20 without).
+//! - Every beam of those, and a side sensor that met nothing within its reach, also passed free
+//!   space: the free stretches weigh the particles too, whatever the beam met, known or not
+//!   ([`Mcl::correct_beams`]).
 //! - At a stop where the filter has no correction (it is not sure, or it is sure of a pose the
 //!   readings do not fit, so they were gated out), the scan match of the stop's readings against
 //!   the map (bounded by the plausible drift, as without a filter) corrects the pose, and the
@@ -26,7 +29,7 @@ use serde::Serialize;
 use super::{NavEvent, Navigator};
 pub use crate::robot::events::Cloud;
 use crate::robot::localize::Correction;
-use crate::robot::mcl::{Estimate, Mcl, MclConfig, MclError, Reading, wrap};
+use crate::robot::mcl::{Estimate, Mcl, MclConfig, MclError, RANGE_SLACK_CM, Reading, wrap};
 use crate::robot::protocol::{SideReadings, ToRobot};
 use crate::robot::sim::Pose;
 
@@ -46,6 +49,9 @@ pub const GATE_MAX_CM: f64 = 4.5;
 pub const RESTART_CM: f64 = 2.0;
 /// … and this of its heading, degrees.
 pub const RESTART_DEG: f64 = 2.0;
+/// A beam passed free up to this short of the point it reports, cm (a report lies about half a
+/// cm inside what it met and is rounded to whole cm).
+pub const FREE_MARGIN_CM: f64 = 1.5;
 /// While the robot drives, a cloud is kept every this many weighings (besides one at each stop).
 pub const CLOUD_EVERY: usize = 20;
 /// Particles kept per stop for the report's clouds (a plot needs no more).
@@ -133,8 +139,19 @@ impl Navigator {
     /// Weighs the readings that fit the filter's map seen from the current estimate (within
     /// [`GATE_CM`] plus the spread of a boundary); the rest met obstacles the map does not hold
     /// (yet) and would pull the particles towards whatever known wall they happen to resemble.
-    fn weigh(&mut self, readings: &[Reading]) -> Option<Estimate> {
+    ///
+    /// Every beam also passed free up to [`FREE_MARGIN_CM`] short of what it met, and a side
+    /// sensor that met nothing (`nothing`, bearings) passed free over its whole reach: those
+    /// stretches weigh whatever they met, known or not (a pose whose map blocks them is wrong).
+    fn weigh(&mut self, readings: &[Reading], nothing: &[f64]) -> Option<Estimate> {
         let t = self.tracker.as_mut()?;
+        let reach = t.mcl.config().sensor.max_range_cm - RANGE_SLACK_CM - FREE_MARGIN_CM;
+        let free: Vec<Reading> = readings
+            .iter()
+            .map(|r| Reading { range_cm: r.range_cm - FREE_MARGIN_CM, bearing_rad: r.bearing_rad })
+            .chain(nothing.iter().map(|&b| Reading { range_cm: reach, bearing_rad: b }))
+            .filter(|r| r.range_cm > 0.0)
+            .collect();
         let before = t.mcl.estimate();
         let gate = (GATE_CM + before.spread_cm()).min(GATE_MAX_CM);
         let p = before.pose;
@@ -147,8 +164,8 @@ impl Navigator {
             .copied()
             .collect();
         self.report.localization.unmapped_readings += readings.len() - known.len();
-        let c = t.mcl.correct(&known).ok()?;
-        if c.used == 0 {
+        let c = t.mcl.correct_beams(&known, &free).ok()?;
+        if c.used + c.free_used == 0 {
             return None;
         }
         let e = t.mcl.estimate();
@@ -184,10 +201,8 @@ impl Navigator {
         let ranges = [(side.left_cm, -std::f64::consts::FRAC_PI_2), (side.right_cm, std::f64::consts::FRAC_PI_2)];
         let readings: Vec<Reading> =
             ranges.iter().filter_map(|&(r, b)| r.map(|r| Reading { range_cm: f64::from(r), bearing_rad: b })).collect();
-        if readings.is_empty() {
-            return None;
-        }
-        let e = self.weigh(&readings)?;
+        let nothing: Vec<f64> = ranges.iter().filter(|(r, _)| r.is_none()).map(|&(_, b)| b).collect();
+        let e = self.weigh(&readings, &nothing)?;
         let keep = self.report.localization.corrections.is_multiple_of(CLOUD_EVERY);
         self.send_cloud(&e, keep, on_event);
         let to = Self::fix_for(&e, pose_of(x, y, h))?;
@@ -217,7 +232,7 @@ impl Navigator {
         self.track_odometry(at[0], at[1], heading);
         let odo = pose_of(at[0], at[1], heading);
         let batch: Vec<Reading> = readings.iter().map(|&p| Reading::from_odometry_point(odo, p)).collect();
-        let e = self.weigh(&batch)?;
+        let e = self.weigh(&batch, &[])?;
         self.send_cloud(&e, true, on_event);
         let to = Self::fix_for(&e, odo)?;
         Some(Correction {
