@@ -1,19 +1,21 @@
 #!/usr/bin/env bash
 # Experiment 4: `acotc exp4 --json` over SEEDS seeds at each noise level, and the figure
-# of seed 1. Usage: scripts/exp4_bench.sh [SEEDS] [OUT_DIR]   (needs a release build;
-# CARGO_TARGET_DIR honoured; default 10 seeds, figure to target/exp4/fig12a.png)
+# of seed 1. Usage: scripts/exp4_bench.sh [SEEDS] [OUT_DIR] [EXP4 OPTIONS...]   (needs a
+# release build; CARGO_TARGET_DIR honoured; default 10 seeds, figure to target/exp4/fig12a.png;
+# the options go to every run, e.g. `--localize scan`)
 set -u
 cd "$(dirname "$0")/.."
 N="${1:-10}"
 OUT="${2:-target/exp4}"
+shift $(( $# < 2 ? $# : 2 ))
 B="${ACOTC:-${CARGO_TARGET_DIR:-target}/release/acotc}"
 mkdir -p "$OUT"
-"$B" exp4 --seed 1 --plot "$OUT/fig12a.png" --quiet
+"$B" exp4 --seed 1 --plot "$OUT/fig12a.png" --quiet "$@"
 echo "| noise | runs | reached | replans (mean) | collisions (total) | true distance / first route length (mean) | exit codes |"
 echo "|---|---|---|---|---|---|---|"
 for noise in 0 0.05 0.10; do
   for s in $(seq 1 "$N"); do
-    timeout 600 "$B" exp4 --seed "$s" --noise "$noise" --json --quiet 2>/dev/null
+    timeout 600 "$B" exp4 --seed "$s" --noise "$noise" --json --quiet "$@" 2>/dev/null
     echo "{\"exit\": $?}"
   done | python3 -c "
 import json, math, sys

@@ -7,6 +7,7 @@ use anyhow::anyhow;
 use clap::Args;
 use serde_json::json;
 
+use super::navigate::Localize;
 use super::{Failure, bad, io, limits};
 use crate::robot::exp4::{self, Exp4Config};
 use crate::robot::navigator::{NavEvent, Outcome};
@@ -33,6 +34,10 @@ pub struct Exp4Args {
     #[arg(long, default_value_t = exp4::BOEBOT_RADIUS_CM, value_parser = limits::body_radius_cm,
           help = limits::BODY_RADIUS_CM.help("The robot's outer radius, cm (the Boe-Bot's: 10)."))]
     robot_radius_cm: f64,
+    /// How the host localises the robot: `mcl` (the particle filter, as `navigate`) or `scan`
+    /// (the scan match at stops alone).
+    #[arg(long, value_enum, default_value_t = Localize::Mcl)]
+    localize: Localize,
     /// No progress on stderr.
     #[arg(long)]
     quiet: bool,
@@ -48,6 +53,7 @@ pub fn exp4(a: Exp4Args, out: &mut dyn Write) -> Result<(), Failure> {
         noise: a.noise,
         time_scale: a.time_scale,
         robot_radius_cm: a.robot_radius_cm,
+        particle_filter: a.localize == Localize::Mcl,
         ..Exp4Config::new(a.seed)
     };
     let cancel = super::interrupt::on_ctrl_c("exp4: Ctrl-C: telling the robot to stop");
@@ -69,6 +75,7 @@ pub fn exp4(a: Exp4Args, out: &mut dyn Write) -> Result<(), Failure> {
         if let Some(o) = v.as_object_mut() {
             o.insert("map".into(), json!(r.known.name()));
             o.insert("seed".into(), json!(a.seed));
+            o.insert("localize".into(), json!(if a.localize == Localize::Mcl { "mcl" } else { "scan" }));
             o.insert("start".into(), json!(r.known.start()));
             o.insert("target".into(), json!(r.known.target()));
         }

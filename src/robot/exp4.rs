@@ -10,6 +10,7 @@ use std::sync::atomic::AtomicBool;
 
 use serde::Serialize;
 
+use super::mcl::MclConfig;
 use super::mission::{self, Mission, MissionError, MissionEvent, RobotSpec, Truth};
 use super::navigator::{NavConfig, NavError, NavEvent, NavReport};
 use super::sim::{self, SimConfig, SimHandle, SimStatus};
@@ -44,13 +45,17 @@ pub struct Exp4Config {
     pub place_at: f64,
     /// Its half side, cells (a square of `2 · half + 1` cells).
     pub half_side: i32,
-    /// The navigator's timing.
+    /// The navigator's timing (and its particle filter, when set: it wins over
+    /// `particle_filter`).
     pub nav: NavConfig,
+    /// Localise with the particle filter (`navigate`'s default), its motion noise the robot's
+    /// `noise` (at least 0.01) and its seed the run's; false: the scan match at stops alone.
+    pub particle_filter: bool,
 }
 
 impl Exp4Config {
     /// The defaults on [`world`]: the Boe-Bot's 10 cm radius, the robot's colony settings, no
-    /// noise, 50× time; the obstacle (5 × 5 cells, 25 cm) appears a quarter of the way along the
+    /// noise, 50× time, the particle filter; the obstacle (5 × 5 cells, 25 cm) appears a quarter of the way along the
     /// route, centred at its middle.
     pub fn new(seed: u64) -> Self {
         Self {
@@ -64,6 +69,7 @@ impl Exp4Config {
             place_at: 0.5,
             half_side: 2,
             nav: NavConfig { deadline: std::time::Duration::from_secs(300), ..NavConfig::default() },
+            particle_filter: true,
         }
     }
 }
@@ -199,11 +205,17 @@ pub fn run(
     scfg.noise = cfg.noise;
     scfg.seed = cfg.seed;
     scfg.body_radius_cm = cfg.robot_radius_cm;
+    let mut nav = cfg.nav.clone();
+    if cfg.particle_filter && nav.mcl.is_none() {
+        let mut m = MclConfig::for_robot(cfg.noise.max(0.01), sim::DEFAULT_SENSOR_RANGE_CM, cfg.robot_radius_cm);
+        m.seed = cfg.seed;
+        nav.mcl = Some(m);
+    }
     let mission = Mission {
         map: map.clone(),
         params: cfg.params.clone(),
         seed: cfg.seed,
-        nav: cfg.nav.clone(),
+        nav,
         robot: RobotSpec::Simulated(Box::new(scfg)),
     };
     let mut handle: Option<SimHandle> = None;
