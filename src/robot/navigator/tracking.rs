@@ -49,6 +49,11 @@ pub const GATE_MAX_CM: f64 = 4.5;
 pub const RESTART_CM: f64 = 2.0;
 /// … and this of its heading, degrees.
 pub const RESTART_DEG: f64 = 2.0;
+/// A report lies this far beyond the face its beam met, cm: the simulator's `OBST` point 0.6 cm
+/// inside the cell it met, its side range at its first sample more than 0.4 cm deep (every
+/// 0.2 cm), each rounded to whole cm. The filter weighs the face (without this, at noise 0 a
+/// side range of 9 cm to a wall 8.2 cm away moved a perfect odometry by 2.3 cm).
+pub const REPORT_DEPTH_CM: f64 = 0.5;
 /// A beam passed free up to this short of the point it reports, cm (a report lies about half a
 /// cm inside what it met and is rounded to whole cm).
 pub const FREE_MARGIN_CM: f64 = 1.5;
@@ -155,13 +160,15 @@ impl Navigator {
         let before = t.mcl.estimate();
         let gate = (GATE_CM + before.spread_cm()).min(GATE_MAX_CM);
         let p = before.pose;
-        let known: Vec<Reading> = readings
+        // Weighed where the beam met the face, not where the report lies.
+        let hits = readings
             .iter()
+            .map(|r| Reading { range_cm: (r.range_cm - REPORT_DEPTH_CM).max(0.0), bearing_rad: r.bearing_rad });
+        let known: Vec<Reading> = hits
             .filter(|r| {
                 let a = p.theta + r.bearing_rad;
                 t.mcl.field_distance_cm(p.x + r.range_cm * a.cos(), p.y + r.range_cm * a.sin()) <= gate
             })
-            .copied()
             .collect();
         self.report.localization.unmapped_readings += readings.len() - known.len();
         let c = t.mcl.correct_beams(&known, &free).ok()?;
