@@ -257,6 +257,59 @@ fn navigation_reports_its_pose_error_against_the_simulators_truth() {
 }
 
 #[test]
+fn a_seeded_lock_step_navigation_repeats_exactly() {
+    // A drifting robot in a world the map does not hold, with the particle filter: the simulated
+    // robot of `navigate` runs in lock-step by default, so everything but the wall-clock times
+    // is the same twice (`--sim-clock real-time`: how fast the host answers moves the robot).
+    let (map, world) = (root("maps/free50.json"), root("maps/cluttered50.json"));
+    let run = || {
+        let o = acotc(&[
+            "navigate",
+            &map,
+            "--robot",
+            "sim",
+            "--world",
+            &world,
+            "--noise",
+            "0.1",
+            "--seed",
+            "3",
+            "--time-scale",
+            "50",
+            "--json",
+            "--quiet",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let mut v = json(&o);
+        let o = v.as_object_mut().expect("an object");
+        // The wall clock: how long it took, and how often a reply came late enough for the robot
+        // to repeat its request (the host answers a repeat from its cache; nothing else changes).
+        o.remove("elapsed_s");
+        o.remove("repeated_requests");
+        for e in o.get_mut("events").and_then(|e| e.as_array_mut()).expect("events") {
+            e.as_object_mut().expect("an event").remove("t_s");
+        }
+        v
+    };
+    let (a, b) = (run(), run());
+    assert_eq!(a["reached"], true, "{a}");
+    assert!(a["replans"].as_u64().is_some_and(|n| n > 0), "hidden obstacles make it replan: {a}");
+    assert!(a["pose_error_cm"]["max"].as_f64().is_some_and(|e| e > 0.0), "it drifts: {a}");
+    let (a, b) = (a.as_object().expect("an object"), b.as_object().expect("an object"));
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+    for (k, v) in a {
+        if let (Some(x), Some(y)) = (v.as_array(), b[k].as_array()) {
+            for (i, (p, q)) in x.iter().zip(y).enumerate() {
+                assert_eq!(p, q, "{k}[{i}]");
+            }
+            assert_eq!(x.len(), y.len(), "{k}");
+        } else {
+            assert_eq!(v, &b[k], "{k}");
+        }
+    }
+}
+
+#[test]
 fn navigation_localised_by_the_particle_filter_reports_it_and_plots_its_clouds() {
     let map = root("maps/cluttered50.json");
     let dir = tempfile::tempdir().expect("tmp");

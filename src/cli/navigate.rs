@@ -47,16 +47,30 @@ pub struct SimOptions {
     /// Protocol version the simulated robot announces (1: an old robot that never sends `SIDE`).
     #[arg(long, default_value_t = crate::robot::protocol::VERSION, value_parser = limits::sim_protocol, help = limits::SIM_PROTOCOL.help("Protocol version the simulated robot announces (1: an old robot that never sends SIDE)."))]
     pub sim_protocol: u16,
+    /// The simulated robot's clock: `lock-step` (it stands still while it waits for a reply, as
+    /// the BS2 Boe-Bot does, and talks only right after a tick, so a seed repeats a navigation
+    /// exactly, however busy the machine) or `real-time` (it drives on while it waits, as the
+    /// Shield-Bot does). Default: lock-step for `navigate`, real-time for `sim-robot`.
+    #[arg(long, value_enum)]
+    pub sim_clock: Option<SimClock>,
 }
 
 impl SimOptions {
-    fn config(&self, world: GridMap, start: Cell, seed: u64, default_scale: f64) -> Result<SimConfig, Failure> {
+    fn config(
+        &self,
+        world: GridMap,
+        start: Cell,
+        seed: u64,
+        default_scale: f64,
+        default_clock: SimClock,
+    ) -> Result<SimConfig, Failure> {
         let mut cfg = SimConfig::new(world);
         cfg.start = start;
         cfg.time_scale = self.time_scale.unwrap_or(default_scale);
         cfg.sensor_range_cm = self.sensor_range;
         cfg.noise = self.noise;
         cfg.protocol = self.sim_protocol;
+        cfg.lock_step = self.sim_clock.unwrap_or(default_clock) == SimClock::LockStep;
         cfg.seed = seed;
         cfg.faults = FaultPlan {
             kind: self.fault,
@@ -68,6 +82,15 @@ impl SimOptions {
         cfg.validate().map_err(|e| bad(anyhow!("simulated robot: {e}")))?;
         Ok(cfg)
     }
+}
+
+/// The simulated robot's clock (`--sim-clock`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum SimClock {
+    /// It stands while it waits for a reply and talks only after a tick: seeded runs repeat.
+    LockStep,
+    /// It drives on while it waits, in real time (scaled by `--time-scale`).
+    RealTime,
 }
 
 /// `acotc navigate MAP --robot …`.
@@ -201,7 +224,7 @@ fn robot_spec(a: &NavigateArgs, map: &GridMap, radius_cm: f64) -> Result<(RobotS
     }
     let world = sim_world(a.world.as_deref(), map)?;
     let gif_world = a.gif.is_some().then(|| world.clone());
-    let mut scfg = a.sim.config(world, map.start(), a.aco.seed, 20.0)?;
+    let mut scfg = a.sim.config(world, map.start(), a.aco.seed, 20.0, SimClock::LockStep)?;
     scfg.body_radius_cm = radius_cm;
     Ok((RobotSpec::Simulated(Box::new(scfg)), gif_world))
 }
@@ -567,7 +590,7 @@ pub fn sim_robot(a: SimRobotArgs, out: &mut dyn Write) -> Result<(), Failure> {
         None => GridMap::new(50, 50).map_err(bad)?,
     };
     let start = a.start.unwrap_or_else(|| world.start());
-    let mut cfg = a.sim.config(world, start, a.seed, 1.0)?;
+    let mut cfg = a.sim.config(world, start, a.seed, 1.0, SimClock::RealTime)?;
     cfg.verbose = a.verbose;
     cfg.progress = true;
     let (master, slave) = pty_pair()?;

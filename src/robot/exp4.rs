@@ -205,6 +205,8 @@ pub fn run(
     scfg.noise = cfg.noise;
     scfg.seed = cfg.seed;
     scfg.body_radius_cm = cfg.robot_radius_cm;
+    // A seed repeats the run exactly (the robot stands while it waits for a reply, as the BS2 does).
+    scfg.lock_step = true;
     let mut nav = cfg.nav.clone();
     if cfg.particle_filter && nav.mcl.is_none() {
         let mut m = MclConfig::for_robot(cfg.noise.max(0.01), sim::DEFAULT_SENSOR_RANGE_CM, cfg.robot_radius_cm);

@@ -78,6 +78,12 @@ pub struct SimConfig {
     /// A line on stderr per step of the navigation: a host connected, a route received, driving,
     /// a waypoint reached, an obstacle detected, told to stop (`sim-robot`).
     pub progress: bool,
+    /// Lock-step: the robot stands still while a request waits for its reply, as the BS2 Boe-Bot
+    /// does (its servos get no pulses while it waits), and it talks only right after a 20 ms
+    /// tick. What it does then depends on its simulated clock and the host's replies alone, not on
+    /// how fast the host answers or how busy the machine is: a seed repeats a navigation exactly.
+    /// Off, it drives on while it waits (as the Shield-Bot does), in real time.
+    pub lock_step: bool,
 }
 
 /// Why a [`SimConfig`] is refused.
@@ -152,6 +158,7 @@ impl SimConfig {
             protocol: VERSION,
             verbose: false,
             progress: false,
+            lock_step: false,
         }
     }
 }
@@ -322,7 +329,10 @@ impl SimRobot {
         self.cfg.time_scale.clamp(0.01, 10_000.0)
     }
     fn reply_timeout(&self) -> Duration {
-        Duration::from_secs_f64((protocol::REPLY_TIMEOUT_MS as f64 / 1000.0 / self.scale()).max(0.04))
+        // In lock-step the robot's clock stands while it waits, so a busy host costs no driving:
+        // it waits longer before it repeats a request (a repeat changes nothing but the count).
+        let floor = if self.cfg.lock_step { 0.25 } else { 0.04 };
+        Duration::from_secs_f64((protocol::REPLY_TIMEOUT_MS as f64 / 1000.0 / self.scale()).max(floor))
     }
     fn heartbeat_timeout(&self) -> Duration {
         Duration::from_secs_f64((protocol::HEARTBEAT_TIMEOUT_MS as f64 / 1000.0 / self.scale()).max(0.3))
@@ -343,18 +353,36 @@ impl SimRobot {
                 }
             }
             let target_t = t0.elapsed().as_secs_f64() * self.scale();
+            let lock = self.cfg.lock_step;
             let mut steps = 0;
-            while self.sim_t + TICK_S <= target_t && steps < 500 {
+            let mut talked = None;
+            while self.sim_t + TICK_S <= target_t && steps < 500 && !(lock && self.outstanding.is_some()) {
                 self.physics_tick();
                 self.sim_t += TICK_S;
                 steps += 1;
                 // A failed write shows up again in `comms` below.
                 let _ = self.garbage(&mut link);
+                if lock {
+                    // Its turn to talk comes after every tick; a request sent stops the clock.
+                    let r = self.comms(&mut link);
+                    let stop = !matches!(r, Ok(true)) || self.outstanding.is_some();
+                    talked = Some(r);
+                    if stop {
+                        break;
+                    }
+                }
             }
-            if steps == 500 {
+            if steps == 500 && !lock {
                 self.sim_t = target_t;
             }
-            match self.comms(&mut link) {
+            // In lock-step the robot talks only right after a tick (above), or to repeat a request
+            // whose reply is late.
+            let r = match talked {
+                Some(r) if !matches!(r, Ok(true)) => r,
+                _ if lock && self.outstanding.is_none() => Ok(true),
+                _ => self.comms(&mut link),
+            };
+            match r {
                 Ok(true) => {}
                 Ok(false) => break "the radio went off for good (fault injection)".to_string(),
                 Err(LinkError::Closed(w)) => break format!("link closed: {w}"),
@@ -363,7 +391,12 @@ impl SimRobot {
             }
             self.publish(&link);
             let next_tick_real = (self.sim_t + TICK_S) / self.scale();
-            let wait = (next_tick_real - t0.elapsed().as_secs_f64()).clamp(0.0, 0.02);
+            // In lock-step a robot waiting for a reply waits for it, whatever the clock says.
+            let wait = if lock && self.outstanding.is_some() {
+                0.02
+            } else {
+                (next_tick_real - t0.elapsed().as_secs_f64()).clamp(0.0, 0.02)
+            };
             match link.read_raw(Duration::from_secs_f64(wait)) {
                 Ok(bytes) => self.receive(&mut link, bytes),
                 Err(LinkError::Closed(w)) => break format!("link closed: {w}"),
@@ -545,17 +578,23 @@ impl SimRobot {
     /// for good.
     fn comms(&mut self, link: &mut Framed<ToRobot>) -> Result<bool, LinkError> {
         let now = Instant::now();
+        // In lock-step a robot waiting for a reply stands, so a late reply cannot let it drive
+        // blind: the heartbeat counts only while it drives between requests (a radio gone quiet).
+        let heartbeat_lost = |r: &Self| {
+            (!r.cfg.lock_step || r.outstanding.is_none())
+                && now.duration_since(r.last_reply) > r.heartbeat_timeout()
+                && r.state == RobotState::Following
+        };
         if let Some(until) = self.silent_until {
             if until > now {
-                if now.duration_since(self.last_reply) > self.heartbeat_timeout() && self.state == RobotState::Following
-                {
+                if heartbeat_lost(self) {
                     self.heartbeat_lost();
                 }
                 return Ok(true);
             }
             self.silent_until = None;
         }
-        if now.duration_since(self.last_reply) > self.heartbeat_timeout() && self.state == RobotState::Following {
+        if heartbeat_lost(self) {
             self.heartbeat_lost();
         }
         let reply_timeout = self.reply_timeout();
@@ -627,6 +666,11 @@ impl SimRobot {
         }
         let frame = Frame { seq: self.seq, msg };
         let was_pose = matches!(frame.msg, FromRobot::Pose { .. });
+        if self.cfg.lock_step {
+            // Whoever reads the status while the host handles this request sees the robot as it
+            // sent it (it stands until the reply).
+            self.publish(link);
+        }
         self.outstanding = Some(Outstanding { frame: frame.clone(), sent: now });
         self.transmit(link, &frame)?;
         // The reset fault strikes right after a pose report left, so the host's last known pose
