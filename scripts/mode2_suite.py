@@ -9,6 +9,9 @@ for every world below, noise level and seed 1..N, J at a time, and prints per wo
 reached (the navigation's verdict), truly within a cell of the target (the simulator's truth),
 collisions, the pose error at arrival against the simulator's truth (mean, max), and a
 total row per noise level. Options after `--` go to every navigation (e.g. `--localize scan`).
+The simulated robot runs in lock-step (navigate's default `--sim-clock`), so the table repeats
+exactly, whatever J (default 6) and whatever else the machine does; `-- --sim-clock real-time`
+gives the robot that drives on while it waits, whose runs vary by a run or two.
 
 The worlds: every shipped Mode II world (the known cluttered and narrow-gap maps, the half-known
 random world, the hidden cluttered, rooms, trap and slalom worlds planned on free50, the wide
@@ -64,7 +67,9 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--noises", default="0.05,0.10,0.15")
-    ap.add_argument("--jobs", type=int, default=2)
+    # The simulated robot runs in lock-step (navigate's default): a run's result does not depend
+    # on how busy the machine is, so more jobs than cores only make the suite faster.
+    ap.add_argument("--jobs", type=int, default=6)
     ap.add_argument("--gen", type=int, default=3)
     ap.add_argument("--bin", default=os.environ.get("ACOTC", "target/release/acotc"))
     ap.add_argument("--json")
