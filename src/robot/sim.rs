@@ -342,7 +342,7 @@ impl SimRobot {
     /// Returns why it ended.
     pub fn run(mut self, transport: Box<dyn Transport>) -> String {
         let mut link = Framed::<ToRobot>::new(transport);
-        let t0 = Instant::now();
+        let mut t0 = Instant::now();
         let why = loop {
             if self.handle.stop.load(Ordering::Relaxed) {
                 break "stopped".to_string();
@@ -352,8 +352,13 @@ impl SimRobot {
                     self.cfg.world.set_obstacle(c, true);
                 }
             }
-            let target_t = t0.elapsed().as_secs_f64() * self.scale();
             let lock = self.cfg.lock_step;
+            if lock && self.outstanding.is_some() {
+                // Its clock stands while it waits: the wait is not made up by driving faster after.
+                let behind = Duration::from_secs_f64(self.sim_t / self.scale());
+                t0 = Instant::now().checked_sub(behind).unwrap_or(t0);
+            }
+            let target_t = t0.elapsed().as_secs_f64() * self.scale();
             let mut steps = 0;
             let mut talked = None;
             while self.sim_t + TICK_S <= target_t && steps < 500 && !(lock && self.outstanding.is_some()) {
