@@ -310,6 +310,29 @@ fn a_seeded_lock_step_navigation_repeats_exactly() {
 }
 
 #[test]
+fn the_text_says_when_the_robot_arrived_by_its_estimate_only() {
+    // "Reached" is judged from the robot's estimate. In the hidden slalom (seed 6, noise 0.05,
+    // lock-step: the same run every time) the heading drifts over thirty turns and the robot
+    // stops about 30 cm from the target; on a known map it stops within a cell.
+    let line = |args: &[&str]| {
+        let o = acotc(
+            &[&["navigate"], args, &["--robot", "sim", "--noise", "0.05", "--time-scale", "50", "--quiet"]].concat(),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = String::from_utf8_lossy(&o.stdout).to_string();
+        text.lines()
+            .find(|l| l.starts_with("the simulated robot truly stands"))
+            .map(str::to_string)
+            .unwrap_or_else(|| panic!("{text}"))
+    };
+    let (free, slalom) = (root("maps/free50.json"), root("maps/slalom50.json"));
+    let far = line(&[&free, "--world", &slalom, "--seed", "6"]);
+    assert!(far.ends_with("more than a cell, so it arrived by its estimate only"), "{far}");
+    let near = line(&[&root("maps/cluttered50.json")]);
+    assert!(near.ends_with("cm from the target's centre"), "{near}");
+}
+
+#[test]
 fn navigation_localised_by_the_particle_filter_reports_it_and_plots_its_clouds() {
     let map = root("maps/cluttered50.json");
     let dir = tempfile::tempdir().expect("tmp");

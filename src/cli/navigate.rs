@@ -466,6 +466,13 @@ struct Summary<'a> {
 }
 
 impl Summary<'_> {
+    /// How far the simulated robot truly stands from the target cell's centre, cm.
+    fn true_target_error_cm(&self) -> Option<f64> {
+        let st = self.sim?;
+        let (tx, ty) = crate::map::cell_centre_cm(self.map.target(), self.map.cell_size_cm());
+        Some((st.pose.x - tx).hypot(st.pose.y - ty))
+    }
+
     /// Adds the fields to `--json`'s object.
     fn json(&self, o: &mut serde_json::Map<String, serde_json::Value>) {
         let map = self.map;
@@ -484,11 +491,10 @@ impl Summary<'_> {
             o.insert("true_distance_cm".into(), json!(st.distance_cm));
             // How far the robot's estimate was from where it truly stood while driving (mean,
             // largest, at the end), and how far it truly stands from the target's centre.
-            let (tx, ty) = crate::map::cell_centre_cm(map.target(), map.cell_size_cm());
             let last = (st.pose.x - st.odometry.x).hypot(st.pose.y - st.odometry.y);
             let pe = self.pose_error.unwrap_or(crate::robot::mission::PoseError { mean: last, max: last, last });
             o.insert("pose_error_cm".into(), json!(pe));
-            o.insert("true_target_error_cm".into(), json!((st.pose.x - tx).hypot(st.pose.y - ty)));
+            o.insert("true_target_error_cm".into(), json!(self.true_target_error_cm()));
         }
         o.insert("optimum_cm".into(), json!(self.optimum_cm));
         if let Some(g) = self.gif {
@@ -562,6 +568,12 @@ impl Summary<'_> {
                 pe.last, pe.mean, pe.max
             )
             .map_err(io)?;
+        }
+        if let Some(d) = self.true_target_error_cm() {
+            // "Reached" is judged from the robot's estimate; the simulator knows where it stands.
+            let far = report.reached && d > self.map.cell_size_cm();
+            let note = if far { ": more than a cell, so it arrived by its estimate only" } else { "" };
+            writeln!(out, "the simulated robot truly stands {d:.1} cm from the target's centre{note}").map_err(io)?;
         }
         if let Some(g) = self.gif {
             writeln!(
