@@ -247,7 +247,7 @@ pub(super) fn edt_1d(f: &[f64], d: &mut [f64], v: &mut Vec<usize>, z: &mut Vec<f
 /// [`FREE_RAMP_CM`] before its end, proportionally less for one blocked closer to its end.
 #[inline]
 pub(super) fn free_log_likelihood(occ: &Occupancy, log_miss: f64, pose: Pose, free: &[(f64, f64, f64)]) -> f64 {
-    if log_miss == 0.0 {
+    if free.is_empty() {
         return 0.0;
     }
     let (s, c) = pose.theta.sin_cos();

@@ -40,7 +40,7 @@ use std::f64::consts::PI;
 
 use rand::RngExt;
 
-pub use self::config::{FREE_RAMP_CM, MclConfig, Recovery, SensorModel};
+pub use self::config::{FREE_RAMP_CM, MIN_WHEEL_NOISE, MclConfig, Recovery, SensorModel};
 use self::field::{FIELD_STEP_CM, Field, Occupancy, free_log_likelihood, log_likelihood};
 pub use self::motion::{MotionNoise, OdometryStep, sample_motion_model_odometry, wrap};
 use self::motion::{gauss, sample_with};
@@ -475,9 +475,11 @@ impl Mcl {
         } else {
             self.particles.iter().zip(&self.scratch).map(|(p, ll)| p.weight * (ll / n).exp()).sum()
         };
-        let log_miss = self.config.sensor.free_miss.ln();
-        for (p, ll) in self.particles.iter().zip(self.scratch.iter_mut()) {
-            *ll += free_log_likelihood(&self.occ, log_miss, p.pose, &stretches);
+        if !stretches.is_empty() {
+            let log_miss = self.config.sensor.free_miss.ln();
+            for (p, ll) in self.particles.iter().zip(self.scratch.iter_mut()) {
+                *ll += free_log_likelihood(&self.occ, log_miss, p.pose, &stretches);
+            }
         }
         let inject =
             if local.len() >= self.config.recovery.min_readings { self.recovery_fraction(likelihood) } else { 0.0 };
