@@ -247,13 +247,14 @@ fn spawn_mission(
 /// The robot of a navigation: the simulated Boe-Bot in `map` plus the `hidden` obstacles, or the
 /// chosen serial port or BLE device (a message when none is chosen).
 /// The particle filter of the chooser's settings: its motion noise that of the robot (the
-/// window's simulated robot has exact wheels: the filter's floor of 0.01; a real one 0.05, the
+/// window's simulated robot has exact wheels: the filter's floor, `MIN_WHEEL_NOISE`; a real one 0.05, the
 /// drift the navigator assumes), the default IR range and the map's robot radius.
 fn particle_filter(map: &GridMap, seed: u64, s: &NavSettings) -> Option<MclConfig> {
     if !s.particle_filter {
         return None;
     }
-    let noise = if s.kind == LinkKind::Simulated { 0.01 } else { NavConfig::default().drift };
+    let noise =
+        if s.kind == LinkKind::Simulated { crate::robot::mcl::MIN_WHEEL_NOISE } else { NavConfig::default().drift };
     let radius = radius_cm_of(map.robot_radius(), map.cell_size_cm());
     Some(MclConfig { seed, ..MclConfig::for_robot(noise, sim::DEFAULT_SENSOR_RANGE_CM, radius) })
 }

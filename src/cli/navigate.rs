@@ -263,14 +263,18 @@ pub enum Localize {
 
 /// The particle filter of `--localize mcl` for a robot with IR range `sensor_range_cm` and a
 /// body of `radius_cm`: its motion model's noise is the simulated robot's `--noise` (a real
-/// robot's odometry is taken to drift like [`NavConfig::drift`]), at least 0.01 (whole-cm and
-/// whole-degree pose reports are never exact).
+/// robot's odometry is taken to drift like [`NavConfig::drift`]), at least
+/// [`crate::robot::mcl::MIN_WHEEL_NOISE`] (whole-cm and whole-degree pose reports are never exact).
 fn mcl_config(a: &NavigateArgs, radius_cm: f64) -> Option<crate::robot::mcl::MclConfig> {
     if a.localize != Localize::Mcl {
         return None;
     }
     let noise = if a.robot == "sim" { a.sim.noise } else { NavConfig::default().drift };
-    let mut c = crate::robot::mcl::MclConfig::for_robot(noise.max(0.01), a.sim.sensor_range, radius_cm);
+    let mut c = crate::robot::mcl::MclConfig::for_robot(
+        noise.max(crate::robot::mcl::MIN_WHEEL_NOISE),
+        a.sim.sensor_range,
+        radius_cm,
+    );
     c.particles = a.particles;
     c.seed = a.aco.seed;
     Some(c)

@@ -10,7 +10,7 @@ use std::sync::atomic::AtomicBool;
 
 use serde::Serialize;
 
-use super::mcl::MclConfig;
+use super::mcl::{MIN_WHEEL_NOISE, MclConfig};
 use super::mission::{self, Mission, MissionError, MissionEvent, RobotSpec, Truth};
 use super::navigator::{NavConfig, NavError, NavEvent, NavReport};
 use super::sim::{self, SimConfig, SimHandle, SimStatus};
@@ -49,7 +49,7 @@ pub struct Exp4Config {
     /// `particle_filter`).
     pub nav: NavConfig,
     /// Localise with the particle filter (`navigate`'s default), its motion noise the robot's
-    /// `noise` (at least 0.01) and its seed the run's; false: the scan match at stops alone.
+    /// `noise` (at least [`MIN_WHEEL_NOISE`]) and its seed the run's; false: the scan match at stops alone.
     pub particle_filter: bool,
 }
 
@@ -209,7 +209,8 @@ pub fn run(
     scfg.lock_step = true;
     let mut nav = cfg.nav.clone();
     if cfg.particle_filter && nav.mcl.is_none() {
-        let mut m = MclConfig::for_robot(cfg.noise.max(0.01), sim::DEFAULT_SENSOR_RANGE_CM, cfg.robot_radius_cm);
+        let mut m =
+            MclConfig::for_robot(cfg.noise.max(MIN_WHEEL_NOISE), sim::DEFAULT_SENSOR_RANGE_CM, cfg.robot_radius_cm);
         m.seed = cfg.seed;
         nav.mcl = Some(m);
     }

@@ -90,6 +90,10 @@ impl Default for Recovery {
     }
 }
 
+/// The least wheel noise the motion model is given, relative: the robot's pose reports are whole
+/// cm and whole degrees, so even a noiseless robot's increments are never exact.
+pub const MIN_WHEEL_NOISE: f64 = 0.01;
+
 /// The filter's settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MclConfig {
