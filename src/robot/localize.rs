@@ -58,17 +58,16 @@ impl Correction {
     }
 }
 
-/// Distance (cm) from the reading `p`, on a free cell, to the nearest obstacle cell of `map`
-/// within one cell of it, capped at `cap`. Not to the map's edge: nothing lies beyond the edge,
-/// but an obstacle the map lacks may stand right beside it.
-pub fn distance_to_obstacles(map: &GridMap, p: [f64; 2], cap: f64) -> f64 {
+/// Distance (cm) from `p` to the nearest of the 8 cells around the cell `p` lies in that `pick`
+/// chooses, capped at `cap`.
+fn nearest_neighbour_cm(map: &GridMap, p: [f64; 2], cap: f64, pick: impl Fn(Cell) -> bool) -> f64 {
     let s = map.cell_size_cm();
     let (cx, cy) = cell_of_cm(p[0], p[1], s);
     let mut best = cap;
     for dy in -1..=1 {
         for dx in -1..=1 {
             let c = (cx + dx, cy + dy);
-            if (dx, dy) != (0, 0) && map.contains(c) && map.is_obstacle(c) {
+            if (dx, dy) != (0, 0) && pick(c) {
                 let (nx, ny) = nearest_point_of_cell_cm(p[0], p[1], c, s);
                 best = best.min((p[0] - nx).hypot(p[1] - ny));
             }
@@ -77,34 +76,25 @@ pub fn distance_to_obstacles(map: &GridMap, p: [f64; 2], cap: f64) -> f64 {
     best
 }
 
+/// Distance (cm) from the reading `p`, on a free cell, to the nearest obstacle cell of `map`
+/// within one cell of it, capped at `cap`. Not to the map's edge: nothing lies beyond the edge,
+/// but an obstacle the map lacks may stand right beside it.
+pub fn distance_to_obstacles(map: &GridMap, p: [f64; 2], cap: f64) -> f64 {
+    nearest_neighbour_cm(map, p, cap, |c| map.contains(c) && map.is_obstacle(c))
+}
+
 /// Distance (cm) from `p` to the nearest face between an obstacle cell of `map` and a free one
 /// (the cells beyond the map's edge count as obstacles) within one cell of the cell `p` lies
 /// in, capped at `cap`. A reading is where the IR beam or the whisker met an
 /// obstacle: on an obstacle cell's face.
 fn residual(map: &GridMap, p: [f64; 2], cap: f64) -> f64 {
-    let s = map.cell_size_cm();
-    let (cx, cy) = cell_of_cm(p[0], p[1], s);
     // The map's edge is a wall too: the world ends there.
     let blocked = |c: Cell| !map.contains(c) || map.is_obstacle(c);
-    // The distance from p to cell c's square.
-    let to_cell = |c: Cell| {
-        let (nx, ny) = nearest_point_of_cell_cm(p[0], p[1], c, s);
-        (p[0] - nx).hypot(p[1] - ny)
-    };
     // Inside an obstacle, how deep: the distance to the nearest free cell (a reading lies on a
     // face, so deep inside is as wrong as far outside). Outside, the distance to the nearest
     // obstacle.
-    let inside = blocked((cx, cy));
-    let mut best = cap;
-    for dy in -1..=1 {
-        for dx in -1..=1 {
-            let c = (cx + dx, cy + dy);
-            if (dx, dy) != (0, 0) && blocked(c) != inside {
-                best = best.min(to_cell(c));
-            }
-        }
-    }
-    best
+    let inside = blocked(cell_of_cm(p[0], p[1], map.cell_size_cm()));
+    nearest_neighbour_cm(map, p, cap, |c| blocked(c) != inside)
 }
 
 /// The prior on the pose error: standard deviations `(shift_cm, turn_deg)`, half the plausible
