@@ -312,8 +312,9 @@ fn a_seeded_lock_step_navigation_repeats_exactly() {
 #[test]
 fn the_text_says_when_the_robot_arrived_by_its_estimate_only() {
     // "Reached" is judged from the robot's estimate. In the hidden slalom (seed 6, noise 0.05,
-    // lock-step: the same run every time) the heading drifts over thirty turns and the robot
-    // stops about 30 cm from the target; on a known map it stops within a cell.
+    // lock-step: the same run every time) the heading drifts over thirty turns and, without a
+    // look around at the target, the robot stops about 30 cm from it; on a known map it stops
+    // within a cell.
     let line = |args: &[&str]| {
         let o = acotc(
             &[&["navigate"], args, &["--robot", "sim", "--noise", "0.05", "--time-scale", "50", "--quiet"]].concat(),
@@ -326,10 +327,69 @@ fn the_text_says_when_the_robot_arrived_by_its_estimate_only() {
             .unwrap_or_else(|| panic!("{text}"))
     };
     let (free, slalom) = (root("maps/free50.json"), root("maps/slalom50.json"));
-    let far = line(&[&free, "--world", &slalom, "--seed", "6"]);
+    let far = line(&[&free, "--world", &slalom, "--seed", "6", "--looks", "0"]);
     assert!(far.ends_with("more than a cell, so it arrived by its estimate only"), "{far}");
     let near = line(&[&root("maps/cluttered50.json")]);
     assert!(near.ends_with("cm from the target's centre"), "{near}");
+}
+
+#[test]
+fn the_robot_looks_around_at_the_target_before_it_counts_as_arrived() {
+    // The hidden rooms planned on the empty map (seed 2, noise 0.05, lock-step: the same run
+    // every time): the drift over the route leaves the estimate about 10 cm off the truth at the
+    // target. Looking around there, the side sensors sweep the map's edge and the estimate ends
+    // within a cm or two of the truth; `--looks 0` is the ablation.
+    let run = |looks: &str| {
+        let (free, rooms) = (root("maps/free50.json"), root("maps/rooms50.json"));
+        let o = acotc(&[
+            "navigate",
+            &free,
+            "--world",
+            &rooms,
+            "--robot",
+            "sim",
+            "--noise",
+            "0.05",
+            "--seed",
+            "2",
+            "--time-scale",
+            "50",
+            "--json",
+            "--quiet",
+            "--looks",
+            looks,
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        json(&o)
+    };
+    let (with, without) = (run("5"), run("0"));
+    for v in [&with, &without] {
+        assert_eq!(v["reached"], true, "{}", v["outcome"]);
+        assert_eq!(v["collisions"], 0);
+    }
+    let looks: Vec<&Value> =
+        with["events"].as_array().expect("events").iter().filter(|e| e["kind"] == "looking_around").collect();
+    let n = with["localization"]["looks"].as_u64().expect("looks");
+    assert!((1..=5).contains(&n) && looks.len() as u64 == n, "{n} looks, events {looks:?}");
+    // The loop stays within a cell of the target's centre (194, 194) and ends there.
+    for e in &looks {
+        let w = e["waypoints"].as_array().expect("waypoints");
+        assert!(w.len() >= 3, "{e}");
+        assert!(
+            w.iter().all(|p| (p[0].as_i64().unwrap() - 194).abs() + (p[1].as_i64().unwrap() - 194).abs() <= 3),
+            "{e}"
+        );
+        assert_eq!(w.last().expect("a waypoint"), &serde_json::json!([194, 194]));
+    }
+    let last = |v: &Value| v["pose_error_cm"]["final"].as_f64().expect("final");
+    assert!(last(&with) <= 2.0 && with["true_target_error_cm"].as_f64().expect("truth") <= 4.0, "{}", last(&with));
+    assert!(last(&without) > 4.0, "without a look the drift stays: {}", last(&without));
+    assert_eq!(without["localization"]["looks"], 0);
+    assert!(!without["events"].as_array().expect("events").iter().any(|e| e["kind"] == "looking_around"));
+    // Out of range: refused, the accepted range named.
+    let o = acotc(&["navigate", &root("maps/free50.json"), "--robot", "sim", "--looks", "21"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("[0, 20]"), "{}", stderr(&o));
 }
 
 #[test]

@@ -483,6 +483,7 @@ fn a_navigation_localised_by_the_filter_arrives_where_it_believes_it_is() {
         assert_eq!(l.particles, acotc::robot::mcl::DEFAULT_PARTICLES);
         assert!(l.corrections > 10, "seed {seed}: the side readings and the stops weigh the particles: {l:?}");
         assert!(l.final_spread_cm < 5.0, "seed {seed}: {l:?}");
+        assert!(l.looks >= 1, "seed {seed}: the target lies 6 cm from two map edges: {l:?}");
         assert!(!l.clouds.is_empty() && l.clouds.iter().all(|c| !c.points.is_empty() && c.points.len() <= 300));
     }
 }
@@ -493,6 +494,7 @@ fn an_old_robot_without_side_readings_is_localised_from_its_stops() {
     assert_eq!(r.nav.outcome, acotc::robot::events::Outcome::Reached, "{:?}", r.nav.outcome);
     assert_eq!(r.nav.side_readings, 0, "a version 1 robot sends no SIDE");
     assert_eq!(r.nav.localization.fixes_driving, 0, "no SETPOSE while driving without side readings");
+    assert_eq!(r.nav.localization.looks, 0, "no look around at the target without side readings");
     let truth = r.truth.expect("the simulator's truth");
     assert_eq!(truth.status.collisions, 0);
 }

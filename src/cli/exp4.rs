@@ -38,6 +38,9 @@ pub struct Exp4Args {
     /// (the scan match at stops alone).
     #[arg(long, value_enum, default_value_t = Localize::Mcl)]
     localize: Localize,
+    /// Looks around at the target at most, as `navigate --looks` (0: none).
+    #[arg(long, default_value_t = crate::robot::navigator::DEFAULT_LOOKS, value_parser = limits::looks, help = limits::LOOKS.help("Looks around at the target at most, as navigate --looks (0: none)."))]
+    looks: usize,
     /// No progress on stderr.
     #[arg(long)]
     quiet: bool,
@@ -49,13 +52,14 @@ pub struct Exp4Args {
 /// A [`Failure`]: 1 when the robot did not reach the target, 2 on bad input or an unwritable
 /// figure, 130 on Ctrl-C.
 pub fn exp4(a: Exp4Args, out: &mut dyn Write) -> Result<(), Failure> {
-    let cfg = Exp4Config {
+    let mut cfg = Exp4Config {
         noise: a.noise,
         time_scale: a.time_scale,
         robot_radius_cm: a.robot_radius_cm,
         particle_filter: a.localize == Localize::Mcl,
         ..Exp4Config::new(a.seed)
     };
+    cfg.nav.looks = a.looks;
     let cancel = super::interrupt::on_ctrl_c("exp4: Ctrl-C: telling the robot to stop");
     let quiet = a.quiet;
     let r = exp4::run(&cfg, cancel.as_ref(), &mut |e| {

@@ -158,6 +158,8 @@ pub fn jobs(text: &str) -> Result<u16, String> {
 
 /// Particles of the pose filter (`navigate --particles`).
 pub const PARTICLES: Limit = Limit::closed(10.0, 100_000.0, "particles");
+/// Look-arounds at the target (`navigate --looks`).
+pub const LOOKS: Limit = Limit::closed(0.0, 20.0, "looks");
 /// `scen --query-ms`.
 pub const QUERY_MS: Limit = Limit::above(0.0, 1e9, "ms");
 
@@ -243,7 +245,7 @@ parsers!(
     escape_after: ESCAPE_AFTER as usize, runs: RUNS as usize, restart_after: RESTART_AFTER as usize,
     local_search: LOCAL_SEARCH as usize, escape_scale: ESCAPE_SCALE as usize, max_labels: MAX_LABELS as usize,
     reference_labels: REFERENCE_LABELS as usize, smooth_window: SMOOTH_WINDOW as usize, colony_runs: COLONY_RUNS as usize,
-    queries: QUERIES as usize, particles: PARTICLES as usize, gif_every: GIF_EVERY as usize
+    queries: QUERIES as usize, particles: PARTICLES as usize, looks: LOOKS as usize, gif_every: GIF_EVERY as usize
 );
 
 #[cfg(test)]

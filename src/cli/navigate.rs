@@ -139,6 +139,13 @@ pub struct NavigateArgs {
     /// Particles of `--localize mcl`.
     #[arg(long, default_value_t = crate::robot::mcl::DEFAULT_PARTICLES, value_parser = limits::particles, help = limits::PARTICLES.help("Particles of --localize mcl."))]
     particles: usize,
+    /// At the target by its estimate, the robot localised with `--localize mcl` and sending side
+    /// readings looks around this many times at most before it counts as arrived: a small loop
+    /// around the target's centre that sweeps its side sensors over every direction, where the
+    /// map has a wall or its edge within their reach; after a look that moved the estimate off the
+    /// target it drives there again. 0: it counts as arrived at once (the ablation).
+    #[arg(long, default_value_t = crate::robot::navigator::DEFAULT_LOOKS, value_parser = limits::looks, help = limits::LOOKS.help("At the target by its estimate, the robot localised with --localize mcl and sending side readings looks around this many times at most before it counts as arrived: a small loop around the target's centre that sweeps its side sensors over every direction, where the map has a wall or its edge within their reach; after a look that moved the estimate off the target it drives there again. 0: it counts as arrived at once (the ablation)."))]
+    looks: usize,
     /// Write a PNG of the navigation: the map, the first route, the reported obstacles, the last
     /// route and the driven trajectory.
     #[arg(long, value_name = "OUT.png")]
@@ -319,6 +326,7 @@ pub fn navigate(a: NavigateArgs, out: &mut dyn Write) -> Result<(), Failure> {
         deadline: seconds("--timeout", a.timeout)?,
         margin_cells: a.margin,
         mcl: mcl_config(&a, radius_cm),
+        looks: a.looks,
         ..NavConfig::default()
     };
     let (robot, gif_world) = robot_spec(&a, &map, radius_cm)?;
@@ -554,7 +562,7 @@ impl Summary<'_> {
         if l.particles > 0 {
             writeln!(
                 out,
-                "localisation: particle filter of {} particles, weighed {} times, {} SETPOSE while driving; spread {:.1} cm at the end (mean {:.1} cm), unsure after {} of the weighings; {} readings of things off the map left out",
+                "localisation: particle filter of {} particles, weighed {} times, {} SETPOSE while driving; spread {:.1} cm at the end (mean {:.1} cm), unsure after {} of the weighings; {} readings of things off the map left out; {} around at the target",
                 l.particles,
                 l.corrections,
                 l.fixes_driving,
@@ -562,6 +570,7 @@ impl Summary<'_> {
                 l.mean_spread_cm,
                 l.unsure,
                 l.unmapped_readings,
+                crate::robot::events::count(l.looks, "look"),
             )
             .map_err(io)?;
         }

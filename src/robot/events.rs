@@ -86,6 +86,17 @@ pub enum NavEvent {
         /// The cells freed.
         cells: Vec<Cell>,
     },
+    /// At the target, by its estimate, the robot drives a small loop around the target's centre
+    /// so that its side sensors sweep every direction: the particle filter weighs what they see
+    /// of the map's walls before the navigation counts the robot as arrived.
+    LookingAround {
+        /// The loop's route id on the wire.
+        route: u8,
+        /// The loop's waypoints, cm (it ends at the target's centre).
+        waypoints: Vec<[i32; 2]>,
+        /// Which look this is at the target (1, 2, …).
+        look: usize,
+    },
     /// The robot stopped by itself (heartbeat lost) and is told to resume.
     Resumed {
         /// Why it had stopped.
@@ -173,6 +184,10 @@ impl NavEvent {
                 "no route with every reported obstacle: forgot {} of them (misplaced by the pose error?): {}",
                 cells.len(),
                 cells.iter().map(|c| format!("({}, {})", c.0, c.1)).collect::<Vec<_>>().join(", ")
+            ),
+            NavEvent::LookingAround { route, waypoints, look } => format!(
+                "at the target by the estimate: looking around to localise (look {look}, route {route}: a loop of {})",
+                count(waypoints.len(), "waypoint")
             ),
             NavEvent::Resumed { why } => format!("robot resumed (it had stopped: {why})"),
             NavEvent::RobotReset => "the robot reset; sending its pose and route again".into(),

@@ -269,6 +269,49 @@ mod tests {
     }
 
     #[test]
+    fn the_robot_looks_around_only_where_its_sensors_can_see_a_wall() {
+        // An open 40 × 40 map of 4 cm cells: a target 10 cm from two edges gets a look around, one
+        // in the middle (80 cm from every edge, far beyond the side sensors' 12 cm) none.
+        let run_to = |target: (i32, i32)| {
+            let mut map = GridMap::new(40, 40).expect("valid size");
+            map.set_start((2, 2));
+            map.set_target(target);
+            let mut cfg = SimConfig::new(map.clone());
+            cfg.start = map.start();
+            cfg.time_scale = 50.0;
+            cfg.lock_step = true;
+            let mcl = crate::robot::mcl::MclConfig {
+                seed: 1,
+                ..crate::robot::mcl::MclConfig::for_robot(0.01, cfg.sensor_range_cm, 0.0)
+            };
+            let m = Mission {
+                params: Params::recommended_for_robot(crate::aco::Algorithm::default()),
+                map,
+                seed: 1,
+                nav: NavConfig { mcl: Some(mcl), ..NavConfig::default() },
+                robot: RobotSpec::Simulated(Box::new(cfg)),
+            };
+            let mut looks = Vec::new();
+            let r = run(m, &AtomicBool::new(false), &mut |e| {
+                if let MissionEvent::Nav(NavEvent::LookingAround { waypoints, .. }, _) = e {
+                    looks.push(waypoints.clone());
+                }
+            })
+            .expect("starts");
+            assert_eq!(r.nav.outcome, Outcome::Reached, "{target:?}: {:?}", r.nav.outcome);
+            assert_eq!(r.nav.localization.looks, looks.len());
+            looks
+        };
+        let corner = run_to((37, 37));
+        assert!(!corner.is_empty(), "a look near the edges");
+        // Around the target's centre (150, 150) cm, ending there.
+        for w in &corner {
+            assert_eq!(w, &vec![[153, 150], [150, 153], [147, 150], [150, 147], [150, 150]]);
+        }
+        assert!(run_to((20, 20)).is_empty(), "nothing within reach in the middle");
+    }
+
+    #[test]
     fn a_world_of_another_size_or_a_missing_port_does_not_start() {
         let e = run(mission(GridMap::new(30, 20).expect("valid")), &AtomicBool::new(false), &mut |_| {})
             .expect_err("refused");

@@ -30,7 +30,8 @@ mod drift;
 mod tracking;
 
 pub use tracking::{
-    CLOUD_EVERY, CLOUD_POINTS, Cloud, FIX_CM, FIX_DEG, GATE_CM, GATE_MAX_CM, Localization, SURE_SPREAD_CM,
+    CLOUD_EVERY, CLOUD_POINTS, Cloud, DEFAULT_LOOKS, FIX_CM, FIX_DEG, GATE_CM, GATE_MAX_CM, Localization,
+    SURE_SPREAD_CM,
 };
 
 /// Errors of the navigator set-up.
@@ -75,6 +76,11 @@ pub struct NavConfig {
     /// estimate with `SETPOSE`); `None`: correct the pose only at stops, by a scan match of the
     /// stop's readings against the map.
     pub mcl: Option<crate::robot::mcl::MclConfig>,
+    /// At the target by its estimate, the robot driven with the particle filter and sending
+    /// `SIDE` looks around this many times at most before it counts as arrived (a small loop
+    /// that sweeps its side sensors over every direction; see [`NavEvent::LookingAround`]);
+    /// 0: it counts as arrived at once.
+    pub looks: usize,
 }
 
 impl Default for NavConfig {
@@ -88,6 +94,7 @@ impl Default for NavConfig {
             drift: 0.05,
             margin_cells: 1.0,
             mcl: None,
+            looks: DEFAULT_LOOKS,
         }
     }
 }
@@ -197,6 +204,9 @@ pub struct Navigator {
     side: Option<SideReadings>,
     /// The particle filter, when the navigator localises with one.
     tracker: Option<tracking::Tracker>,
+    /// The look around at the target while it is the current route: its route id and the
+    /// filter's estimate `[x_cm, y_cm]` when it started.
+    look_route: Option<(u8, [f64; 2])>,
     stale_reports: usize,
     /// Times in a row the robot was found waiting in front of an obstacle without reporting one
     /// (a lost `OBST` line, or a firmware that stops short): after [`WAIT_RESUME_LIMIT`] resumes
@@ -252,6 +262,7 @@ impl Navigator {
             protocol: MIN_VERSION,
             side: None,
             tracker,
+            look_route: None,
             stale_reports: 0,
             waiting_resumes: 0,
             route_cells: Vec::new(),
@@ -344,6 +355,7 @@ impl Navigator {
     ) -> Result<(), String> {
         let r = self.colony.run(from, &mut self.rng, &mut CancelObserver(cancel)).map_err(|e| e.to_string())?;
         self.route_id = self.route_id.wrapping_add(1);
+        self.look_route = None;
         let path = crate::map::drive::drivable(self.colony.cspace(), &r.path, self.cfg.margin_cells, self.cell_cm());
         self.waypoints = path.waypoints.iter().map(|w| self.centre_cm(w.cell)).collect();
         // Planned from the cell the robot stands on: it drives on from where it is, not back
@@ -707,6 +719,13 @@ impl Navigator {
             .pose
             .is_some_and(|[x, y]| (x - f64::from(target[0])).hypot(y - f64::from(target[1])) <= self.cell_cm() + 1.0);
         if near {
+            // After a look that left the estimate where it was, and sure, it has arrived; one that
+            // moved it looks again (one that moved it off the target was followed by a route
+            // back, and the robot looks again there).
+            let settled = self.look_route.is_some_and(|(r, from)| r == route && self.look_settled(from));
+            if !settled && self.look_around(on_event) {
+                return (self.next_pending(), None);
+            }
             return (ToRobot::Ok, Some((Outcome::Reached, true)));
         }
         let from = self.plan_from();

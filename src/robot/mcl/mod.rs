@@ -306,6 +306,33 @@ impl Mcl {
         self.w_slow = None;
     }
 
+    /// Moves the whole cloud rigidly so that its estimate lands on `to`: every particle keeps
+    /// its offset and heading relative to the estimate (a correction from elsewhere, a scan
+    /// match, moves the hypothesis and keeps how unsure the filter is in every direction). A
+    /// particle that lands on a blocked cell becomes a copy of one that did not.
+    ///
+    /// # Errors
+    /// [`MclError::NotFinite`] when `to` holds a non-finite number.
+    pub fn move_to(&mut self, to: Pose) -> Result<(), MclError> {
+        finite("pose x", to.x)?;
+        finite("pose y", to.y)?;
+        finite("pose heading", to.theta)?;
+        let e = self.estimate().pose;
+        let dtheta = wrap(to.theta - e.theta);
+        let (s, c) = dtheta.sin_cos();
+        let mut stuck = Vec::new();
+        for (i, p) in self.particles.iter_mut().enumerate() {
+            let (rx, ry) = (p.pose.x - e.x, p.pose.y - e.y);
+            let q = Pose { x: to.x + c * rx - s * ry, y: to.y + s * rx + c * ry, theta: wrap(p.pose.theta + dtheta) };
+            if self.occ.blocked_at(q.x, q.y) {
+                stuck.push(i);
+            }
+            p.pose = q;
+        }
+        self.replace_stuck(&stuck);
+        Ok(())
+    }
+
     /// The settings.
     pub fn config(&self) -> &MclConfig {
         &self.config

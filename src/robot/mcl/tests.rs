@@ -3,6 +3,7 @@
 use super::field::{FAR, edt_2d};
 use super::*;
 use crate::robot::sim::{TICK_S, TOP_SPEED_CM_S, TRACK_CM};
+use std::f64::consts::FRAC_PI_2;
 
 fn open_map() -> GridMap {
     GridMap::new(20, 20).expect("valid size")
@@ -208,4 +209,33 @@ fn wrap_stays_in_the_half_open_circle() {
         assert!(w > -PI - 1e-12 && w <= PI + 1e-12, "{a} -> {w}");
         assert!(((w - a) / (2.0 * PI)).round() * 2.0 * PI - (w - a) < 1e-9);
     }
+}
+
+#[test]
+fn moving_the_cloud_keeps_its_shape_and_lands_its_estimate() {
+    // A cloud long along x (a match against a wall across y says nothing along x): moved onto a
+    // pose 10 cm up and turned by 90°, it is as unsure as before, now along y.
+    let mut map = open_map();
+    map.set_obstacle((15, 5), true);
+    let start = Pose { x: 30.0, y: 30.0, theta: 0.0 };
+    let mut f = Mcl::new(&map, MclConfig { particles: 500, ..MclConfig::default() }, start).expect("a filter");
+    f.reset(start, 0.0, 0.0).expect("free");
+    let mut rng = crate::experiment::rng(3);
+    for p in &mut f.particles {
+        p.pose.x += 6.0 * gauss(&mut rng);
+        p.pose.y += 0.5 * gauss(&mut rng);
+    }
+    let before = f.estimate();
+    let to = Pose { x: 32.0, y: 40.0, theta: FRAC_PI_2 };
+    f.move_to(to).expect("finite");
+    let after = f.estimate();
+    assert!((after.pose.x - to.x).abs() < 1e-9 && (after.pose.y - to.y).abs() < 1e-9, "{after:?}");
+    assert!(wrap(after.pose.theta - to.theta).abs() < 1e-9);
+    assert!((after.std_y_cm - before.std_x_cm).abs() < 1e-9 && (after.std_x_cm - before.std_y_cm).abs() < 1e-9);
+    assert!(f.move_to(Pose { x: f64::NAN, ..to }).is_err());
+    // Moved against a wall, the particles that would land on it take the place of free ones.
+    f.move_to(Pose { x: 60.0, y: 22.0, theta: 0.0 }).expect("finite");
+    assert!(f.particles().iter().all(|p| !f.is_blocked(p.pose.x, p.pose.y)));
+    let sum: f64 = f.particles().iter().map(|p| p.weight).sum();
+    assert!((sum - 1.0).abs() < 1e-9);
 }

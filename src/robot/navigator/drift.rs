@@ -295,7 +295,7 @@ impl Navigator {
                 None => {
                     let k = scan(self, &readings);
                     if let Some(k) = &k {
-                        self.track_restart(at, k);
+                        self.track_restart(at, k, &readings, on_event);
                     }
                     k
                 }

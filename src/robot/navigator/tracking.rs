@@ -16,8 +16,15 @@
 //!   ([`Mcl::correct_beams`]).
 //! - At a stop where the filter has no correction (it is not sure, or it is sure of a pose the
 //!   readings do not fit, so they were gated out), the scan match of the stop's readings against
-//!   the map (bounded by the plausible drift, as without a filter) corrects the pose, and the
-//!   particles start again around the corrected pose ([`RESTART_CM`], [`RESTART_DEG`]).
+//!   the map (bounded by the plausible drift, as without a filter) corrects the pose, the cloud
+//!   moves rigidly onto the corrected pose ([`Mcl::move_to`]: it keeps its spread in every
+//!   direction, since a match against one wall says nothing along it) and the stop's readings
+//!   are weighed again from there.
+//! - At the target by its estimate, the robot looks around before it counts as arrived
+//!   ([`super::NavConfig::looks`], [`NavEvent::LookingAround`]): a small loop around the target's
+//!   centre turns it on the spot so that its side sensors sweep every direction, and the filter
+//!   weighs what they see of the map's walls and edge (or that they see none within reach);
+//!   when that moves the estimate off the target, the robot drives there again.
 //! - When the filter is sure of the pose ([`SURE_SPREAD_CM`]) and the robot's odometry is off
 //!   its estimate by more than [`FIX_CM`] or [`FIX_DEG`], the robot is given the estimate with
 //!   `SETPOSE`: while it drives (as the reply to its `SIDE`), and at a stop (before the new
@@ -27,10 +34,11 @@
 use serde::Serialize;
 
 use super::{NavEvent, Navigator};
+use crate::map::{Cell, nearest_point_of_cell_cm};
 pub use crate::robot::events::Cloud;
 use crate::robot::localize::Correction;
 use crate::robot::mcl::{Estimate, Mcl, MclConfig, MclError, RANGE_SLACK_CM, Reading, wrap};
-use crate::robot::protocol::{SideReadings, ToRobot};
+use crate::robot::protocol::{SIDE_VERSION, SideReadings, ToRobot};
 use crate::robot::sim::Pose;
 
 /// The filter counts as sure of the position while the particles' radial spread is below this, cm.
@@ -44,11 +52,6 @@ pub const FIX_DEG: f64 = 1.5;
 pub const GATE_CM: f64 = 3.0;
 /// … and never farther than this (the likelihood field stops at 5 cm).
 pub const GATE_MAX_CM: f64 = 4.5;
-/// After a scan match corrected the pose at a stop where the filter had no correction, the
-/// particles start again within this of the corrected pose, cm …
-pub const RESTART_CM: f64 = 2.0;
-/// … and this of its heading, degrees.
-pub const RESTART_DEG: f64 = 2.0;
 /// A report lies this far beyond the face its beam met, cm: the simulator's `OBST` point 0.6 cm
 /// inside the cell it met, its side range at its first sample more than 0.4 cm deep (every
 /// 0.2 cm), each rounded to whole cm. The filter weighs the face (without this, at noise 0 a
@@ -57,6 +60,22 @@ pub const REPORT_DEPTH_CM: f64 = 0.5;
 /// A beam passed free up to this short of the point it reports, cm (a report lies about half a
 /// cm inside what it met and is rounded to whole cm).
 pub const FREE_MARGIN_CM: f64 = 1.5;
+/// The look-around loop's waypoints lie this far from the target's centre, cm (at most 3/4 of a
+/// cell, so that they stay in the target's cell and its four neighbours) …
+pub const LOOK_CM: f64 = 3.0;
+/// … and never nearer than this (the BS2 counts a waypoint within 2 cm as reached).
+pub const LOOK_MIN_CM: f64 = 2.0;
+/// A look around that moved the filter's estimate by no more than this counts as settled: the
+/// robot has arrived, cm.
+pub const LOOK_SETTLED_CM: f64 = 1.0;
+/// Looks at the target at most by default ([`super::NavConfig::looks`]): after one moved the
+/// estimate off the target, the robot drives there again and looks again.
+pub const DEFAULT_LOOKS: usize = 5;
+/// At the start of a look the cloud widens to at least this radial spread around its estimate,
+/// cm …
+pub const LOOK_WIDEN_CM: f64 = 8.0;
+/// … and this heading spread, degrees.
+pub const LOOK_WIDEN_DEG: f64 = 5.0;
 /// While the robot drives, a cloud is kept every this many weighings (besides one at each stop).
 pub const CLOUD_EVERY: usize = 20;
 /// Particles kept per stop for the report's clouds (a plot needs no more).
@@ -94,6 +113,8 @@ pub struct Localization {
     pub final_spread_cm: f64,
     /// Weighings after which the filter was not sure of the position (spread ≥ [`SURE_SPREAD_CM`]).
     pub unsure: usize,
+    /// Loops driven at the target to localise before arriving ([`NavEvent::LookingAround`]).
+    pub looks: usize,
     /// The particles at each stop after its readings were weighed, and every [`CLOUD_EVERY`]
     /// weighings while driving (at most [`CLOUD_POINTS`] each); for plots, not in the JSON.
     #[serde(skip)]
@@ -258,16 +279,26 @@ impl Navigator {
     }
 
     /// The scan match corrected the odometry pose `at` (the navigator's heading) by `k` where the
-    /// filter had no correction: the particles start again around the corrected pose, within
-    /// [`RESTART_CM`] and [`RESTART_DEG`].
-    pub(super) fn track_restart(&mut self, at: [f64; 2], k: &Correction) {
+    /// filter had no correction: the cloud moves rigidly onto the corrected pose, keeping its
+    /// spread in every direction (a match against one wall says nothing along it), and the
+    /// stop's `readings` (odometry frame) are weighed again from there.
+    pub(super) fn track_restart(
+        &mut self,
+        at: [f64; 2],
+        k: &Correction,
+        readings: &[[f64; 2]],
+        on_event: &mut dyn FnMut(&NavEvent),
+    ) {
         let heading = self.heading;
         let Some(t) = &mut self.tracker else { return };
         let to = k.apply(at);
         let pose = pose_of(to[0], to[1], heading + k.dtheta.to_degrees());
-        // A pose on what the filter holds blocked (a point robot at an obstacle's face) keeps the
-        // particles where they are.
-        let _ = t.mcl.reset(pose, RESTART_CM, RESTART_DEG.to_radians());
+        let _ = t.mcl.move_to(pose);
+        let odo = pose_of(at[0], at[1], heading);
+        let batch: Vec<Reading> = readings.iter().map(|&p| Reading::from_odometry_point(odo, p)).collect();
+        if let Some(e) = self.weigh(&batch, &[]) {
+            self.send_cloud(&e, true, on_event);
+        }
     }
 
     /// The cloud after a weighing, as [`NavEvent::Particles`] (after every weighing, for a live
@@ -282,5 +313,82 @@ impl Navigator {
             self.report.localization.clouds.push(cloud.clone());
         }
         self.emit(on_event, NavEvent::Particles(cloud));
+    }
+
+    /// At the target by its estimate: sends the look-around route (waypoints [`LOOK_CM`] from the
+    /// target's centre in the four axis directions where the C-space is free, then the centre),
+    /// so that the side sensors sweep every direction while the robot turns, when the filter can
+    /// learn something there: it localises, the robot speaks `SIDE`, fewer than [`super::NavConfig::looks`]
+    /// looks were driven, and the map the filter holds has an obstacle or its edge within the
+    /// side sensors' reach of the target. The cloud widens first to at least [`LOOK_WIDEN_CM`]
+    /// and [`LOOK_WIDEN_DEG`] around its estimate. `false`: no look, the robot counts as arrived.
+    pub(super) fn look_around(&mut self, on_event: &mut dyn FnMut(&NavEvent)) -> bool {
+        let Some(t) = &self.tracker else { return false };
+        let from = t.mcl.estimate().pose;
+        let reach = t.mcl.config().sensor.max_range_cm - RANGE_SLACK_CM;
+        let d = LOOK_CM.min(0.75 * self.cell_cm()).round();
+        let target = self.colony.map().target();
+        if self.protocol < SIDE_VERSION
+            || self.report.localization.looks >= self.cfg.looks
+            || d < LOOK_MIN_CM
+            || !self.known_within(target, reach)
+        {
+            return false;
+        }
+        let c = self.centre_cm(target);
+        let d = d as i32;
+        let mut loop_cm: Vec<[i32; 2]> = [[d, 0], [0, d], [-d, 0], [0, -d]]
+            .iter()
+            .map(|o| [c[0] + o[0], c[1] + o[1]])
+            .filter(|&[x, y]| self.colony.cspace().is_free(self.cell_of(f64::from(x), f64::from(y))))
+            .collect();
+        if loop_cm.len() < 2 {
+            return false;
+        }
+        loop_cm.push(c);
+        self.report.localization.looks += 1;
+        if let Some(t) = &mut self.tracker {
+            // A cloud that saw no wall for metres may be sure of a pose it never observed: it
+            // widens, so that what the loop sees can move it.
+            let e = t.mcl.estimate();
+            if e.spread_cm() < LOOK_WIDEN_CM {
+                let heading = e.std_theta_rad.max(LOOK_WIDEN_DEG.to_radians());
+                // (An estimate on what the filter's map holds blocked keeps the cloud as it is.)
+                let _ = t.mcl.reset(e.pose, LOOK_WIDEN_CM / std::f64::consts::SQRT_2, heading);
+            }
+        }
+        self.route_id = self.route_id.wrapping_add(1);
+        self.look_route = Some((self.route_id, [from.x, from.y]));
+        self.waypoints = loop_cm.clone();
+        self.pending.retain(|m| !matches!(m, ToRobot::Route { .. } | ToRobot::Go { .. }));
+        self.pending.push_back(ToRobot::Route { route: self.route_id, count: loop_cm.len() as u16 });
+        self.pending.push_back(ToRobot::Go { route: self.route_id });
+        self.route_active = true;
+        let look = self.report.localization.looks;
+        self.emit(on_event, NavEvent::LookingAround { route: self.route_id, waypoints: loop_cm, look });
+        true
+    }
+
+    /// Whether a look around that started with the filter's estimate at `from` left it there
+    /// (within [`LOOK_SETTLED_CM`]) and sure of it ([`SURE_SPREAD_CM`]).
+    pub(super) fn look_settled(&self, from: [f64; 2]) -> bool {
+        self.tracker.as_ref().is_some_and(|t| {
+            let e = t.mcl.estimate();
+            (e.pose.x - from[0]).hypot(e.pose.y - from[1]) <= LOOK_SETTLED_CM && e.spread_cm() < SURE_SPREAD_CM
+        })
+    }
+
+    /// Whether the planner's map as it was planned on (the filter's map) has an obstacle, or its
+    /// edge, within `reach_cm` of the centre of `cell`.
+    fn known_within(&self, cell: Cell, reach_cm: f64) -> bool {
+        let cm = self.cell_cm();
+        let (x, y) = crate::map::cell_centre_cm(cell, cm);
+        let k = (reach_cm / cm).ceil() as i32 + 1;
+        (cell.1 - k..=cell.1 + k).any(|gy| {
+            (cell.0 - k..=cell.0 + k).any(|gx| {
+                let (px, py) = nearest_point_of_cell_cm(x, y, (gx, gy), cm);
+                self.base.is_obstacle((gx, gy)) && (x - px).hypot(y - py) <= reach_cm
+            })
+        })
     }
 }
