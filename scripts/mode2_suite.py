@@ -7,8 +7,9 @@ Usage: scripts/mode2_suite.py [--seeds N] [--noises 0.05,0.10,0.15] [--jobs J] [
 Runs `acotc navigate PLAN --robot sim --world WORLD --noise X --seed S --time-scale 50 --json`
 for every world below, noise level and seed 1..N, J at a time, and prints per world and noise:
 reached (the navigation's verdict), truly within a cell of the target (the simulator's truth),
-collisions, the pose error at arrival against the simulator's truth (mean, max), and a
-total row per noise level. Options after `--` go to every navigation (e.g. `--localize scan`).
+collisions, the pose error at arrival against the simulator's truth (mean, max), the pose error
+over the whole run (each run's mean over its poses, averaged), the looks around at the target,
+and a total row per noise level. Options after `--` go to every navigation (e.g. `--localize scan`).
 The simulated robot runs in lock-step (navigate's default `--sim-clock`), so the table repeats
 exactly, whatever J (default 6) and whatever else the machine does; `-- --sim-clock real-time`
 gives the robot that drives on while it waits, whose runs vary by a run or two.
@@ -57,6 +58,8 @@ def run(binary, plan, world, noise, seed, extra):
         "reached": bool(r.get("reached")),
         "collisions": int(r.get("collisions", 0)),
         "pose_error_final": (r.get("pose_error_cm") or {}).get("final"),
+        "pose_error_mean": (r.get("pose_error_cm") or {}).get("mean"),
+        "looks": (r.get("localization") or {}).get("looks", 0),
         "true_target_error": r.get("true_target_error_cm"),
         "why": (r.get("outcome") or {}).get("why", ""),
         "replans": r.get("replans"),
@@ -93,20 +96,25 @@ def main():
     for (w, n, s), r in zip(jobs, results):
         table.setdefault((w[0], n), []).append(dict(r, seed=s))
     print("| world | noise | reached | truly within a cell of the target | collisions "
-          "| pose error at arrival, cm (mean, max) |")
-    print("|---|---|---|---|---|---|")
+          "| pose error at arrival, cm (mean, max) | pose error over the run, cm (mean) | looks around at the target (mean) |")
+    print("|---|---|---|---|---|---|---|---|")
 
     def row(name, n, rs):
         ok = [r for r in rs if r["reached"]]
         pe = [r["pose_error_final"] for r in ok if r["pose_error_final"] is not None]
         col = sum(r["collisions"] for r in rs)
         mean = sum(pe) / len(pe) if pe else float("nan")
+        # The drift between the stops and the looks: the mean over each run's poses, averaged.
+        over = [r["pose_error_mean"] for r in ok if r.get("pose_error_mean") is not None]
+        looks = [r.get("looks") or 0 for r in ok]
         # "Reached" is the navigation's own verdict, from the robot's pose estimate; the simulator
         # knows where the robot truly stopped.
         near = sum(1 for r in ok if r["true_target_error"] is not None and r["true_target_error"] <= CELL_CM)
         print(f"| {name} | {n:.2f} | {len(ok)}/{len(rs)} ({100 * len(ok) / len(rs):.0f} %) "
               f"| {near}/{len(rs)} ({100 * near / len(rs):.0f} %) | {col} | "
-              f"{mean:.1f}, {max(pe, default=float('nan')):.1f} |")
+              f"{mean:.1f}, {max(pe, default=float('nan')):.1f} | "
+              f"{sum(over) / len(over) if over else float('nan'):.1f} | "
+              f"{sum(looks) / len(looks) if looks else float('nan'):.1f} |")
 
     for w in worlds:
         for n in noises:
