@@ -53,6 +53,25 @@ fn navigate_with_the_simulated_robot_and_see_it_arrive() {
     let at = robot_cell(h.state()).expect("the robot reported its pose");
     assert!((at.0 - target.0).abs() <= 1 && (at.1 - target.1).abs() <= 1, "robot at {at:?}, target {target:?}");
     assert!(h.state().robot().log().iter().any(|l| l.contains("connected to")));
+    // The target lies 6 cm from two edges of the map: the robot looked around there.
+    assert!(h.state().robot().log().iter().any(|l| l.contains("looking around to localise")));
+}
+
+#[test]
+fn without_the_look_around_the_robot_arrives_at_once() {
+    let mut h = harness(20.0);
+    h.get_by_label("Navigate…").click();
+    h.run_ok();
+    h.get_by_label("Simulated").click();
+    h.run_ok();
+    h.get_by_label("Look around at the target before arriving").click();
+    h.run_ok();
+    assert!(!h.state().state().nav.look_around, "the box unticks the setting");
+    h.get_by_label("Connect and navigate").click();
+    h.step();
+    wait_until(&mut h, Duration::from_secs(90), "the navigation to end", |a| a.robot().outcome().is_some());
+    assert_eq!(h.state().robot().outcome(), Some(&Outcome::Reached), "log:\n{}", h.state().robot().log().join("\n"));
+    assert!(!h.state().robot().log().iter().any(|l| l.contains("looking around")));
 }
 
 #[test]

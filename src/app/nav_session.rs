@@ -61,6 +61,9 @@ pub struct NavSettings {
     /// match at stops where it has no correction; the default), not the scan match alone; its
     /// cloud is drawn live.
     pub particle_filter: bool,
+    /// With the particle filter, look around at the target before counting the robot as arrived
+    /// (`navigate --looks`: a loop that sweeps the side sensors over every direction).
+    pub look_around: bool,
 }
 
 impl Default for NavSettings {
@@ -73,6 +76,7 @@ impl Default for NavSettings {
             time_scale: 1.0,
             faults: FaultPlan::default(),
             particle_filter: true,
+            look_around: true,
         }
     }
 }
@@ -382,7 +386,8 @@ impl NavSession {
         let mut params = params.clone();
         params.keep_routes = false;
         let link_desc = s.describe();
-        let nav = NavConfig { mcl: particle_filter(map, seed, s), ..NavConfig::default() };
+        let looks = if s.look_around { crate::robot::navigator::DEFAULT_LOOKS } else { 0 };
+        let nav = NavConfig { mcl: particle_filter(map, seed, s), looks, ..NavConfig::default() };
         let mission =
             robot_spec(map, &self.hidden, seed, s).map(|robot| Mission { map: map.clone(), params, seed, nav, robot });
         let spawned = spawn_mission(ctx, self.tx.clone(), generation, cancel.clone(), mission);

@@ -146,6 +146,15 @@ impl NavPanel {
                         "Predicted from every pose report, weighed by the side and front readings; the cloud is drawn \
                          on the map. Off: the pose is corrected at stops by a scan match.",
                     );
+                ui.add_enabled(
+                    s.particle_filter,
+                    egui::Checkbox::new(&mut s.look_around, "Look around at the target before arriving"),
+                )
+                .on_hover_text(
+                    "At the target by its estimate the robot drives a small loop that sweeps its side sensors over \
+                     every direction, again while that moves the estimate: the arrival is corrected against the \
+                     map's walls. Off: it counts as arrived at once.",
+                );
                 ui.horizontal(|ui| {
                     if ui.add_enabled(s.ready(), egui::Button::new("Connect and navigate")).clicked() {
                         cmd = Some(NavCommand::Start);
