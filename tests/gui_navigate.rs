@@ -30,11 +30,16 @@ fn wait_until(h: &mut Harness<'static, App>, limit: Duration, what: &str, done: 
     gui_common::wait_explained(h, limit, explain, done);
 }
 
-fn open_chooser_and_connect(h: &mut Harness<'static, App>) {
+/// Opens the navigation chooser with the simulated robot chosen.
+fn open_simulated_chooser(h: &mut Harness<'static, App>) {
     h.get_by_label("Navigate…").click();
     h.run_ok();
     h.get_by_label("Simulated").click();
     h.run_ok();
+}
+
+fn open_chooser_and_connect(h: &mut Harness<'static, App>) {
+    open_simulated_chooser(h);
     h.get_by_label("Connect and navigate").click();
     h.step();
     h.step();
@@ -60,10 +65,7 @@ fn navigate_with_the_simulated_robot_and_see_it_arrive() {
 #[test]
 fn without_the_look_around_the_robot_arrives_at_once() {
     let mut h = harness(20.0);
-    h.get_by_label("Navigate…").click();
-    h.run_ok();
-    h.get_by_label("Simulated").click();
-    h.run_ok();
+    open_simulated_chooser(&mut h);
     h.get_by_label("Look around at the target before arriving").click();
     h.run_ok();
     assert!(!h.state().state().nav.look_around, "the box unticks the setting");
@@ -114,10 +116,7 @@ fn an_obstacle_dropped_during_navigation_forces_a_replan() {
 #[test]
 fn a_fault_chosen_in_the_chooser_reaches_the_simulated_robot_and_the_host_recovers() {
     let mut h = harness(20.0);
-    h.get_by_label("Navigate…").click();
-    h.run_ok();
-    h.get_by_label("Simulated").click();
-    h.run_ok();
+    open_simulated_chooser(&mut h);
     assert!(h.query_by_label("Fault").is_some());
     h.get_by_value("none").click();
     h.run_ok();
@@ -138,10 +137,7 @@ fn a_fault_chosen_in_the_chooser_reaches_the_simulated_robot_and_the_host_recove
 fn the_chooser_places_and_clears_hidden_obstacles_and_lists_the_ports() {
     let mut h = harness(20.0);
     h.state_mut().state_mut().editor.brush = 1;
-    h.get_by_label("Navigate…").click();
-    h.run_ok();
-    h.get_by_label("Simulated").click();
-    h.run_ok();
+    open_simulated_chooser(&mut h);
     // With the chooser open a click on the map hides an obstacle from the planner (not an edit).
     let version = h.state().document().version();
     let p = h.state().canvas().cell_center((2, 40));
